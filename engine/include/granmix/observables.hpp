@@ -1,0 +1,90 @@
+// What the engine measures. Everything here is plain data (no files), filled
+// by the Simulation at every sampling time and read by the writers, the
+// viewer and the tests.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace granmix {
+
+// Cumulative event counts and energy bookkeeping since the start of the run
+// (relaxation included). Energy balance, exact up to round-off:
+//   E(t) - E(0) = energy_injected - energy_dissipated.
+struct Counters {
+  std::uint64_t events = 0;               // every event popped, stale ones included
+  std::uint64_t pair_collisions = 0;
+  std::vector<std::uint64_t> pair_collisions_by_species;  // S x S, symmetric
+  std::uint64_t cell_crossings = 0;
+  std::uint64_t plate_contacts = 0;
+  std::uint64_t lid_contacts = 0;
+  std::uint64_t tc_activations = 0;       // collisions made elastic by the TC model
+  std::uint64_t kick_reversals = 0;       // velocity-kick contacts that would point into the plate
+  std::uint64_t stale_events = 0;         // invalidated events discarded
+  double energy_injected = 0.0;  // work done by the plate (impulse . v_b), net of wall losses below
+  double energy_dissipated = 0.0;  // lost in inelastic pair and wall collisions
+  double pair_energy_dissipated = 0.0;  // the part lost in pair collisions
+  // Collision virial sum_c sigma_ij |J_c| over pair collisions (J the impulse);
+  // the pressure is p = n T + virial / (3 V t) (elastic gas).
+  double virial = 0.0;
+};
+
+// One sampling time.
+struct Sample {
+  double tau = 0.0;                     // time since the start of the inelastic phase
+  std::vector<double> kinetic_energy;   // per species, sum of m v^2 / 2
+  std::vector<double> temperature;      // per species, T_a = m_a <v^2>_a / 3
+  std::vector<double> mean_square_velocity;  // per species, <v^2>_a / 3 (the paper's T)
+  std::array<double, 3> momentum{};     // total
+  double potential_energy = 0.0;        // sum m g z (0 without gravity)
+  double temperature_ratio = 1.0;       // T_0 / T_1 (first two species), 1 for one species
+  // Collisional cooling rate measured from the energy dissipated in pair
+  // collisions since the previous sample: zeta = (dE_diss/dt) / (3/2 N T).
+  double cooling_rate = 0.0;
+  // Enskog cooling rate of the mixture at the current T_a (Garzo & Dufty,
+  // PRE 60, 5706 (1999), Maxwellian approximation, Carnahan-Starling/
+  // Boublik contact values at the mean density).
+  double enskog_cooling_rate = 0.0;
+  Counters counters;
+  double plate_height = 0.0;
+  double plate_velocity = 0.0;
+};
+
+// Height profiles over the inelastic phase (vibrated box), averaged over the
+// samples in the second half of the run (the steady part), plus the last
+// instantaneous one.
+struct HeightProfiles {
+  std::vector<double> z;            // bin centres
+  double bin_width = 0.0;
+  std::vector<double> density;      // [bin * S + species], time average
+  std::vector<double> temperature;  // [bin * S + species], T_a(z), time average
+  std::vector<double> temperature_total;  // [bin], number-weighted mean of T_a
+  std::uint64_t samples = 0;
+  // Least-squares fit of ln T(z) = ln T0 - lambda z over the populated bins.
+  double fit_t0 = 0.0;
+  double fit_lambda = 0.0;
+  double fit_lambda_stderr = 0.0;
+};
+
+// Two-time velocity autocorrelation per species.
+// raw[w][k][a] = C_a(tau_w, tau_w + lag_k) = <v_i(tau_w) . v_i(tau_w + lag_k)>_a
+// normalized[w][k][a] = raw[w][k][a] / raw[w][0][a]. Lags that the run does
+// not reach are NaN.
+struct VacfResult {
+  std::vector<double> waiting_times;
+  std::vector<double> lag;
+  std::vector<double> raw;         // [w][k][a] flattened
+  std::vector<double> normalized;  // [w][k][a] flattened
+  // The paper's form, Eq. (20) of the paper without its unpublished
+  // coefficients: chi_a(tau_w) * normalized * exp(int_{tau_w}^{tau} zeta ds),
+  // with chi_a = T_a / T and zeta the measured collisional cooling rate.
+  std::vector<double> paper_form;  // [w][k][a] flattened
+  std::vector<std::uint64_t> origins_used;  // per waiting time
+  std::size_t species = 0;
+  double at(const std::vector<double>& v, std::size_t w, std::size_t k, std::size_t a) const {
+    return v[(w * lag.size() + k) * species + a];
+  }
+};
+
+}  // namespace granmix

@@ -1,0 +1,98 @@
+// The engine's one entry point. A Simulation owns the mutable state of one
+// run described by an immutable Spec. A caller (the `granmix run` program, the
+// viewer's worker thread, a test) advances it in batches, may change the
+// restitution or plate between batches, and reads snapshots and observables.
+// Single-threaded and deterministic: the same Spec gives the same trajectory,
+// bit for bit.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "granmix/observables.hpp"
+#include "granmix/spec.hpp"
+
+namespace granmix {
+
+// Thrown by the Simulation constructor for a spec that validate() rejects or
+// that cannot be set up (particles that cannot be placed).
+class SpecError : public std::runtime_error {
+ public:
+  explicit SpecError(const std::string& what) : std::runtime_error(what) {}
+};
+
+enum class Phase { relaxation, inelastic, finished };
+
+// Positions and velocities of every particle brought to one common time.
+struct Snapshot {
+  double tau = 0.0;
+  Phase phase = Phase::relaxation;
+  std::array<double, 3> box{};          // Lx, Ly, Lz
+  std::vector<double> position;         // [i * 3 + d]
+  std::vector<double> velocity;         // [i * 3 + d]
+  std::vector<std::uint8_t> species;    // [i]
+  double plate_height = 0.0;
+  double plate_velocity = 0.0;
+};
+
+class Driver;  // internal: the engine, the sampler and the run protocol
+
+class Simulation {
+ public:
+  explicit Simulation(const Spec& spec);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  const Spec& spec() const;
+
+  // Time since the start of the inelastic phase (negative while relaxing).
+  double tau() const;
+  Phase phase() const;
+  bool finished() const { return phase() == Phase::finished; }
+
+  // Run events until tau reaches `tau_target` (clamped to the end of the run).
+  void advance_to(double tau_target);
+  // Run at most `event_budget` events, never past the end of the run. Returns
+  // the number of events run.
+  std::uint64_t advance_events(std::uint64_t event_budget);
+
+  // Steering between batches (the viewer). Recorded in the parameter log.
+  void set_restitution(const std::vector<double>& matrix);
+  void set_plate(double amplitude, double frequency);
+  struct ParameterChange {
+    double tau;
+    std::string what;
+  };
+  const std::vector<ParameterChange>& parameter_log() const;
+
+  Snapshot snapshot() const;
+  const Counters& counters() const;
+  const std::vector<Sample>& samples() const;
+  const std::vector<Snapshot>& stored_snapshots() const;
+  HeightProfiles height_profiles() const;
+  VacfResult vacf() const;
+
+  // Total kinetic energy now (all species).
+  double kinetic_energy() const;
+  // Smallest centre distance minus contact distance over all pairs that share
+  // a cell neighbourhood (negative means overlap). For tests.
+  double min_gap() const;
+  // Smallest gap between a particle and the plate (negative: below it).
+  double min_plate_gap() const;
+  // Bytes held by the engine's particle and event data.
+  std::size_t memory_bytes() const;
+  // Box edges Lx, Ly, Lz.
+  std::array<double, 3> box() const;
+  // Edge of one cell of the neighbour grid.
+  std::array<double, 3> cell_size() const;
+
+ private:
+  std::unique_ptr<Driver> driver_;
+};
+
+}  // namespace granmix

@@ -1,0 +1,94 @@
+// The immutable description of a simulation: what the system is (SystemSpec)
+// and how it is run and sampled (RunSpec). Plain structs with documented
+// defaults, checked once by validate() before the engine touches them.
+// The engine never reads files: src/io turns a TOML config into a Spec.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace granmix {
+
+// Walls in z and periodicity. `vibrated` is the paper's box: periodic in x and
+// y, a sinusoidally moving plate at the bottom, a lid at the top.
+// `periodic` is periodic in all three directions (free cooling, HCS).
+enum class Boundary { vibrated, periodic };
+
+// How the bottom plate acts on a particle.
+//  moving:        the true moving wall z_b(t) = A sin(omega tau); contact at the
+//                 exact (transcendental) first touching time; the restitution
+//                 law is applied in the plate's frame: v' - v_b = -e_w (v - v_b).
+//  velocity_kick: the paper's model: a fixed plane at z = 0 that hands out the
+//                 plate's current velocity, v_z' = -e_w (v_z - v_b(t)).
+enum class PlateModel { moving, velocity_kick };
+
+struct SpeciesSpec {
+  std::string name = "A";
+  double mass = 1.0;
+  double diameter = 1.0;
+  double fraction = 1.0;  // number fraction; all fractions sum to 1
+};
+
+struct PlateSpec {
+  double amplitude = 0.1;  // A
+  double frequency = 1.0;  // f, omega = 2 pi f
+  // Particle-plate restitution per species; empty means e_w = e_aa for each
+  // species a (the paper's choice: "chosen to match the particle-particle CoR").
+  std::vector<double> restitution;
+  PlateModel model = PlateModel::moving;
+};
+
+struct SystemSpec {
+  std::size_t particles = 1000;
+  double number_density = 0.02;               // N / V
+  std::array<double, 3> box_aspect{1.0, 1.0, 1.0};  // Lx : Ly : Lz
+  Boundary boundary = Boundary::vibrated;
+  double gravity = 0.0;                       // uniform, along -z (vibrated only)
+  std::vector<SpeciesSpec> species;           // at least one
+  // Full S x S restitution matrix, row-major, symmetric, entries in (0, 1].
+  std::vector<double> restitution;
+  // TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): a pair
+  // collision is elastic when either partner collided less than tc ago.
+  // 0 disables it.
+  double tc = 1e-5;
+  PlateSpec base;
+  double lid_restitution = 1.0;
+  // Cell size in units of the largest diameter; 0 lets the engine choose.
+  double cell_size = 0.0;
+};
+
+struct RunSpec {
+  std::uint64_t seed = 1;
+  double initial_temperature = 1.0;
+  double relax_time = 100.0;  // elastic relaxation with the plate at rest
+  double time = 1000.0;       // inelastic phase, tau in [0, time]
+  double sample_interval = 1.0;
+  double snapshot_interval = 0.0;  // 0: no particle snapshots
+  std::vector<double> vacf_waiting_times{10.0, 50.0, 100.0, 200.0};
+  // Time origins per waiting time: origins tau_w, tau_w + dt, ... with
+  // dt = vacf_origin_spacing; the VACF is averaged over them.
+  int vacf_origins = 1;
+  double vacf_origin_spacing = 1.0;
+  int profile_bins = 32;      // height profiles (vibrated)
+};
+
+struct Spec {
+  SystemSpec system;
+  RunSpec run;
+};
+
+// The paper's binary mixture: m_A = 1, m_B = 0.1, sigma = 1, half and half,
+// e = 0.9 for every pair, N and the run lengths of a quick test.
+Spec default_binary_spec();
+
+// Restitution matrix from like-pair values: e_ij = (e_ii + e_jj) / 2 for i != j
+// (the paper's rule for unlike pairs).
+std::vector<double> restitution_from_like(const std::vector<double>& like);
+
+// Every problem with the spec, one readable sentence each, naming the field
+// ("system.particles must be at least 1, got 0"). Empty when the spec is valid.
+std::vector<std::string> validate(const Spec& spec);
+
+}  // namespace granmix

@@ -1,0 +1,545 @@
+#include "engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "collision_rules.hpp"
+#include "granmix/simulation.hpp"
+
+namespace granmix {
+
+using motion::kNever;
+
+Engine::Engine(const Model& model, const InitialState& init, const std::string& queue_kind) : model_(model) {
+  const std::size_t n = model.particles;
+  const double bottom = model.vibrated ? model.grid_bottom : 0.0;
+  const std::array<double, 3> origin{0.0, 0.0, bottom};
+  const std::array<double, 3> extent{model.box[0], model.box[1], model.box[2] - bottom};
+  grid_ = CellGrid(origin, extent, model.periodic, model.cell_target, n);
+  for (int d = 0; d < 3; ++d) {
+    if (grid_.width()[d] < model.max_diameter) {
+      throw SpecError("the box is too small for the neighbour grid: edge " + std::to_string(extent[d]) +
+                      " along axis " + std::to_string(d) + " is less than one diameter");
+    }
+    if (model.periodic[d] && grid_.count()[d] < 3) {
+      throw SpecError("the box is too small: a periodic edge must be at least 3 diameters long (edge " +
+                      std::to_string(extent[d]) + " along axis " + std::to_string(d) + ")");
+    }
+  }
+  kin_.resize(n);
+  species_ = init.species;
+  last_collision_.assign(n, -kNever);
+  candidate_.assign(n, PairCandidate{});
+  kind_.assign(n, EventKind::none);
+  cross_axis_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    Kinematics& k = kin_[i];
+    for (int d = 0; d < 3; ++d) {
+      k.r[d] = init.position[3 * i + d];
+      k.v[d] = init.velocity[3 * i + d];
+    }
+    k.t = 0.0;
+    k.counter = 0;
+    k.cell = grid_.cell_of(k.r);
+    grid_.insert(static_cast<std::uint32_t>(i), k.cell);
+  }
+  const std::size_t s = model.species;
+  counters_.pair_collisions_by_species.assign(s * s, 0);
+  uniform_contact_ = std::all_of(model.contact.begin(), model.contact.end(),
+                                 [&](double c) { return c == model.contact[0]; });
+  id_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
+  queue_ = make_event_queue(queue_kind);
+  sort_by_cell();
+}
+
+void Engine::sort_by_cell() {
+  const std::size_t n = kin_.size();
+  for (std::uint32_t i = 0; i < n; ++i) bring_to_now(i);
+  // counting sort by cell index: stable, so deterministic
+  std::vector<std::uint32_t> start(grid_.cells() + 1, 0);
+  for (const Kinematics& k : kin_) ++start[k.cell + 1];
+  for (std::size_t c = 0; c < grid_.cells(); ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[start[kin_[i].cell]++] = i;
+  auto permute = [&](auto& values) {
+    auto old = values;
+    for (std::size_t slot = 0; slot < n; ++slot) values[slot] = old[order[slot]];
+  };
+  permute(kin_);
+  permute(species_);
+  permute(id_);
+  permute(last_collision_);
+  grid_.clear();
+  // insert in reverse so that each cell's list runs in memory order
+  for (std::size_t slot = n; slot-- > 0;) grid_.insert(static_cast<std::uint32_t>(slot), kin_[slot].cell);
+  queue_->reset(n);
+  reschedule_all();
+}
+
+// ---------------------------------------------------------------------------
+// The event loop
+
+std::uint64_t Engine::run_until(double t_stop, std::uint64_t budget) {
+  std::uint64_t done = 0;
+  while (done < budget) {
+    const double t = queue_->top_time();
+    if (t > t_stop) {
+      now_ = std::max(now_, t_stop);
+      return done;
+    }
+    const std::uint32_t i = queue_->top();
+    now_ = t;
+
+    ++done;
+    ++counters_.events;
+    if (is_stale(i)) {
+      ++counters_.stale_events;
+      schedule(i);
+      continue;
+    }
+    switch (kind_[i]) {
+      case EventKind::pair: execute_pair(i); break;
+      case EventKind::cross: execute_crossing(i); break;
+      case EventKind::plate: execute_plate(i); break;
+      case EventKind::lid: execute_lid(i); break;
+      case EventKind::recheck:
+      case EventKind::none: schedule(i); break;
+    }
+  }
+  return done;
+}
+
+bool Engine::is_stale(std::uint32_t i) const {
+  if (kind_[i] != EventKind::pair) return false;
+  const PairCandidate& c = candidate_[i];
+  return kin_[c.partner].counter != c.partner_counter;
+}
+
+// ---------------------------------------------------------------------------
+// Executing events
+
+void Engine::bring_to_now(std::uint32_t i) {
+  Kinematics& k = kin_[i];
+  const double dt = now_ - k.t;
+  if (dt == 0.0) return;
+  const double g = model_.gravity;
+  k.r[0] += k.v[0] * dt;
+  k.r[1] += k.v[1] * dt;
+  k.r[2] += (k.v[2] - 0.5 * g * dt) * dt;
+  k.v[2] -= g * dt;
+  k.t = now_;
+}
+
+// The TC model: a collision within tc of the previous one of either partner
+// is elastic (Luding & McNamara, Granular Matter 1, 113 (1998)). It removes
+// inelastic collapse, the infinite sequence of ever closer collisions that
+// stalls an event-driven code, while touching only the rare dense clusters.
+double Engine::restitution(std::uint32_t i, std::uint32_t j) {
+  if (elastic_) return 1.0;
+  const std::size_t s = model_.species;
+  double e = model_.restitution[species_[i] * s + species_[j]];
+  const double tc = model_.tc;
+  if (tc > 0.0 && (now_ - last_collision_[i] < tc || now_ - last_collision_[j] < tc)) {
+    if (e < 1.0) ++counters_.tc_activations;
+    e = 1.0;
+  }
+  last_collision_[i] = now_;
+  last_collision_[j] = now_;
+  return e;
+}
+
+double Engine::wall_restitution(std::uint32_t i, double e) {
+  if (elastic_) return 1.0;
+  if (model_.tc > 0.0 && now_ - last_collision_[i] < model_.tc) {
+    if (e < 1.0) ++counters_.tc_activations;
+    e = 1.0;
+  }
+  last_collision_[i] = now_;
+  return e;
+}
+
+void Engine::execute_pair(std::uint32_t i) {
+  const std::uint32_t j = candidate_[i].partner;
+  bring_to_now(i);
+  bring_to_now(j);
+  Kinematics& ki = kin_[i];
+  Kinematics& kj = kin_[j];
+  double n[3];
+  double dist2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    double dx = ki.r[d] - kj.r[d];
+    if (model_.periodic[d]) {
+      const double edge = model_.box[d];
+      if (dx > 0.5 * edge) dx -= edge;
+      if (dx < -0.5 * edge) dx += edge;
+    }
+    n[d] = dx;
+    dist2 += dx * dx;
+  }
+  const double inv = 1.0 / std::sqrt(dist2);
+  for (double& c : n) c *= inv;
+  const std::size_t s = model_.species;
+  const std::uint8_t si = species_[i], sj = species_[j];
+  const double e = restitution(i, j);
+  double impulse = 0.0;
+  const double lost = rules::collide_pair(ki.v, kj.v, model_.mass[si], model_.mass[sj], n, e, &impulse);
+  ++counters_.pair_collisions;
+  ++counters_.pair_collisions_by_species[si * s + sj];
+  if (si != sj) ++counters_.pair_collisions_by_species[sj * s + si];
+  counters_.energy_dissipated += lost;
+  counters_.pair_energy_dissipated += lost;
+  counters_.virial += model_.contact[si * s + sj] * impulse;
+  ++ki.counter;
+  ++kj.counter;
+  schedule(i);
+  schedule(j);
+}
+
+void Engine::execute_crossing(std::uint32_t i) {
+  bring_to_now(i);
+  Kinematics& k = kin_[i];
+  const int axis = cross_axis_[i] >> 1;
+  const int direction = (cross_axis_[i] & 1) ? 1 : -1;
+  std::array<int, 3> c = grid_.coords(k.cell);
+  grid_.remove(i, k.cell);
+  // land exactly on the face, so round-off never leaves a particle outside its cell
+  k.r[axis] = direction > 0 ? grid_.upper(axis, c[axis]) : grid_.lower(axis, c[axis]);
+  c[axis] += direction;
+  if (c[axis] < 0) {
+    c[axis] += grid_.count()[axis];
+    k.r[axis] += model_.box[axis];
+  } else if (c[axis] >= grid_.count()[axis]) {
+    c[axis] -= grid_.count()[axis];
+    k.r[axis] -= model_.box[axis];
+  }
+  k.cell = grid_.index(c);
+  grid_.insert(i, k.cell);
+  ++counters_.cell_crossings;
+  schedule_after_crossing(i, axis, direction);
+}
+
+void Engine::execute_plate(std::uint32_t i) {
+  bring_to_now(i);
+  Kinematics& k = kin_[i];
+  const std::uint8_t si = species_[i];
+  const double m = model_.mass[si];
+  const double e = wall_restitution(i, model_.wall_restitution[si]);
+  const double v_plate = plate_.velocity(now_);
+  rules::WallExchange x;
+  if (model_.plate_model == PlateModel::moving) {
+    x = rules::collide_moving_wall(k.v[2], m, v_plate, e);
+  } else {
+    bool reversed = false;
+    x = rules::collide_kick_plane(k.v[2], m, v_plate, e, reversed);
+    if (reversed) ++counters_.kick_reversals;
+    k.r[2] = std::max(k.r[2], 0.5 * model_.diameter[si]);
+  }
+  counters_.energy_injected += x.work;
+  counters_.energy_dissipated += x.dissipated;
+  ++counters_.plate_contacts;
+  ++k.counter;
+  schedule(i);
+}
+
+void Engine::execute_lid(std::uint32_t i) {
+  bring_to_now(i);
+  Kinematics& k = kin_[i];
+  const std::uint8_t si = species_[i];
+  const double e = wall_restitution(i, model_.lid_restitution);
+  const rules::WallExchange x = rules::collide_moving_wall(k.v[2], model_.mass[si], 0.0, e);
+  k.r[2] = std::min(k.r[2], model_.box[2] - 0.5 * model_.diameter[si]);
+  counters_.energy_injected += x.work;
+  counters_.energy_dissipated += x.dissipated;
+  ++counters_.lid_contacts;
+  ++k.counter;
+  schedule(i);
+}
+
+// ---------------------------------------------------------------------------
+// Scheduling
+
+void Engine::schedule(std::uint32_t i) {
+  bring_to_now(i);
+  PairCandidate& best = candidate_[i];
+  best = PairCandidate{};
+  scan_neighbourhood(i, best);
+  finish_schedule(i);
+}
+
+void Engine::schedule_after_crossing(std::uint32_t i, int axis, int direction) {
+  const PairCandidate& best = candidate_[i];
+  const bool still_valid = best.time != kNever && kin_[best.partner].counter == best.partner_counter;
+  if (!still_valid) {
+    schedule(i);
+    return;
+  }
+  scan_face(i, axis, direction, candidate_[i]);
+  finish_schedule(i);
+}
+
+void Engine::scan_neighbourhood(std::uint32_t i, PairCandidate& best) const {
+  const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  for (int oz = -1; oz <= 1; ++oz) {
+    int cz;
+    double sz;
+    if (!grid_.neighbour(2, c[2], oz, cz, sz)) continue;
+    for (int oy = -1; oy <= 1; ++oy) {
+      int cy;
+      double sy;
+      if (!grid_.neighbour(1, c[1], oy, cy, sy)) continue;
+      for (int ox = -1; ox <= 1; ++ox) {
+        int cx;
+        double sx;
+        if (!grid_.neighbour(0, c[0], ox, cx, sx)) continue;
+        const double shift[3] = {sx, sy, sz};
+        scan_cell(i, grid_.index({cx, cy, cz}), shift, best);
+      }
+    }
+  }
+}
+
+// The 9 cells that became neighbours by a crossing along `axis`.
+void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& best) const {
+  const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  int face;
+  double face_shift;
+  if (!grid_.neighbour(axis, c[axis], direction, face, face_shift)) return;
+  for (int o2 = -1; o2 <= 1; ++o2) {
+    int c2;
+    double s2;
+    if (!grid_.neighbour(a2, c[a2], o2, c2, s2)) continue;
+    for (int o1 = -1; o1 <= 1; ++o1) {
+      int c1;
+      double s1;
+      if (!grid_.neighbour(a1, c[a1], o1, c1, s1)) continue;
+      std::array<int, 3> cell{};
+      double shift[3];
+      cell[axis] = face;
+      shift[axis] = face_shift;
+      cell[a1] = c1;
+      shift[a1] = s1;
+      cell[a2] = c2;
+      shift[a2] = s2;
+      scan_cell(i, grid_.index(cell), shift, best);
+    }
+  }
+}
+
+// The hot loop: test particle i (already at time now) against every particle
+// of one cell, each brought to now on the fly from its own clock.
+void Engine::scan_cell(std::uint32_t i, std::uint32_t cell, const double* shift, PairCandidate& best) const {
+  const Kinematics& ki = kin_[i];
+  const double g = model_.gravity;
+  const double now = now_;
+  const std::size_t s = model_.species;
+  const double* contact_row = &model_.contact[species_[i] * s];
+  const double sigma_uniform = model_.contact[0];
+  for (std::int32_t j = grid_.first(cell); j != CellGrid::kEmpty; j = grid_.next(j)) {
+    if (static_cast<std::uint32_t>(j) == i) continue;
+    const Kinematics& kj = kin_[j];
+    const double dt = now - kj.t;
+    const double dr[3] = {kj.r[0] + kj.v[0] * dt + shift[0] - ki.r[0],
+                          kj.r[1] + kj.v[1] * dt + shift[1] - ki.r[1],
+                          kj.r[2] + (kj.v[2] - 0.5 * g * dt) * dt + shift[2] - ki.r[2]};
+    const double dv[3] = {kj.v[0] - ki.v[0], kj.v[1] - ki.v[1], kj.v[2] - g * dt - ki.v[2]};
+    const double sigma = uniform_contact_ ? sigma_uniform : contact_row[species_[j]];
+    const double when = now + motion::pair_contact_time(dr, dv, sigma);
+    if (when < best.time) best = PairCandidate{when, static_cast<std::uint32_t>(j), kj.counter};
+  }
+}
+
+// Add the cell crossing and the wall contacts to the pair candidate and put
+// the earliest into the queue.
+void Engine::finish_schedule(std::uint32_t i) {
+  const Kinematics& k = kin_[i];
+  const std::array<int, 3> c = grid_.coords(k.cell);
+  const double g = model_.gravity;
+  double cross = kNever;
+  std::uint8_t cross_code = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = grid_.lower(axis, c[axis]);
+    const double hi = grid_.upper(axis, c[axis]);
+    double up, down;
+    if (axis == 2 && g != 0.0) {
+      up = motion::ballistic_up_time(k.r[2], k.v[2], g, hi);
+      down = motion::ballistic_down_time(k.r[2], k.v[2], g, lo);
+    } else {
+      const double v = k.v[axis];
+      up = v > 0.0 ? std::max(0.0, (hi - k.r[axis]) / v) : kNever;
+      down = v < 0.0 ? std::max(0.0, (lo - k.r[axis]) / v) : kNever;
+    }
+    // walls, not cell faces, bound the top and bottom layers
+    if (!grid_.periodic(axis)) {
+      if (c[axis] == 0) down = kNever;
+      if (c[axis] == grid_.count()[axis] - 1) up = kNever;
+    }
+    if (up < cross) {
+      cross = up;
+      cross_code = static_cast<std::uint8_t>(axis * 2 + 1);
+    }
+    if (down < cross) {
+      cross = down;
+      cross_code = static_cast<std::uint8_t>(axis * 2);
+    }
+  }
+  const double pair = candidate_[i].time;
+  double when = pair;
+  EventKind kind = pair == kNever ? EventKind::none : EventKind::pair;
+  if (now_ + cross < when) {
+    when = now_ + cross;
+    kind = EventKind::cross;
+    cross_axis_[i] = cross_code;
+  }
+  if (model_.vibrated) {
+    EventKind wall_kind = EventKind::none;
+    const double wall = wall_event(i, when - now_, wall_kind);
+    if (now_ + wall < when) {
+      when = now_ + wall;
+      kind = wall_kind;
+    }
+  }
+  kind_[i] = kind;
+  queue_->update(i, when);
+}
+
+// Time from now of the next plate or lid contact, if it comes within `horizon`.
+double Engine::wall_event(std::uint32_t i, double horizon, EventKind& kind) const {
+  const Kinematics& k = kin_[i];
+  const int layer = grid_.coords(k.cell)[2];
+  const double half = 0.5 * model_.diameter[species_[i]];
+  const double g = model_.gravity;
+  const bool moving = model_.plate_model == PlateModel::moving;
+  double best = kNever;
+  // the plate: only particles in a layer that reaches down to the plate's top
+  const double plate_top = moving ? plate_.amplitude : 0.0;
+  if (grid_.lower(2, layer) <= plate_top + half) {
+    if (moving) {
+      const motion::PlateContact pc =
+          motion::plate_contact_time(now_, k.r[2], k.v[2], g, half, plate_, horizon);
+      if (pc.time != kNever) {
+        best = pc.time;
+        kind = pc.contact ? EventKind::plate : EventKind::recheck;
+      }
+    } else {
+      const double s = g > 0.0 ? motion::ballistic_down_time(k.r[2], k.v[2], g, half)
+                               : (k.v[2] < 0.0 ? std::max(0.0, (half - k.r[2]) / k.v[2]) : kNever);
+      if (s < best) {
+        best = s;
+        kind = EventKind::plate;
+      }
+    }
+  }
+  // the lid
+  const double lid = model_.box[2] - half;
+  if (grid_.upper(2, layer) >= lid) {
+    const double s = g > 0.0 ? motion::ballistic_up_time(k.r[2], k.v[2], g, lid)
+                             : (k.v[2] > 0.0 ? std::max(0.0, (lid - k.r[2]) / k.v[2]) : kNever);
+    if (s < best) {
+      best = s;
+      kind = EventKind::lid;
+    }
+  }
+  return best;
+}
+
+void Engine::reschedule_all() {
+  for (std::uint32_t i = 0; i < kin_.size(); ++i) schedule(i);
+}
+
+// ---------------------------------------------------------------------------
+// Steering
+
+void Engine::set_elastic_phase(bool elastic) {
+  elastic_ = elastic;
+  reschedule_all();
+}
+
+void Engine::set_plate_motion(const motion::PlateMotion& plate) {
+  plate_ = plate;
+  reschedule_all();
+}
+
+void Engine::set_restitution(const std::vector<double>& matrix) { model_.restitution = matrix; }
+
+void Engine::set_wall_restitution(const std::vector<double>& per_species) {
+  model_.wall_restitution = per_species;
+}
+
+// ---------------------------------------------------------------------------
+// Reading the state
+
+void Engine::state_at(std::uint32_t i, double t, double* r, double* v) const {
+  state_at_unwrapped(i, t, r, v);
+  for (int d = 0; d < 3; ++d) {
+    if (!model_.periodic[d]) continue;
+    const double edge = model_.box[d];
+    if (r[d] < 0.0) r[d] += edge;
+    if (r[d] >= edge) r[d] -= edge;
+  }
+}
+
+void Engine::state_at_unwrapped(std::uint32_t i, double t, double* r, double* v) const {
+  const Kinematics& k = kin_[i];
+  const double dt = t - k.t;
+  const double g = model_.gravity;
+  r[0] = k.r[0] + k.v[0] * dt;
+  r[1] = k.r[1] + k.v[1] * dt;
+  r[2] = k.r[2] + (k.v[2] - 0.5 * g * dt) * dt;
+  v[0] = k.v[0];
+  v[1] = k.v[1];
+  v[2] = k.v[2] - g * dt;
+}
+
+// Overlaps can only occur between particles in neighbouring cells (cells are
+// at least one diameter wide), so the grid keeps this O(N).
+double Engine::min_gap() const {
+  double gap = kNever;
+  const std::size_t s = model_.species;
+  for (std::uint32_t i = 0; i < kin_.size(); ++i) {
+    double ri[3], vi[3];
+    state_at_unwrapped(i, now_, ri, vi);
+    const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+    for (int oz = -1; oz <= 1; ++oz) {
+      for (int oy = -1; oy <= 1; ++oy) {
+        for (int ox = -1; ox <= 1; ++ox) {
+          std::array<int, 3> nc;
+          double shift[3];
+          const int off[3] = {ox, oy, oz};
+          bool inside = true;
+          for (int d = 0; d < 3; ++d) inside = inside && grid_.neighbour(d, c[d], off[d], nc[d], shift[d]);
+          if (!inside) continue;
+          for (std::int32_t j = grid_.first(grid_.index(nc)); j != CellGrid::kEmpty; j = grid_.next(j)) {
+            if (static_cast<std::uint32_t>(j) <= i) continue;
+            double rj[3], vj[3];
+            state_at_unwrapped(static_cast<std::uint32_t>(j), now_, rj, vj);
+            double d2 = 0.0;
+            for (int d = 0; d < 3; ++d) d2 += (rj[d] + shift[d] - ri[d]) * (rj[d] + shift[d] - ri[d]);
+            gap = std::min(gap, std::sqrt(d2) - model_.contact[species_[i] * s + species_[j]]);
+          }
+        }
+      }
+    }
+  }
+  return gap;
+}
+
+double Engine::min_plate_gap() const {
+  double gap = kNever;
+  const double plate = model_.plate_model == PlateModel::moving ? plate_.height(now_) : 0.0;
+  for (std::uint32_t i = 0; i < kin_.size(); ++i) {
+    double r[3], v[3];
+    state_at(i, now_, r, v);
+    gap = std::min(gap, r[2] - 0.5 * model_.diameter[species_[i]] - plate);
+  }
+  return gap;
+}
+
+std::size_t Engine::memory_bytes() const {
+  return kin_.capacity() * sizeof(Kinematics) + species_.capacity() + last_collision_.capacity() * sizeof(double) +
+         candidate_.capacity() * sizeof(PairCandidate) + kind_.capacity() + cross_axis_.capacity() +
+         grid_.memory_bytes() + queue_->memory_bytes();
+}
+
+}  // namespace granmix

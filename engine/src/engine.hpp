@@ -1,0 +1,133 @@
+// The event-driven core: particles in free flight between instantaneous
+// events, one earliest event per particle in the queue.
+//
+// Event kinds: a pair collision, a cell crossing (the neighbour grid), a
+// plate or lid contact, and a "recheck" (the plate search asking to be
+// resumed). Each particle carries its own clock: its position is stored at
+// the time it was last touched and brought forward only when needed.
+// A collision counter per particle marks its velocity changes; an event that
+// names a partner whose counter moved on is stale and discarded when popped
+// (lazy invalidation, as in Lubachevsky, J. Comput. Phys. 94, 255 (1991)).
+//
+// The loop (run_until) reads as its stages: take the earliest event, drop it
+// if stale, bring the particles involved to the event time, apply the rule,
+// schedule their next events.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "cell_grid.hpp"
+#include "event_queue.hpp"
+#include "granmix/observables.hpp"
+#include "model.hpp"
+#include "motion.hpp"
+
+namespace granmix {
+
+// Hot per-particle data: what a pair test reads, in one 64-byte cache line.
+struct alignas(64) Kinematics {
+  double r[3];             // position at the particle's own time t
+  double t;                // the particle's clock
+  double v[3];             // velocity at time t
+  std::uint32_t counter;   // incremented at every velocity change
+  std::uint32_t cell;      // index in the cell grid
+};
+static_assert(sizeof(Kinematics) == 64);
+
+enum class EventKind : std::uint8_t { none, pair, cross, plate, lid, recheck };
+
+// The best pair collision found so far for a particle.
+struct PairCandidate {
+  double time = motion::kNever;  // absolute
+  std::uint32_t partner = 0;
+  std::uint32_t partner_counter = 0;
+};
+
+struct InitialState {
+  std::vector<double> position;  // [i * 3 + d]
+  std::vector<double> velocity;
+  std::vector<std::uint8_t> species;
+};
+
+class Engine {
+ public:
+  Engine(const Model& model, const InitialState& init, const std::string& queue_kind = "heap");
+
+  // Process events with time <= t_stop, at most `budget` of them. When the
+  // budget is not exhausted the clock ends at t_stop. Returns events run.
+  std::uint64_t run_until(double t_stop, std::uint64_t budget = std::numeric_limits<std::uint64_t>::max());
+
+  // Relaxation: every contact elastic and the plate at rest at z = 0.
+  void set_elastic_phase(bool elastic);
+  // The plate moves as A sin(omega (t - t0)) from now on (A = 0: at rest).
+  void set_plate_motion(const motion::PlateMotion& plate);
+  void set_restitution(const std::vector<double>& matrix);
+  void set_wall_restitution(const std::vector<double>& per_species);
+  void reschedule_all();
+  // Renumber the particles in cell order, so that neighbours in space start
+  // as neighbours in memory, and schedule everything anew. Done once at the
+  // start: re-sorting during the run was measured and did not pay (see
+  // docs/benchmarks.md). The particle's original index stays in id().
+  void sort_by_cell();
+
+  double now() const { return now_; }
+  const Model& model() const { return model_; }
+  const Counters& counters() const { return counters_; }
+  const motion::PlateMotion& plate() const { return plate_; }
+  std::size_t size() const { return kin_.size(); }
+  std::uint8_t species(std::uint32_t i) const { return species_[i]; }
+  // The particle's index in the initial state (slots are renumbered by sorting).
+  std::uint32_t id(std::uint32_t i) const { return id_[i]; }
+  // O(N^2) checks for tests: smallest surface gap between any two spheres,
+  // and between any sphere and the plate (negative means overlap).
+  // Position (wrapped into the box) and velocity of particle i at time t >= its clock.
+  void state_at(std::uint32_t i, double t, double* r, double* v) const;
+  // The same, not wrapped: stays within the particle's cell.
+  void state_at_unwrapped(std::uint32_t i, double t, double* r, double* v) const;
+  double min_gap() const;
+  double min_plate_gap() const;
+  std::size_t memory_bytes() const;
+  const CellGrid& grid() const { return grid_; }
+
+ private:
+  // stages of one event
+  bool is_stale(std::uint32_t i) const;
+  void execute_pair(std::uint32_t i);
+  void execute_crossing(std::uint32_t i);
+  void execute_plate(std::uint32_t i);
+  void execute_lid(std::uint32_t i);
+  // scheduling
+  void schedule(std::uint32_t i);                       // full neighbourhood scan
+  void schedule_after_crossing(std::uint32_t i, int axis, int direction);
+  void finish_schedule(std::uint32_t i);                // add crossing and wall events
+  void scan_cell(std::uint32_t i, std::uint32_t cell, const double* shift, PairCandidate& best) const;
+  void scan_neighbourhood(std::uint32_t i, PairCandidate& best) const;
+  void scan_face(std::uint32_t i, int axis, int direction, PairCandidate& best) const;
+  // motion helpers
+  void bring_to_now(std::uint32_t i);
+  double wall_event(std::uint32_t i, double horizon, EventKind& kind) const;
+  double restitution(std::uint32_t i, std::uint32_t j);
+  double wall_restitution(std::uint32_t i, double e);
+
+  Model model_;
+  CellGrid grid_;
+  std::unique_ptr<EventQueue> queue_;
+  std::vector<Kinematics> kin_;
+  std::vector<std::uint8_t> species_;
+  std::vector<std::uint32_t> id_;
+  std::vector<double> last_collision_;   // TC model
+  std::vector<PairCandidate> candidate_;
+  std::vector<EventKind> kind_;
+  std::vector<std::uint8_t> cross_axis_;  // axis * 2 + (direction > 0)
+  Counters counters_;
+  motion::PlateMotion plate_;
+  bool elastic_ = true;
+  bool uniform_contact_ = true;  // one contact distance for every pair: skip the lookup
+  double now_ = 0.0;
+};
+
+}  // namespace granmix

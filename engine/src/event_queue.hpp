@@ -1,0 +1,60 @@
+// The future event list: one entry per particle (its earliest event), keyed by
+// absolute time. The engine only needs these few operations; the
+// implementations are interchangeable and one typed test runs over all of them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace granmix {
+
+class EventQueue {
+ public:
+  virtual ~EventQueue() = default;
+  // n entries, all at +infinity.
+  virtual void reset(std::size_t n) = 0;
+  // Set the time of entry `id` (earlier or later than before).
+  virtual void update(std::uint32_t id, double time) = 0;
+  // The entry with the smallest time.
+  virtual std::uint32_t top() const = 0;
+  virtual double top_time() const = 0;
+  virtual double time_of(std::uint32_t id) const = 0;
+  virtual std::size_t memory_bytes() const = 0;
+};
+
+// Names: "heap" (indexed 4-ary heap) and "calendar" (Paul's calendar queue
+// with a heap per bucket). Throws std::invalid_argument listing the valid
+// names for any other.
+std::unique_ptr<EventQueue> make_event_queue(const std::string& kind);
+std::vector<std::string> event_queue_kinds();
+
+// Indexed 4-ary min-heap of (time, id). Four children of 16 bytes fill one
+// cache line, so a sift-down touches one line per level, log4(N) levels.
+class HeapQueue final : public EventQueue {
+ public:
+  void reset(std::size_t n) override;
+  void update(std::uint32_t id, double time) override;
+  std::uint32_t top() const override { return heap_[0].id; }
+  double top_time() const override { return heap_[0].time; }
+  double time_of(std::uint32_t id) const override { return heap_[position_[id]].time; }
+  std::size_t memory_bytes() const override;
+
+ private:
+  struct Entry {
+    double time;
+    std::uint32_t id;
+  };
+  void sift_up(std::size_t slot);
+  void sift_down(std::size_t slot);
+  void place(std::size_t slot, const Entry& e) {
+    heap_[slot] = e;
+    position_[e.id] = static_cast<std::uint32_t>(slot);
+  }
+  std::vector<Entry> heap_;
+  std::vector<std::uint32_t> position_;
+};
+
+}  // namespace granmix

@@ -1,0 +1,216 @@
+#include "initial_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "granmix/simulation.hpp"
+#include "random.hpp"
+
+namespace granmix {
+namespace {
+
+// Where particle centres may go: inside the box, a radius away from walls.
+struct Region {
+  std::array<double, 3> lo, hi;
+};
+
+Region placement_region(const Model& model) {
+  Region reg{};
+  for (int d = 0; d < 3; ++d) {
+    reg.lo[d] = 0.0;
+    reg.hi[d] = model.box[d];
+  }
+  if (model.vibrated) {
+    const double half = 0.5 * model.max_diameter;
+    reg.lo[2] = half;
+    reg.hi[2] = model.box[2] - half;
+  }
+  return reg;
+}
+
+// A hash grid for the overlap test while inserting.
+class InsertionGrid {
+ public:
+  InsertionGrid(const Model& model, std::size_t n) {
+    for (int d = 0; d < 3; ++d) {
+      count_[d] = std::max(1, static_cast<int>(std::floor(model.box[d] / model.max_diameter)));
+      width_[d] = model.box[d] / count_[d];
+    }
+    head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], -1);
+    next_.assign(n, -1);
+  }
+  bool fits(const double* r, double sigma_i, const std::vector<double>& pos, const std::vector<std::uint8_t>& sp,
+            const Model& m) const {
+    const auto c = coords(r);
+    for (int oz = -1; oz <= 1; ++oz)
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) {
+          std::array<int, 3> nc{c[0] + ox, c[1] + oy, c[2] + oz};
+          bool skip = false;
+          for (int d = 0; d < 3; ++d) {
+            if (nc[d] >= 0 && nc[d] < count_[d]) continue;
+            if (m.periodic[d]) {
+              nc[d] = (nc[d] + count_[d]) % count_[d];
+            } else {
+              skip = true;
+            }
+          }
+          if (skip) continue;
+          for (int j = head_[index(nc)]; j >= 0; j = next_[j]) {
+            double d2 = 0.0;
+            for (int d = 0; d < 3; ++d) {
+              double dx = pos[3 * j + d] - r[d];
+              if (m.periodic[d]) dx -= m.box[d] * std::round(dx / m.box[d]);
+              d2 += dx * dx;
+            }
+            const double contact = 0.5 * (sigma_i + m.diameter[sp[j]]);
+            if (d2 < contact * contact) return false;
+          }
+        }
+    return true;
+  }
+  void add(int i, const double* r) {
+    const std::size_t cell = index(coords(r));
+    next_[i] = head_[cell];
+    head_[cell] = i;
+  }
+
+ private:
+  std::array<int, 3> coords(const double* r) const {
+    std::array<int, 3> c;
+    for (int d = 0; d < 3; ++d) c[d] = std::clamp(static_cast<int>(r[d] / width_[d]), 0, count_[d] - 1);
+    return c;
+  }
+  std::size_t index(const std::array<int, 3>& c) const {
+    return (static_cast<std::size_t>(c[2]) * count_[1] + c[1]) * count_[0] + c[0];
+  }
+  std::array<int, 3> count_{};
+  std::array<double, 3> width_{};
+  std::vector<int> head_, next_;
+};
+
+bool insert_randomly(const Model& model, Random& rng, InitialState& s) {
+  const Region reg = placement_region(model);
+  const std::size_t n = model.particles;
+  InsertionGrid grid(model, n);
+  constexpr int kAttempts = 2000;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double sigma = model.diameter[s.species[i]];
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+      double r[3];
+      for (int d = 0; d < 3; ++d) r[d] = reg.lo[d] + rng.uniform() * (reg.hi[d] - reg.lo[d]);
+      if (grid.fits(r, sigma, s.position, s.species, model)) {
+        for (int d = 0; d < 3; ++d) s.position[3 * i + d] = r[d];
+        grid.add(static_cast<int>(i), r);
+        placed = true;
+      }
+    }
+    if (!placed) return false;
+  }
+  return true;
+}
+
+// Face-centred cubic sites filling the region, a random subset of them taken.
+bool place_on_lattice(const Model& model, Random& rng, InitialState& s) {
+  const Region reg = placement_region(model);
+  const std::size_t n = model.particles;
+  const double extent[3] = {reg.hi[0] - reg.lo[0], reg.hi[1] - reg.lo[1], reg.hi[2] - reg.lo[2]};
+  // the largest lattice constant a with enough sites: 4 sites per a^3 cell
+  double a = std::cbrt(4.0 * extent[0] * extent[1] * extent[2] / static_cast<double>(n));
+  std::array<int, 3> cells{};
+  for (;;) {
+    std::size_t sites = 4;
+    for (int d = 0; d < 3; ++d) {
+      cells[d] = std::max(1, static_cast<int>(std::floor(extent[d] / a)));
+      sites *= static_cast<std::size_t>(cells[d]);
+    }
+    if (sites >= n) break;
+    a *= 0.99;
+  }
+  std::array<double, 3> spacing{};
+  for (int d = 0; d < 3; ++d) spacing[d] = extent[d] / cells[d];
+  const double nearest = 0.5 * std::sqrt(spacing[0] * spacing[0] + spacing[1] * spacing[1]);
+  const double nearest_min = std::min({nearest, 0.5 * std::hypot(spacing[1], spacing[2]),
+                                       0.5 * std::hypot(spacing[0], spacing[2])});
+  if (nearest_min < model.max_diameter) return false;
+  static constexpr double kBasis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::vector<std::array<double, 3>> sites;
+  for (int z = 0; z < cells[2]; ++z)
+    for (int y = 0; y < cells[1]; ++y)
+      for (int x = 0; x < cells[0]; ++x)
+        for (const auto& b : kBasis) {
+          const int c[3] = {x, y, z};
+          std::array<double, 3> r{};
+          for (int d = 0; d < 3; ++d) r[d] = reg.lo[d] + (c[d] + b[d] + 0.25) * spacing[d];
+          sites.push_back(r);
+        }
+  // Fisher-Yates with our own generator (std::shuffle is implementation-defined)
+  for (std::size_t i = sites.size() - 1; i > 0; --i) {
+    const std::size_t j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1));
+    std::swap(sites[i], sites[std::min(j, i)]);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) s.position[3 * i + d] = sites[i][d];
+  return true;
+}
+
+void draw_velocities(const Model& model, double temperature, Random& rng, InitialState& s) {
+  const std::size_t n = model.particles;
+  double momentum[3] = {0, 0, 0};
+  double total_mass = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = model.mass[s.species[i]];
+    const double width = std::sqrt(temperature / m);
+    for (int d = 0; d < 3; ++d) {
+      s.velocity[3 * i + d] = width * rng.normal();
+      momentum[d] += m * s.velocity[3 * i + d];
+    }
+    total_mass += m;
+  }
+  double twice_kinetic = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = model.mass[s.species[i]];
+    for (int d = 0; d < 3; ++d) {
+      s.velocity[3 * i + d] -= momentum[d] / total_mass;
+      twice_kinetic += m * s.velocity[3 * i + d] * s.velocity[3 * i + d];
+    }
+  }
+  if (twice_kinetic <= 0.0) return;  // a single particle at rest after removing momentum
+  const double scale = std::sqrt(3.0 * static_cast<double>(n) * temperature / twice_kinetic);
+  for (double& v : s.velocity) v *= scale;
+}
+
+}  // namespace
+
+std::vector<std::size_t> species_counts(const Model& model, const std::vector<double>& fractions) {
+  std::vector<std::size_t> counts(model.species, 0);
+  std::size_t assigned = 0;
+  for (std::size_t a = 0; a + 1 < model.species; ++a) {
+    counts[a] = static_cast<std::size_t>(std::llround(fractions[a] * static_cast<double>(model.particles)));
+    counts[a] = std::min(counts[a], model.particles - assigned);
+    assigned += counts[a];
+  }
+  counts[model.species - 1] = model.particles - assigned;
+  return counts;
+}
+
+InitialState make_initial_state(const Model& model, const RunSpec& run) {
+  Random rng(run.seed);
+  InitialState s;
+  const std::size_t n = model.particles;
+  s.position.assign(3 * n, 0.0);
+  s.velocity.assign(3 * n, 0.0);
+  s.species.reserve(n);
+  const auto counts = species_counts(model, model.fraction);
+  for (std::size_t a = 0; a < counts.size(); ++a) s.species.insert(s.species.end(), counts[a], static_cast<std::uint8_t>(a));
+  if (!insert_randomly(model, rng, s) && !place_on_lattice(model, rng, s)) {
+    throw SpecError("cannot place " + std::to_string(n) +
+                    " non-overlapping particles in the box: the number density is too high");
+  }
+  draw_velocities(model, run.initial_temperature, rng, s);
+  return s;
+}
+
+}  // namespace granmix

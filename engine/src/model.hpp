@@ -1,0 +1,44 @@
+// The engine's resolved view of a Spec: box edges, per-species tables and the
+// current collision parameters. Built once from the Spec; only the steering
+// calls (restitution, plate) replace parts of it, between batches.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "granmix/spec.hpp"
+#include "motion.hpp"
+
+namespace granmix {
+
+struct Model {
+  std::size_t particles = 0;
+  std::size_t species = 0;
+  std::array<double, 3> box{};        // Lx, Ly, Lz
+  std::array<bool, 3> periodic{};     // z is periodic only for Boundary::periodic
+  bool vibrated = false;
+  PlateModel plate_model = PlateModel::moving;
+  double gravity = 0.0;
+  double tc = 0.0;
+  double lid_restitution = 1.0;
+  double grid_bottom = 0.0;  // lowest z of the cell grid (below the lowest plate position)
+  double max_amplitude = 0.0;  // the plate may not go below grid_bottom
+  std::vector<double> mass;          // [species]
+  std::vector<double> diameter;      // [species]
+  std::vector<double> fraction;      // [species]
+  std::vector<double> contact;       // [a * S + b] = (sigma_a + sigma_b) / 2
+  std::vector<double> restitution;   // [a * S + b], the inelastic phase
+  std::vector<double> wall_restitution;  // [species]
+  double plate_amplitude = 0.0;
+  double plate_frequency = 0.0;
+  double max_diameter = 0.0;
+  double cell_target = 1.0;  // wished cell edge
+  std::string queue = "heap";
+
+  static Model from_spec(const Spec& spec);
+  double volume() const { return box[0] * box[1] * box[2]; }
+};
+
+}  // namespace granmix

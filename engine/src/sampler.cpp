@@ -1,0 +1,279 @@
+#include "sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "granmix/theory.hpp"
+#include "initial_state.hpp"
+
+namespace granmix {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// k when tau = k * interval up to round-off, else -1.
+long grid_index(double tau, double interval) {
+  const double k = std::round(tau / interval);
+  return std::abs(tau - k * interval) <= 1e-9 * interval ? static_cast<long>(k) : -1;
+}
+}  // namespace
+
+Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(run) {
+  const std::size_t s = model.species;
+  species_count_ = species_counts(model, model.fraction);
+  // lags 0, dt, 2 dt, ... up to the longest reachable one
+  double shortest_wait = run.time;
+  for (double w : run.vacf_waiting_times) shortest_wait = std::min(shortest_wait, w);
+  if (!run.vacf_waiting_times.empty()) {
+    const long lags = static_cast<long>(std::floor((run.time - shortest_wait) / run.sample_interval + 1e-9)) + 1;
+    for (long k = 0; k < lags; ++k) lags_.push_back(static_cast<double>(k) * run.sample_interval);
+  }
+  const std::size_t w = run.vacf_waiting_times.size();
+  vacf_sum_.assign(w * lags_.size() * s, 0.0);
+  vacf_count_.assign(w * lags_.size() * s, 0);
+  origins_used_.assign(w, 0);
+  if (model.vibrated) {
+    bins_ = static_cast<std::size_t>(std::max(1, run.profile_bins));
+    bin_width_ = model.box[2] / static_cast<double>(bins_);
+    profile_count_.assign(bins_ * s, 0.0);
+    profile_mv2_.assign(bins_ * s, 0.0);
+  }
+}
+
+void Sampler::sample(const Engine& engine, double tau) {
+  Sample sample = measure(engine, tau);
+  if (!samples_.empty()) {
+    // collisional cooling rate over the last interval: (dE_diss/dt) / E
+    const Sample& prev = samples_.back();
+    const double dt = tau - prev.tau;
+    double energy = 0.0;
+    for (double e : sample.kinetic_energy) energy += e;
+    const double lost = sample.counters.pair_energy_dissipated - prev.counters.pair_energy_dissipated;
+    sample.cooling_rate = (dt > 0.0 && energy > 0.0) ? lost / dt / energy : 0.0;
+  }
+  samples_.push_back(std::move(sample));
+  update_vacf(engine, tau);
+  if (model_.vibrated && tau >= 0.5 * run_.time) accumulate_profiles(engine);
+}
+
+Sample Sampler::measure(const Engine& engine, double tau) const {
+  const std::size_t s = model_.species;
+  Sample out;
+  out.tau = tau;
+  out.kinetic_energy.assign(s, 0.0);
+  out.temperature.assign(s, 0.0);
+  out.mean_square_velocity.assign(s, 0.0);
+  const double t = engine.now();
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    double r[3], v[3];
+    engine.state_at(i, t, r, v);
+    const std::uint8_t a = engine.species(i);
+    const double m = model_.mass[a];
+    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    out.kinetic_energy[a] += 0.5 * m * v2;
+    out.mean_square_velocity[a] += v2;
+    for (int d = 0; d < 3; ++d) out.momentum[d] += m * v[d];
+    out.potential_energy += m * model_.gravity * r[2];
+  }
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    if (count == 0) continue;
+    out.temperature[a] = 2.0 * out.kinetic_energy[a] / (3.0 * count);
+    out.mean_square_velocity[a] /= 3.0 * count;
+  }
+  if (s >= 2 && out.temperature[1] > 0.0) out.temperature_ratio = out.temperature[0] / out.temperature[1];
+  out.counters = engine.counters();
+  out.plate_height = model_.plate_model == PlateModel::moving ? engine.plate().height(t) : 0.0;
+  out.plate_velocity = engine.plate().velocity(t);
+  // relaxation is elastic: no cooling
+  const std::vector<double> elastic(model_.species * model_.species, 1.0);
+  out.enskog_cooling_rate =
+      enskog_cooling_rate(model_, out.temperature, tau < 0.0 ? elastic : engine.model().restitution);
+  return out;
+}
+
+void Sampler::update_vacf(const Engine& engine, double tau) {
+  const std::size_t s = model_.species;
+  const std::size_t n = engine.size();
+  const double t = engine.now();
+  // new origins at tau_w + o * spacing
+  for (std::size_t w = 0; w < run_.vacf_waiting_times.size(); ++w) {
+    for (int o = 0; o < run_.vacf_origins; ++o) {
+      const double origin = run_.vacf_waiting_times[w] + o * run_.vacf_origin_spacing;
+      if (std::abs(origin - tau) > 1e-9 * run_.sample_interval) continue;
+      Origin org;
+      org.waiting_time = w;
+      org.tau = tau;
+      org.velocity.resize(3 * n);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        double r[3], v[3];
+        engine.state_at(i, t, r, v);
+        for (int d = 0; d < 3; ++d) org.velocity[3 * i + d] = static_cast<float>(v[d]);
+      }
+      origins_.push_back(std::move(org));
+      ++origins_used_[w];
+    }
+  }
+  if (origins_.empty()) return;
+  // correlate every live origin with now
+  std::vector<double> velocity(3 * n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double r[3];
+    engine.state_at(i, t, r, &velocity[3 * i]);
+  }
+  std::vector<double> dot(s);
+  for (const Origin& org : origins_) {
+    const long k = grid_index(tau - org.tau, run_.sample_interval);
+    if (k < 0 || static_cast<std::size_t>(k) >= lags_.size()) continue;
+    std::fill(dot.begin(), dot.end(), 0.0);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const float* v0 = &org.velocity[3 * i];
+      dot[engine.species(i)] += v0[0] * velocity[3 * i] + v0[1] * velocity[3 * i + 1] + v0[2] * velocity[3 * i + 2];
+    }
+    for (std::size_t a = 0; a < s; ++a) {
+      if (species_count_[a] == 0) continue;
+      const std::size_t slot = (org.waiting_time * lags_.size() + static_cast<std::size_t>(k)) * s + a;
+      vacf_sum_[slot] += dot[a] / static_cast<double>(species_count_[a]);
+      ++vacf_count_[slot];
+    }
+  }
+}
+
+VacfResult Sampler::vacf() const {
+  const std::size_t s = model_.species;
+  VacfResult out;
+  out.waiting_times = run_.vacf_waiting_times;
+  out.lag = lags_;
+  out.species = s;
+  out.origins_used = origins_used_;
+  out.raw.assign(vacf_sum_.size(), kNaN);
+  out.normalized.assign(vacf_sum_.size(), kNaN);
+  out.paper_form.assign(vacf_sum_.size(), kNaN);
+  for (std::size_t slot = 0; slot < vacf_sum_.size(); ++slot) {
+    if (vacf_count_[slot] > 0) out.raw[slot] = vacf_sum_[slot] / static_cast<double>(vacf_count_[slot]);
+  }
+  for (std::size_t w = 0; w < out.waiting_times.size(); ++w) {
+    // chi_a = T_a / T at tau_w and the integral of the measured cooling rate
+    const long first = grid_index(out.waiting_times[w] - (samples_.empty() ? 0.0 : samples_.front().tau),
+                                  run_.sample_interval);
+    const bool have_origin_sample = first >= 0 && static_cast<std::size_t>(first) < samples_.size();
+    double integral = 0.0;
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      const std::size_t sample_index = have_origin_sample ? static_cast<std::size_t>(first) + k : samples_.size();
+      if (k > 0 && sample_index < samples_.size()) {
+        const Sample& a = samples_[sample_index - 1];
+        const Sample& b = samples_[sample_index];
+        integral += 0.5 * (a.cooling_rate + b.cooling_rate) * (b.tau - a.tau);
+      }
+      for (std::size_t a = 0; a < s; ++a) {
+        const double c0 = out.raw[(w * lags_.size()) * s + a];
+        const std::size_t slot = (w * lags_.size() + k) * s + a;
+        if (std::isnan(out.raw[slot]) || !(c0 != 0.0)) continue;
+        out.normalized[slot] = out.raw[slot] / c0;
+        if (have_origin_sample) {
+          const Sample& at_wait = samples_[static_cast<std::size_t>(first)];
+          double mean_t = 0.0;
+          for (std::size_t b = 0; b < s; ++b) mean_t += model_.fraction[b] * at_wait.temperature[b];
+          const double chi = mean_t > 0.0 ? at_wait.temperature[a] / mean_t : kNaN;
+          out.paper_form[slot] = chi * out.normalized[slot] * std::exp(integral);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void Sampler::accumulate_profiles(const Engine& engine) {
+  const std::size_t s = model_.species;
+  const double t = engine.now();
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    double r[3], v[3];
+    engine.state_at(i, t, r, v);
+    const long bin = std::clamp(static_cast<long>(std::floor(r[2] / bin_width_)), 0L, static_cast<long>(bins_) - 1);
+    const std::uint8_t a = engine.species(i);
+    profile_count_[bin * s + a] += 1.0;
+    profile_mv2_[bin * s + a] += model_.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+  ++profile_samples_;
+}
+
+HeightProfiles Sampler::profiles() const {
+  const std::size_t s = model_.species;
+  HeightProfiles p;
+  p.samples = profile_samples_;
+  p.bin_width = bin_width_;
+  if (bins_ == 0 || profile_samples_ == 0) return p;
+  const double bin_volume = model_.box[0] * model_.box[1] * bin_width_;
+  p.z.resize(bins_);
+  p.density.assign(bins_ * s, 0.0);
+  p.temperature.assign(bins_ * s, kNaN);
+  p.temperature_total.assign(bins_, kNaN);
+  // weighted least squares of ln T = ln T0 - lambda z, weight = particles in the bin
+  double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
+  std::vector<double> fit_z, fit_y, fit_w;
+  for (std::size_t b = 0; b < bins_; ++b) {
+    p.z[b] = (static_cast<double>(b) + 0.5) * bin_width_;
+    double count = 0.0, mv2 = 0.0;
+    for (std::size_t a = 0; a < s; ++a) {
+      const double c = profile_count_[b * s + a];
+      p.density[b * s + a] = c / (bin_volume * static_cast<double>(profile_samples_));
+      if (c > 0) p.temperature[b * s + a] = profile_mv2_[b * s + a] / (3.0 * c);
+      count += c;
+      mv2 += profile_mv2_[b * s + a];
+    }
+    if (count > 0) {
+      p.temperature_total[b] = mv2 / (3.0 * count);
+      if (p.temperature_total[b] > 0.0) {
+        fit_z.push_back(p.z[b]);
+        fit_y.push_back(std::log(p.temperature_total[b]));
+        fit_w.push_back(count);
+      }
+    }
+  }
+  for (std::size_t k = 0; k < fit_z.size(); ++k) {
+    sw += fit_w[k];
+    sz += fit_w[k] * fit_z[k];
+    sy += fit_w[k] * fit_y[k];
+    szz += fit_w[k] * fit_z[k] * fit_z[k];
+    szy += fit_w[k] * fit_z[k] * fit_y[k];
+  }
+  const double det = sw * szz - sz * sz;
+  if (fit_z.size() >= 3 && det > 0.0) {
+    const double slope = (sw * szy - sz * sy) / det;
+    const double intercept = (sy - slope * sz) / sw;
+    p.fit_lambda = -slope;
+    p.fit_t0 = std::exp(intercept);
+    double rss = 0.0;
+    for (std::size_t k = 0; k < fit_z.size(); ++k) {
+      const double res = fit_y[k] - (intercept + slope * fit_z[k]);
+      rss += fit_w[k] * res * res;
+    }
+    const double dof = static_cast<double>(fit_z.size()) - 2.0;
+    p.fit_lambda_stderr = std::sqrt(rss / dof * sw / det);
+  }
+  return p;
+}
+
+std::size_t Sampler::memory_bytes() const {
+  std::size_t bytes = (vacf_sum_.capacity() + profile_count_.capacity() + profile_mv2_.capacity()) * sizeof(double) +
+                      vacf_count_.capacity() * sizeof(std::uint64_t);
+  for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
+  return bytes;
+}
+
+// The mixture at the mean density of the box: in the vibrated box this is the
+// cooling rate a homogeneous gas at the measured T_a would have.
+double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature,
+                           const std::vector<double>& restitution) {
+  theory::Mixture mix;
+  const double n = static_cast<double>(model.particles) / model.volume();
+  for (std::size_t a = 0; a < model.species; ++a) mix.number_density.push_back(n * model.fraction[a]);
+  mix.diameter = model.diameter;
+  mix.mass = model.mass;
+  mix.restitution = restitution;
+  for (double t : temperature)
+    if (!(t > 0.0)) return 0.0;
+  return theory::total_cooling_rate(mix, temperature);
+}
+
+}  // namespace granmix

@@ -1,0 +1,62 @@
+// Measurements at the sampling times: per-species energies and temperatures,
+// momentum, cooling rates, the two-time VACF and the height profiles. Reads
+// the engine, never changes it.
+#pragma once
+
+#include <vector>
+
+#include "engine.hpp"
+#include "granmix/observables.hpp"
+#include "granmix/spec.hpp"
+
+namespace granmix {
+
+class Sampler {
+ public:
+  Sampler(const Model& model, const RunSpec& run);
+
+  // Measure the engine's state at its current time, tau on the run's clock.
+  void sample(const Engine& engine, double tau);
+
+  const std::vector<Sample>& samples() const { return samples_; }
+  VacfResult vacf() const;
+  HeightProfiles profiles() const;
+  std::size_t memory_bytes() const;
+
+  // The sampling grid: tau_k = k * sample_interval.
+  double interval() const { return run_.sample_interval; }
+
+ private:
+  Sample measure(const Engine& engine, double tau) const;
+  void update_vacf(const Engine& engine, double tau);
+  void accumulate_profiles(const Engine& engine);
+
+  // One time origin of the VACF: velocities at tau_origin, kept as float
+  // (12 bytes a particle; the correlation is an average over many particles).
+  struct Origin {
+    std::size_t waiting_time = 0;
+    double tau = 0.0;
+    std::vector<float> velocity;
+  };
+
+  const Model& model_;
+  RunSpec run_;
+  std::vector<Sample> samples_;
+  std::vector<Origin> origins_;
+  std::vector<double> lags_;
+  std::vector<double> vacf_sum_;                // [w][k][a]
+  std::vector<std::uint64_t> vacf_count_;       // [w][k][a]: origins summed
+  std::vector<std::uint64_t> origins_used_;     // [w]
+  std::vector<std::size_t> species_count_;
+  // height profiles
+  std::size_t bins_ = 0;
+  double bin_width_ = 0.0;
+  std::vector<double> profile_count_;  // [bin][a]
+  std::vector<double> profile_mv2_;    // [bin][a]
+  std::uint64_t profile_samples_ = 0;
+};
+
+// Enskog cooling rate of the mixture at per-species temperatures T_a.
+double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature, const std::vector<double>& restitution);
+
+}  // namespace granmix

@@ -1,0 +1,297 @@
+// The run protocol around the event-driven core: the elastic relaxation with
+// the plate at rest, then the inelastic phase with the plate moving, stopping
+// at every sampling and snapshot time.
+#include "granmix/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "engine.hpp"
+#include "initial_state.hpp"
+#include "sampler.hpp"
+
+namespace granmix {
+
+// Default cell edge. Larger cells mean fewer crossings but more pair tests per
+// scan; the cost per collision is roughly a (n L^3) + b / (n L) in units of
+// the diameter, so the best edge grows as n^(-1/3)... (measured in
+// docs/benchmarks.md: at n = 0.02 the best edge is about 2.2 diameters).
+double default_cell_edge(double number_density, double diameter) {
+  const double spacing = std::cbrt(1.0 / number_density);
+  return std::max(diameter, 0.6 * spacing);
+}
+
+Model Model::from_spec(const Spec& spec) {
+  const SystemSpec& sys = spec.system;
+  Model m;
+  m.particles = sys.particles;
+  m.species = sys.species.size();
+  const double volume = static_cast<double>(sys.particles) / sys.number_density;
+  const double scale = std::cbrt(volume / (sys.box_aspect[0] * sys.box_aspect[1] * sys.box_aspect[2]));
+  for (int d = 0; d < 3; ++d) m.box[d] = sys.box_aspect[d] * scale;
+  m.vibrated = sys.boundary == Boundary::vibrated;
+  m.periodic = {true, true, !m.vibrated};
+  m.plate_model = sys.base.model;
+  m.gravity = m.vibrated ? sys.gravity : 0.0;
+  m.tc = sys.tc;
+  m.lid_restitution = sys.lid_restitution;
+  for (const SpeciesSpec& s : sys.species) {
+    m.mass.push_back(s.mass);
+    m.diameter.push_back(s.diameter);
+    m.fraction.push_back(s.fraction);
+    m.max_diameter = std::max(m.max_diameter, s.diameter);
+  }
+  const std::size_t n = m.species;
+  m.contact.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) m.contact[a * n + b] = 0.5 * (m.diameter[a] + m.diameter[b]);
+  m.restitution = sys.restitution;
+  m.wall_restitution = sys.base.restitution;
+  if (m.wall_restitution.size() == 1) m.wall_restitution.assign(n, sys.base.restitution[0]);
+  if (m.wall_restitution.empty())
+    for (std::size_t a = 0; a < n; ++a) m.wall_restitution.push_back(m.restitution[a * n + a]);
+  m.plate_amplitude = sys.base.amplitude;
+  m.plate_frequency = sys.base.frequency;
+  // Room below z = 0 for the plate, also for amplitudes raised while running.
+  m.max_amplitude = m.plate_model == PlateModel::moving ? std::max(2.0 * sys.base.amplitude, 0.5) : 0.0;
+  m.grid_bottom = -m.max_amplitude;
+  const double density_for_cells = sys.number_density;
+  m.cell_target = sys.cell_size > 0.0 ? sys.cell_size * m.max_diameter
+                                      : default_cell_edge(density_for_cells, m.max_diameter);
+  return m;
+}
+
+namespace {
+std::string join_errors(const std::vector<std::string>& errors) {
+  std::string all;
+  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+  return all;
+}
+
+const Spec& checked(const Spec& spec) {
+  const auto errors = validate(spec);
+  if (!errors.empty()) throw SpecError(join_errors(errors));
+  return spec;
+}
+}  // namespace
+
+class Driver {
+ public:
+  explicit Driver(const Spec& spec)
+      : spec_(checked(spec)),
+        model_(Model::from_spec(spec_)),
+        engine_(model_, make_initial_state(model_, spec_.run)),
+        sampler_(engine_.model(), spec_.run),
+        t_relax_(spec_.run.relax_time),
+        t_end_(spec_.run.relax_time + spec_.run.time) {
+    const double dt = spec_.run.sample_interval;
+    next_sample_ = static_cast<long>(std::ceil(-spec_.run.relax_time / dt - 1e-9));
+    if (spec_.run.snapshot_interval > 0.0) next_snapshot_ = 0;
+    handle_stops();  // the relaxation may be empty: start the inelastic phase at once
+  }
+
+  double tau() const { return engine_.now() - t_relax_; }
+  Phase phase() const { return phase_; }
+
+  // Absolute time of the next stop: phase change, sample, snapshot, plate change, end.
+  double next_stop() const {
+    double t = t_end_;
+    if (phase_ == Phase::relaxation) t = std::min(t, t_relax_);
+    t = std::min(t, sample_time(next_sample_));
+    if (next_snapshot_ >= 0) t = std::min(t, t_relax_ + static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval);
+    if (pending_plate_) t = std::min(t, plate_change_time_);
+    return t;
+  }
+
+  std::uint64_t advance(double t_target, std::uint64_t budget) {
+    t_target = std::min(t_target, t_end_);
+    std::uint64_t done = 0;
+    while (phase_ != Phase::finished && engine_.now() < t_target && done < budget) {
+      const double stop = std::min(t_target, next_stop());
+      done += engine_.run_until(stop, budget - done);
+      if (engine_.now() == stop) handle_stops();
+    }
+    return done;
+  }
+
+  void handle_stops() {
+    const double now = engine_.now();
+    if (phase_ == Phase::relaxation && now >= t_relax_) start_inelastic_phase();
+    if (pending_plate_ && now >= plate_change_time_) apply_plate_change();
+    while (sample_time(next_sample_) <= now) {
+      sampler_.sample(engine_, tau());
+      ++next_sample_;
+    }
+    while (next_snapshot_ >= 0 &&
+           t_relax_ + static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval <= now) {
+      snapshots_.push_back(snapshot());
+      ++next_snapshot_;
+      if (static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval > spec_.run.time + 1e-9) next_snapshot_ = -1;
+    }
+    if (now >= t_end_) phase_ = Phase::finished;
+  }
+
+  void set_restitution(const std::vector<double>& matrix) {
+    Spec trial = spec_;
+    trial.system.restitution = matrix;
+    const auto errors = validate(trial);
+    if (!errors.empty()) throw std::invalid_argument(join_errors(errors));
+    spec_.system.restitution = matrix;
+    engine_.set_restitution(matrix);
+    if (spec_.system.base.restitution.empty()) {
+      const std::size_t n = model_.species;
+      std::vector<double> wall;
+      for (std::size_t a = 0; a < n; ++a) wall.push_back(matrix[a * n + a]);
+      engine_.set_wall_restitution(wall);
+    }
+    log("restitution set to " + format(matrix));
+  }
+
+  // Plate changes take effect at the plate's next upward zero crossing, where
+  // its height is 0 for any amplitude: the plate never jumps into a particle.
+  void set_plate(double amplitude, double frequency) {
+    if (!(amplitude >= 0.0) || amplitude > model_.max_amplitude || !(frequency > 0.0)) {
+      throw std::invalid_argument("plate amplitude must be in [0, " + std::to_string(model_.max_amplitude) +
+                                  "] and frequency positive");
+    }
+    pending_amplitude_ = amplitude;
+    pending_frequency_ = frequency;
+    pending_plate_ = true;
+    if (phase_ == Phase::relaxation) {
+      plate_change_time_ = engine_.now();
+      apply_plate_change();
+      return;
+    }
+    const motion::PlateMotion& p = engine_.plate();
+    const double two_pi = 2.0 * M_PI;
+    const double phase = p.phase0 + p.omega * (engine_.now() - p.t0);
+    const double cycles = std::ceil(phase / two_pi - 1e-12);
+    plate_change_time_ = p.omega > 0.0 ? p.t0 + (cycles * two_pi - p.phase0) / p.omega : engine_.now();
+  }
+
+  Snapshot snapshot() const {
+    Snapshot s;
+    s.tau = tau();
+    s.phase = phase_;
+    s.box = model_.box;
+    const std::size_t n = engine_.size();
+    s.position.resize(3 * n);
+    s.velocity.resize(3 * n);
+    s.species.resize(n);
+    for (std::uint32_t slot = 0; slot < n; ++slot) {
+      const std::uint32_t i = engine_.id(slot);  // in the order of the initial state
+      engine_.state_at(slot, engine_.now(), &s.position[3 * i], &s.velocity[3 * i]);
+      s.species[i] = engine_.species(slot);
+    }
+    const bool moving = model_.plate_model == PlateModel::moving;
+    s.plate_height = moving ? engine_.plate().height(engine_.now()) : 0.0;
+    s.plate_velocity = engine_.plate().velocity(engine_.now());
+    return s;
+  }
+
+  const Spec& spec() const { return spec_; }
+  const Engine& engine() const { return engine_; }
+  const Sampler& sampler() const { return sampler_; }
+  const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+  const std::vector<Simulation::ParameterChange>& parameter_log() const { return log_; }
+  std::size_t memory_bytes() const { return engine_.memory_bytes() + sampler_.memory_bytes(); }
+
+ private:
+  double sample_time(long k) const {
+    const double tau = static_cast<double>(k) * spec_.run.sample_interval;
+    return tau > spec_.run.time + 1e-9 * spec_.run.sample_interval ? motion::kNever : t_relax_ + tau;
+  }
+
+  void start_inelastic_phase() {
+    phase_ = Phase::inelastic;
+    engine_.set_elastic_phase(false);
+    engine_.set_plate_motion(current_plate(model_.plate_amplitude, model_.plate_frequency, t_relax_));
+  }
+
+  void apply_plate_change() {
+    pending_plate_ = false;
+    model_.plate_amplitude = pending_amplitude_;
+    model_.plate_frequency = pending_frequency_;
+    spec_.system.base.amplitude = pending_amplitude_;
+    spec_.system.base.frequency = pending_frequency_;
+    if (phase_ == Phase::inelastic) {
+      engine_.set_plate_motion(current_plate(pending_amplitude_, pending_frequency_, plate_change_time_));
+    }
+    std::ostringstream text;
+    text << "plate amplitude " << pending_amplitude_ << ", frequency " << pending_frequency_;
+    log(text.str());
+  }
+
+  static motion::PlateMotion current_plate(double amplitude, double frequency, double t0) {
+    motion::PlateMotion p;
+    p.amplitude = amplitude;
+    p.omega = 2.0 * M_PI * frequency;
+    p.t0 = t0;
+    p.phase0 = 0.0;
+    return p;
+  }
+
+  void log(const std::string& what) { log_.push_back({tau(), what}); }
+  static std::string format(const std::vector<double>& v) {
+    std::ostringstream out;
+    out << "[";
+    for (std::size_t k = 0; k < v.size(); ++k) out << (k ? ", " : "") << v[k];
+    out << "]";
+    return out.str();
+  }
+
+  Spec spec_;
+  Model model_;
+  Engine engine_;
+  Sampler sampler_;
+  double t_relax_, t_end_;
+  Phase phase_ = Phase::relaxation;
+  long next_sample_ = 0;
+  long next_snapshot_ = -1;
+  std::vector<Snapshot> snapshots_;
+  std::vector<Simulation::ParameterChange> log_;
+  bool pending_plate_ = false;
+  double pending_amplitude_ = 0.0, pending_frequency_ = 0.0, plate_change_time_ = 0.0;
+};
+
+Simulation::Simulation(const Spec& spec) : driver_(std::make_unique<Driver>(spec)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+const Spec& Simulation::spec() const { return driver_->spec(); }
+double Simulation::tau() const { return driver_->tau(); }
+Phase Simulation::phase() const { return driver_->phase(); }
+void Simulation::advance_to(double tau_target) {
+  driver_->advance(tau_target + spec().run.relax_time, std::numeric_limits<std::uint64_t>::max());
+}
+std::uint64_t Simulation::advance_events(std::uint64_t budget) {
+  return driver_->advance(motion::kNever, budget);
+}
+void Simulation::set_restitution(const std::vector<double>& matrix) { driver_->set_restitution(matrix); }
+void Simulation::set_plate(double amplitude, double frequency) { driver_->set_plate(amplitude, frequency); }
+const std::vector<Simulation::ParameterChange>& Simulation::parameter_log() const { return driver_->parameter_log(); }
+Snapshot Simulation::snapshot() const { return driver_->snapshot(); }
+const Counters& Simulation::counters() const { return driver_->engine().counters(); }
+const std::vector<Sample>& Simulation::samples() const { return driver_->sampler().samples(); }
+const std::vector<Snapshot>& Simulation::stored_snapshots() const { return driver_->snapshots(); }
+HeightProfiles Simulation::height_profiles() const { return driver_->sampler().profiles(); }
+VacfResult Simulation::vacf() const { return driver_->sampler().vacf(); }
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  const Engine& eng = driver_->engine();
+  for (std::uint32_t i = 0; i < eng.size(); ++i) {
+    double r[3], v[3];
+    eng.state_at(i, eng.now(), r, v);
+    e += 0.5 * eng.model().mass[eng.species(i)] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+  return e;
+}
+double Simulation::min_gap() const { return driver_->engine().min_gap(); }
+double Simulation::min_plate_gap() const { return driver_->engine().min_plate_gap(); }
+std::size_t Simulation::memory_bytes() const { return driver_->memory_bytes(); }
+std::array<double, 3> Simulation::box() const { return driver_->engine().model().box; }
+std::array<double, 3> Simulation::cell_size() const { return driver_->engine().grid().width(); }
+
+}  // namespace granmix

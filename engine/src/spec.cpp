@@ -1,0 +1,277 @@
+// Defaults and validation of the immutable simulation description.
+#include "granmix/spec.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace granmix {
+
+namespace {
+
+// Shortest text that reads back as the same double ("0.9", "1e-05").
+std::string num(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+// Rounded to 12 significant digits: for derived values such as sums, where
+// 0.30000000000000004 would only distract.
+std::string approx(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
+// Largest allowed sizes: past these a run would exhaust memory (a crash), not
+// produce a result.
+constexpr std::size_t kMaxParticles = 100'000'000;
+constexpr double kMaxSamples = 1e7;
+constexpr double kMaxSnapshotParticleFrames = 1e8;  // frames x N, ~5 GB
+constexpr std::size_t kMaxSpecies = 256;             // species index is a byte
+constexpr int kMaxProfileBins = 1'000'000;
+
+// Close packing of equal spheres, pi / (3 sqrt 2) = 0.74048...
+const double kClosePacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
+
+}  // namespace
+
+Spec default_binary_spec() {
+  Spec s;
+  SystemSpec& sys = s.system;
+  sys.particles = 2000;
+  sys.number_density = 0.02;
+  sys.box_aspect = {1.0, 1.0, 1.0};
+  sys.boundary = Boundary::vibrated;
+  sys.gravity = 0.0;
+  sys.species = {SpeciesSpec{"A", 1.0, 1.0, 0.5}, SpeciesSpec{"B", 0.1, 1.0, 0.5}};
+  sys.restitution = restitution_from_like({0.9, 0.9});
+  sys.base.amplitude = 0.1;
+  sys.base.frequency = 1.0;
+  sys.base.restitution.clear();  // e_w = e_aa per species
+  sys.base.model = PlateModel::moving;
+  sys.lid_restitution = 1.0;
+
+  RunSpec& run = s.run;
+  run.relax_time = 10.0;
+  run.time = 100.0;
+  run.sample_interval = 1.0;
+  run.snapshot_interval = 0.0;
+  run.vacf_waiting_times = {10.0, 50.0};
+  return s;
+}
+
+std::vector<double> restitution_from_like(const std::vector<double>& like) {
+  const std::size_t n = like.size();
+  std::vector<double> m(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      m[i * n + j] = i == j ? like[i] : 0.5 * (like[i] + like[j]);
+  return m;
+}
+
+std::vector<std::string> validate(const Spec& spec) {
+  std::vector<std::string> err;
+  auto add = [&err](std::string s) { err.push_back(std::move(s)); };
+  const SystemSpec& sys = spec.system;
+  const RunSpec& run = spec.run;
+
+  // Checks a restitution coefficient: finite and in (0, 1].
+  auto restitution_ok = [](double e) { return std::isfinite(e) && e > 0.0 && e <= 1.0; };
+
+  // ---- system -------------------------------------------------------------
+  if (sys.particles < 1)
+    add("system.particles must be at least 1 (got " + std::to_string(sys.particles) + ")");
+  else if (sys.particles > kMaxParticles)
+    add("system.particles must be at most " + std::to_string(kMaxParticles) + " (got " +
+        std::to_string(sys.particles) + ")");
+
+  const bool density_ok = std::isfinite(sys.number_density) && sys.number_density > 0.0;
+  if (!density_ok)
+    add("system.number_density must be positive (got " + num(sys.number_density) + ")");
+
+  static const char* axis[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d) {
+    const double a = sys.box_aspect[static_cast<std::size_t>(d)];
+    if (!(std::isfinite(a) && a > 0.0))
+      add("system.box_aspect[" + std::to_string(d) + "] (" + axis[d] + ") must be positive (got " +
+          num(a) + ")");
+  }
+
+  if (!std::isfinite(sys.gravity) || sys.gravity < 0.0)
+    add("system.gravity must be zero or positive (it acts along -z) (got " + num(sys.gravity) + ")");
+  else if (sys.gravity != 0.0 && sys.boundary != Boundary::vibrated)
+    add("system.gravity applies only with system.boundary = \"vibrated\" (got gravity = " +
+        num(sys.gravity) + " with a periodic box)");
+
+  if (!std::isfinite(sys.cell_size) || (sys.cell_size != 0.0 && sys.cell_size < 1.0))
+    add("system.cell_size must be 0 (automatic) or at least 1 diameter (got " + num(sys.cell_size) +
+        ")");
+
+  // ---- species ------------------------------------------------------------
+  const std::size_t S = sys.species.size();
+  if (S == 0) {
+    add("species: at least one species is required");
+  } else if (S > kMaxSpecies) {
+    add("species: at most " + std::to_string(kMaxSpecies) + " species are supported (got " +
+        std::to_string(S) + ")");
+  }
+  double fraction_sum = 0.0;
+  bool fractions_finite = true;
+  std::set<std::string> names;
+  for (std::size_t a = 0; a < S; ++a) {
+    const SpeciesSpec& sp = sys.species[a];
+    const std::string f = "species[" + std::to_string(a) + "]";
+    if (sp.name.empty())
+      add(f + ".name must not be empty");
+    else if (!names.insert(sp.name).second)
+      add(f + ".name \"" + sp.name + "\" is used by another species");
+    if (!(std::isfinite(sp.mass) && sp.mass > 0.0))
+      add(f + ".mass must be positive (got " + num(sp.mass) + ")");
+    if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0))
+      add(f + ".diameter must be positive (got " + num(sp.diameter) + ")");
+    if (!(std::isfinite(sp.fraction) && sp.fraction > 0.0 && sp.fraction <= 1.0)) {
+      add(f + ".fraction must be in (0, 1] (got " + num(sp.fraction) + ")");
+      fractions_finite = fractions_finite && std::isfinite(sp.fraction);
+    }
+    fraction_sum += sp.fraction;
+  }
+  if (S > 0 && fractions_finite && std::abs(fraction_sum - 1.0) > 1e-9)
+    add("species fractions must sum to 1 (got " + approx(fraction_sum) + ")");
+
+  // Packing fraction phi = n sum_a x_a pi d_a^3 / 6: no placement is possible
+  // at or above close packing.
+  if (density_ok && S > 0 && fractions_finite) {
+    double phi = 0.0;
+    bool ok = true;
+    for (const SpeciesSpec& sp : sys.species) {
+      if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0)) ok = false;
+      phi += sp.fraction * std::numbers::pi / 6.0 * sp.diameter * sp.diameter * sp.diameter;
+    }
+    phi *= sys.number_density;
+    if (ok && phi >= kClosePacking)
+      add("system.number_density = " + num(sys.number_density) +
+          " with these species diameters gives a packing fraction of " +
+          approx(phi) + ", at or above close packing (" + approx(kClosePacking) +
+          "): the spheres cannot be placed");
+  }
+
+  // ---- collisions ---------------------------------------------------------
+  if (sys.restitution.size() != S * S) {
+    add("collisions.restitution must be a " + std::to_string(S) + " x " + std::to_string(S) +
+        " matrix for " + std::to_string(S) + " species (got " +
+        std::to_string(sys.restitution.size()) + " entries)");
+  } else if (S > 0 && !restitution_ok(sys.restitution[0]) &&
+             std::all_of(sys.restitution.begin(), sys.restitution.end(),
+                         [&](double e) { return e == sys.restitution[0]; })) {
+    // One value for every pair (the config's `restitution = 1.2`): say it once.
+    add("collisions.restitution must be in (0, 1] (got " + num(sys.restitution[0]) + ")");
+  } else {
+    // The upper triangle; the lower one only where it differs (asymmetric).
+    for (std::size_t i = 0; i < S; ++i)
+      for (std::size_t j = 0; j < S; ++j) {
+        const double e = sys.restitution[i * S + j];
+        if (i > j && (e == sys.restitution[j * S + i] ||
+                      (std::isnan(e) && std::isnan(sys.restitution[j * S + i]))))
+          continue;
+        if (!restitution_ok(e))
+          add("collisions.restitution[" + std::to_string(i) + "][" + std::to_string(j) +
+              "] must be in (0, 1] (got " + num(e) + ")");
+      }
+    for (std::size_t i = 0; i < S; ++i)
+      for (std::size_t j = i + 1; j < S; ++j) {
+        const double a = sys.restitution[i * S + j], b = sys.restitution[j * S + i];
+        if (a != b && !(std::isnan(a) && std::isnan(b)))
+          add("collisions.restitution must be symmetric: [" + std::to_string(i) + "][" +
+              std::to_string(j) + "] = " + num(a) + " but [" + std::to_string(j) + "][" +
+              std::to_string(i) + "] = " + num(b));
+      }
+  }
+  if (!(std::isfinite(sys.tc) && sys.tc >= 0.0))
+    add("collisions.tc must be zero (off) or positive (got " + num(sys.tc) + ")");
+
+  // ---- base and lid -------------------------------------------------------
+  const PlateSpec& base = sys.base;
+  if (!(std::isfinite(base.amplitude) && base.amplitude >= 0.0))
+    add("base.amplitude must be zero or positive (got " + num(base.amplitude) + ")");
+  if (!(std::isfinite(base.frequency) && base.frequency > 0.0))
+    add("base.frequency must be positive (got " + num(base.frequency) + ")");
+  if (!base.restitution.empty() && base.restitution.size() != S)
+    add("base.restitution must have one value per species (" + std::to_string(S) + "), got " +
+        std::to_string(base.restitution.size()));
+  for (std::size_t a = 0; a < base.restitution.size(); ++a)
+    if (!restitution_ok(base.restitution[a]))
+      add("base.restitution[" + std::to_string(a) + "] must be in (0, 1] (got " +
+          num(base.restitution[a]) + ")");
+  if (!restitution_ok(sys.lid_restitution))
+    add("lid.restitution must be in (0, 1] (got " + num(sys.lid_restitution) + ")");
+
+  // ---- run ----------------------------------------------------------------
+  if (!(std::isfinite(run.initial_temperature) && run.initial_temperature > 0.0))
+    add("run.initial_temperature must be positive (got " + num(run.initial_temperature) + ")");
+  if (!(std::isfinite(run.relax_time) && run.relax_time >= 0.0))
+    add("run.relax_time must be zero or positive (got " + num(run.relax_time) + ")");
+  const bool time_ok = std::isfinite(run.time) && run.time > 0.0;
+  if (!time_ok) add("run.time must be positive (got " + num(run.time) + ")");
+  const bool sample_ok = std::isfinite(run.sample_interval) && run.sample_interval > 0.0;
+  if (!sample_ok) {
+    add("run.sample_interval must be positive (got " + num(run.sample_interval) + ")");
+  } else if (time_ok && std::isfinite(run.relax_time) &&
+             (run.time + std::max(run.relax_time, 0.0)) / run.sample_interval > kMaxSamples) {
+    add("run.sample_interval = " + num(run.sample_interval) + " gives " +
+        approx((run.time + run.relax_time) / run.sample_interval) +
+        " samples over the run; at most " + approx(kMaxSamples) + " are allowed");
+  }
+  if (!(std::isfinite(run.snapshot_interval) && run.snapshot_interval >= 0.0)) {
+    add("run.snapshot_interval must be zero (no snapshots) or positive (got " +
+        num(run.snapshot_interval) + ")");
+  } else if (run.snapshot_interval > 0.0 && time_ok && std::isfinite(run.relax_time)) {
+    const double frames = std::floor((run.time + std::max(run.relax_time, 0.0)) /
+                                     run.snapshot_interval) + 1.0;
+    if (frames * static_cast<double>(sys.particles) > kMaxSnapshotParticleFrames)
+      add("run.snapshot_interval = " + num(run.snapshot_interval) + " stores " + approx(frames) +
+          " snapshots of " + std::to_string(sys.particles) +
+          " particles, too much data (at most " + approx(kMaxSnapshotParticleFrames) +
+          " particle-frames); choose a larger interval");
+  }
+
+  // ---- vacf and profiles --------------------------------------------------
+  if (run.vacf_origins < 1)
+    add("vacf.origins must be at least 1 (got " + std::to_string(run.vacf_origins) + ")");
+  const bool spacing_ok = std::isfinite(run.vacf_origin_spacing) && run.vacf_origin_spacing > 0.0;
+  if (!spacing_ok)
+    add("vacf.origin_spacing must be positive (got " + num(run.vacf_origin_spacing) + ")");
+  std::set<double> seen;
+  for (double tw : run.vacf_waiting_times) {
+    if (!(std::isfinite(tw) && tw >= 0.0)) {
+      add("vacf.waiting_times: " + num(tw) + " must be zero or positive");
+      continue;
+    }
+    if (!seen.insert(tw).second) add("vacf.waiting_times: " + num(tw) + " appears twice");
+    if (time_ok && tw > run.time) {
+      add("vacf.waiting_times: " + num(tw) + " is beyond run.time = " + num(run.time));
+    } else if (time_ok && spacing_ok && run.vacf_origins > 1) {
+      const double last = tw + (run.vacf_origins - 1) * run.vacf_origin_spacing;
+      if (last > run.time)
+        add("vacf.waiting_times: the last time origin for " + num(tw) + " (" + num(tw) + " + " +
+            std::to_string(run.vacf_origins - 1) + " x vacf.origin_spacing = " + approx(last) +
+            ") is beyond run.time = " + num(run.time));
+    }
+  }
+  if (run.profile_bins < 1)
+    add("profiles.bins must be at least 1 (got " + std::to_string(run.profile_bins) + ")");
+  else if (run.profile_bins > kMaxProfileBins)
+    add("profiles.bins must be at most " + std::to_string(kMaxProfileBins) + " (got " +
+        std::to_string(run.profile_bins) + ")");
+
+  return err;
+}
+
+}  // namespace granmix

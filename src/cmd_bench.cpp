@@ -1,0 +1,67 @@
+// `granmix bench`: the real engine on the paper's state point (binary mixture
+// m_A = 1, m_B = 0.1, n = 0.02, e = 0.9, vibrated plate A = 0.1, f = 1),
+// timed over a fixed number of events after a short warm-up. Prints
+// collisions/s, events/s (every kind, cell crossings included), cell
+// crossings per collision, and memory per particle (the engine's own count
+// and the process's peak resident size).
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "commands.hpp"
+#include "granmix/simulation.hpp"
+
+namespace granmix::cli {
+namespace {
+
+// Peak resident set size of this process in bytes (VmHWM), 0 if unknown.
+std::size_t peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+Spec paper_state_point(std::size_t particles, const BenchOptions& o) {
+  Spec spec = default_binary_spec();
+  spec.system.particles = particles;
+  spec.system.number_density = 0.02;
+  spec.system.restitution = restitution_from_like({o.restitution, o.restitution});
+  spec.system.cell_size = o.cell_size;
+  spec.run.seed = 12345;
+  spec.run.relax_time = 2.0;
+  spec.run.time = 1e9;  // never reached: the measurement is by event count
+  spec.run.sample_interval = 1e8;
+  spec.run.vacf_waiting_times.clear();
+  return spec;
+}
+
+}  // namespace
+
+int bench(const BenchOptions& o) {
+  std::printf("%10s %12s %12s %10s %12s %12s %10s\n", "particles", "collisions/s", "events/s", "cross/coll",
+              "engine B/p", "peak RSS B/p", "seconds");
+  for (std::size_t n : o.particles) {
+    Simulation sim(paper_state_point(n, o));
+    sim.advance_to(0.0);                                   // elastic relaxation
+    sim.advance_events(static_cast<std::uint64_t>(2.0 * n));  // inelastic warm-up
+    const Counters before = sim.counters();
+    const auto start = std::chrono::steady_clock::now();
+    sim.advance_events(static_cast<std::uint64_t>(o.events_per_particle * n));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Counters& after = sim.counters();
+    const double collisions = static_cast<double>(after.pair_collisions - before.pair_collisions);
+    const double events = static_cast<double>(after.events - before.events);
+    const double crossings = static_cast<double>(after.cell_crossings - before.cell_crossings);
+    std::printf("%10zu %12.4g %12.4g %10.2f %12.0f %12.0f %10.2f\n", n, collisions / seconds, events / seconds,
+                crossings / collisions, static_cast<double>(sim.memory_bytes()) / n,
+                static_cast<double>(peak_resident_bytes()) / n, seconds);
+    std::fflush(stdout);
+  }
+  return kExitOk;
+}
+
+}  // namespace granmix::cli

@@ -1,0 +1,172 @@
+// `granmix run`: load and check the config, simulate with a progress display,
+// write the HDF5 file atomically, print a one-screen summary.
+#include <csignal>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "granmix/simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/h5_writer.hpp"
+#include "progress.hpp"
+
+namespace granmix::cli {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_signal(int) { g_interrupted = 1; }
+
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::relaxation: return "relaxing";
+    case Phase::inelastic: return "inelastic";
+    case Phase::finished: return "finished";
+  }
+  return "";
+}
+
+// Advance in batches of events, not of simulated time, so the progress line
+// and Ctrl-C stay responsive even when the simulated time crawls.
+bool simulate(Simulation& sim, bool quiet) {
+  const RunSpec& run = sim.spec().run;
+  Progress progress(quiet, -run.relax_time, run.time);
+  constexpr std::uint64_t kBatch = 200000;
+  while (!sim.finished()) {
+    if (g_interrupted) {
+      progress.finish();
+      return false;
+    }
+    sim.advance_events(kBatch);
+    progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
+  }
+  progress.finish();
+  return true;
+}
+
+double mean_over_last_half(const std::vector<Sample>& samples, double time, double (*get)(const Sample&)) {
+  double sum = 0.0;
+  int n = 0;
+  for (const Sample& s : samples) {
+    if (s.tau >= 0.5 * time) {
+      sum += get(s);
+      ++n;
+    }
+  }
+  return n ? sum / n : NAN;
+}
+
+double total_energy(const Sample& s) {
+  double e = 0.0;
+  for (double k : s.kinetic_energy) e += k;
+  return e;
+}
+
+void print_summary(const Simulation& sim, const io::RunOutput& out, const std::string& path) {
+  const Spec& spec = sim.spec();
+  const Counters& c = out.counters;
+  const auto& samples = out.samples;
+  std::printf("granmix run: %zu particles, %zu species, %s box %.2f x %.2f x %.2f, n = %g\n", spec.system.particles,
+              spec.system.species.size(), spec.system.boundary == Boundary::vibrated ? "vibrated" : "periodic",
+              out.box[0], out.box[1], out.box[2], spec.system.number_density);
+  std::printf("  time        relaxation %g + inelastic %g, wall %.1f s, %.3g collisions/s\n", spec.run.relax_time,
+              spec.run.time, out.wall_seconds, out.collisions_per_second);
+  std::printf("  events      %llu (collisions %llu, cell crossings %llu, plate %llu, lid %llu, stale %llu)\n",
+              (unsigned long long)c.events, (unsigned long long)c.pair_collisions,
+              (unsigned long long)c.cell_crossings, (unsigned long long)c.plate_contacts,
+              (unsigned long long)c.lid_contacts, (unsigned long long)c.stale_events);
+  std::printf("  TC model    %llu collisions made elastic (tc = %g)\n", (unsigned long long)c.tc_activations,
+              spec.system.tc);
+  if (samples.empty()) return;
+  const Sample& first = samples.front();
+  const Sample& last = samples.back();
+  const Sample* at_zero = &first;
+  for (const Sample& s : samples)
+    if (s.tau <= 0.0) at_zero = &s;
+  const double e0 = total_energy(*at_zero);
+  const double balance = (total_energy(last) + last.potential_energy) - (total_energy(first) + first.potential_energy) -
+                         (last.counters.energy_injected - first.counters.energy_injected) +
+                         (last.counters.energy_dissipated - first.counters.energy_dissipated);
+  std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
+              total_energy(last) / e0, last.counters.energy_injected, last.counters.energy_dissipated,
+              balance / std::max(e0, 1e-300));
+  for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
+    std::printf("  species %-3s m = %-5g T(tau_end) = %.4g  <v^2>/3 = %.4g\n", spec.system.species[a].name.c_str(),
+                spec.system.species[a].mass, last.temperature[a], last.mean_square_velocity[a]);
+  }
+  if (spec.system.species.size() >= 2) {
+    std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio,
+                mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.temperature_ratio; }));
+  }
+  std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
+              last.enskog_cooling_rate);
+  if (out.profiles.samples > 0) {
+    std::printf("  profile     T(z) = %.4g exp(-%.4g z), lambda +- %.2g (%llu samples)\n", out.profiles.fit_t0,
+                out.profiles.fit_lambda, out.profiles.fit_lambda_stderr, (unsigned long long)out.profiles.samples);
+  }
+  const VacfResult& v = out.vacf;
+  for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
+    std::printf("  VACF tw=%-5g", v.waiting_times[w]);
+    for (double lag : {1.0, 5.0, 20.0}) {
+      const std::size_t k = static_cast<std::size_t>(std::lround(lag / spec.run.sample_interval));
+      if (k >= v.lag.size()) continue;
+      std::printf("  A(+%g) =", lag);
+      for (std::size_t a = 0; a < v.species; ++a) std::printf(" %.3f", v.at(v.normalized, w, k, a));
+    }
+    std::printf("\n");
+  }
+  std::printf("  output      %s\n", path.c_str());
+}
+
+}  // namespace
+
+void print_error(const std::string& message) { std::cerr << "granmix: error: " << message << "\n"; }
+
+int run(const RunOptions& options) {
+  io::Config config;
+  try {
+    config = io::load_config(options.config, options.overrides);
+    io::check_output_writable(options.output);
+  } catch (const io::ConfigError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const io::OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const auto started = std::chrono::steady_clock::now();
+    Simulation sim(config.spec);
+    if (!simulate(sim, options.quiet)) {
+      print_error("interrupted at tau = " + std::to_string(sim.tau()) + "; no output written");
+      return kExitInterrupted;
+    }
+    io::RunOutput out;
+    out.config_text = config.resolved_toml;
+    out.spec = sim.spec();
+    out.samples = sim.samples();
+    out.vacf = sim.vacf();
+    out.profiles = sim.height_profiles();
+    out.snapshots = sim.stored_snapshots();
+    out.parameter_log = sim.parameter_log();
+    out.box = sim.box();
+    out.counters = sim.counters();
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    out.collisions_per_second = static_cast<double>(out.counters.pair_collisions) / out.wall_seconds;
+    io::write_run(options.output, out);
+    print_summary(sim, out, options.output);
+  } catch (const SpecError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const io::OutputError& e) {
+    print_error(e.what());
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace granmix::cli

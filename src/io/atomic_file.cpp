@@ -1,0 +1,97 @@
+// Write-to-temporary-then-rename. See atomic_file.hpp.
+#include "io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <system_error>
+
+namespace granmix::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path directory_of(const fs::path& p) {
+  fs::path dir = p.parent_path();
+  return dir.empty() ? fs::path(".") : dir;
+}
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+void check_output_writable(const fs::path& out) {
+  const std::string head = "cannot write output " + quoted(out) + ": ";
+  if (out.empty()) throw OutputError("no output file given");
+  if (!out.has_filename() || out.filename() == "." || out.filename() == "..")
+    throw OutputError(head + "it names a directory, not a file");
+  const fs::path dir = directory_of(out);
+  std::error_code ec;
+  const fs::file_status ds = fs::status(dir, ec);
+  if (!fs::exists(ds)) throw OutputError(head + "directory " + quoted(dir) + " does not exist");
+  if (!fs::is_directory(ds)) throw OutputError(head + quoted(dir) + " is not a directory");
+  const fs::file_status os = fs::status(out, ec);
+  if (fs::is_directory(os)) throw OutputError(head + "it is a directory");
+  if (fs::exists(os) && !fs::is_regular_file(os))
+    throw OutputError(head + "it exists and is not a regular file");
+
+  // Permissions alone do not tell (root, read-only mounts): try to create a
+  // file in the directory.
+  const fs::path probe = dir / (".granmix-write-test-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    const int err = errno;
+    if (err != EEXIST)
+      throw OutputError(head + "directory " + quoted(dir) + " is not writable (" +
+                        std::strerror(err) + ")");
+  } else {
+    ::close(fd);
+    ::unlink(probe.c_str());
+  }
+}
+
+AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {
+  temp_ = final_;
+  temp_ += ".partial-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove(temp_, ec);
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() noexcept {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove(temp_, ec);
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  // Make the data durable before the name says it is complete.
+  const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw OutputError("cannot finish output " + quoted(final_) + ": temporary file " +
+                      quoted(temp_) + " is missing (" + std::strerror(errno) + ")");
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_err = errno;
+  ::close(fd);
+  if (!synced && sync_err != EINVAL && sync_err != EROFS)
+    throw OutputError("cannot finish output " + quoted(final_) + ": " + std::strerror(sync_err));
+  std::error_code ec;
+  fs::rename(temp_, final_, ec);
+  if (ec)
+    throw OutputError("cannot finish output " + quoted(final_) + ": renaming " + quoted(temp_) +
+                      " failed (" + ec.message() + ")");
+  committed_ = true;
+  // Persist the rename itself (best effort).
+  const int dfd = ::open(directory_of(final_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace granmix::io

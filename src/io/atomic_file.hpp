@@ -1,0 +1,55 @@
+// Output files that appear complete or not at all.
+//
+// A writer creates its file under a temporary name in the same directory
+// ("OUT.h5.partial-<pid>") and renames it to the final name only when
+// everything has been written (rename within one directory is atomic on
+// POSIX). A run that fails or is interrupted leaves either nothing or a
+// ".partial-<pid>" file, never a file at the final path that looks finished;
+// an existing file at the final path is replaced only on success.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace granmix::io {
+
+// A problem with an output path or with writing an output file.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Checks up front, before any simulating, that `out` can be written: its
+// directory exists, is a directory and accepts new files, and `out` is not
+// itself a directory. Throws OutputError, e.g.
+//   "cannot write output 'x/y.h5': directory 'x' does not exist".
+void check_output_writable(const std::filesystem::path& out);
+
+class AtomicFile {
+ public:
+  // Chooses the temporary path; creates nothing yet (the writer creates the
+  // file at temp_path()). Any stale file at the temporary path is removed.
+  explicit AtomicFile(std::filesystem::path final_path);
+  // Removes the temporary file unless commit() succeeded.
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& final_path() const { return final_; }
+  bool committed() const { return committed_; }
+
+  // Flushes the temporary file to disk and renames it to the final path.
+  // The file must be closed by its writer first. Throws OutputError.
+  void commit();
+  // Removes the temporary file now (no-op when committed).
+  void discard() noexcept;
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+}  // namespace granmix::io

@@ -1,0 +1,163 @@
+# Bad input on the command line, as a user meets it: `granmix run` must exit
+# with status 2, print "granmix: error: ..." naming the offending key (or
+# path) on stderr, never crash or hang, and leave no output file.
+#
+# Run by ctest:
+#   cmake -DGRANMIX=<granmix binary> -DASSETS=<assets dir> -DWORK=<scratch dir>
+#         -P cli_bad_input.cmake
+cmake_minimum_required(VERSION 3.25)
+
+foreach(var GRANMIX ASSETS WORK)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "cli_bad_input.cmake: pass -D${var}=...")
+  endif()
+endforeach()
+if(NOT EXISTS "${GRANMIX}")
+  message(FATAL_ERROR "granmix binary not found: ${GRANMIX}")
+endif()
+
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+set(failures "")
+
+# run_case(NAME <name> EXPECT <substring>... ARGS <arguments after `run`>...)
+# Each EXPECT substring must appear in stderr.
+function(run_case)
+  cmake_parse_arguments(C "" "NAME" "EXPECT;ARGS" ${ARGN})
+  execute_process(
+    COMMAND "${GRANMIX}" run ${C_ARGS} --quiet
+    WORKING_DIRECTORY "${WORK}"
+    RESULT_VARIABLE rc
+    OUTPUT_VARIABLE out
+    ERROR_VARIABLE err
+    TIMEOUT 60)
+  set(problems "")
+  if(NOT rc STREQUAL "2")
+    list(APPEND problems "exit status '${rc}', expected 2")
+  endif()
+  if(NOT err MATCHES "granmix: error: ")
+    list(APPEND problems "stderr lacks 'granmix: error: '")
+  endif()
+  foreach(s IN LISTS C_EXPECT)
+    string(FIND "${err}" "${s}" at)
+    if(at EQUAL -1)
+      list(APPEND problems "stderr does not mention '${s}'")
+    endif()
+  endforeach()
+  file(GLOB left "${WORK}/x.h5" "${WORK}/x.h5.*" "${WORK}/nonexistent_dir")
+  if(left)
+    list(APPEND problems "left behind: ${left}")
+    file(REMOVE_RECURSE ${left})
+  endif()
+  if(problems)
+    string(REPLACE ";" "\n    " p "${problems}")
+    message(STATUS "FAIL ${C_NAME}:\n    ${p}\n  stderr was:\n${err}")
+    set(failures "${failures};${C_NAME}" PARENT_SCOPE)
+  else()
+    string(STRIP "${err}" first)
+    message(STATUS "ok   ${C_NAME}: ${first}")
+  endif()
+endfunction()
+
+# bad_config(<name> <config text> <expected substring>... [SET <k=v>...])
+# Writes WORK/<name>.toml and runs it with -o WORK/x.h5.
+function(bad_config name text)
+  cmake_parse_arguments(B "" "" "SET" ${ARGN})
+  set(cfg "${WORK}/${name}.toml")
+  file(WRITE "${cfg}" "${text}")
+  set(args "${cfg}" -o "${WORK}/x.h5")
+  foreach(kv IN LISTS B_SET)
+    list(APPEND args --set "${kv}")
+  endforeach()
+  run_case(NAME ${name} EXPECT ${B_UNPARSED_ARGUMENTS} ARGS ${args})
+  set(failures "${failures}" PARENT_SCOPE)
+endfunction()
+
+bad_config(unknown_key [=[
+[system]
+particles = 100
+partcles = 5
+]=] "system.partcles" "unknown_key.toml:3")
+
+bad_config(unknown_section [=[
+[sytem]
+particles = 100
+]=] "sytem")
+
+bad_config(zero_particles [=[
+[system]
+particles = 0
+]=] "system.particles")
+
+bad_config(bad_fractions [=[
+[[species]]
+name = "A"
+mass = 1.0
+fraction = 0.5
+[[species]]
+name = "B"
+mass = 0.1
+fraction = 0.4
+]=] "fractions")
+
+bad_config(restitution_above_one [=[
+[collisions]
+restitution = 1.2
+]=] "collisions.restitution")
+
+bad_config(nonpositive_mass [=[
+[[species]]
+mass = 1.0
+fraction = 0.5
+[[species]]
+mass = 0.0
+fraction = 0.5
+]=] "species[1].mass")
+
+bad_config(wrong_type [=[
+[run]
+seed = "seven"
+]=] "run.seed")
+
+bad_config(waiting_time_beyond_run [=[
+[run]
+time = 100
+[vacf]
+waiting_times = [10, 1200]
+]=] "vacf.waiting_times")
+
+bad_config(too_dense [=[
+[system]
+number_density = 2.0
+]=] "system.number_density")
+
+bad_config(syntax_error [=[
+[system
+particles = 100
+]=] "syntax")
+
+bad_config(set_unknown_key [=[
+[system]
+particles = 100
+]=] "system.partcles" SET "system.partcles=5")
+
+bad_config(set_bad_value [=[
+[system]
+particles = 100
+]=] "collisions.restitution" SET "collisions.restitution=1.5")
+
+run_case(NAME missing_config EXPECT "does_not_exist.toml"
+         ARGS "${WORK}/does_not_exist.toml" -o "${WORK}/x.h5")
+
+# A valid, large config with an output that cannot be written: this must fail
+# before simulating (the 500,000-particle paper run would otherwise take
+# hours and hit the timeout).
+run_case(NAME unwritable_output EXPECT "nonexistent_dir"
+         ARGS "${ASSETS}/paper.toml" -o "nonexistent_dir/x.h5")
+
+if(failures)
+  string(REPLACE ";" " " names "${failures}")
+  message(FATAL_ERROR "cli_bad_input: failed cases:${names}")
+endif()
+message(STATUS "cli_bad_input: all cases passed")

@@ -1,0 +1,609 @@
+// TOML config -> Spec: every bad input gives a clear error naming the key
+// (and its line); good input gives the spec it describes.
+#include "io/config.hpp"
+
+#include <gmock/gmock.h>
+#include <unistd.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "granmix/spec.hpp"
+
+namespace granmix::io {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// The error message for a config that must be rejected.
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_config_string(text, overrides, "test.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "config was accepted:\n" << text;
+  return "";
+}
+
+Spec spec_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return load_config_string(text, overrides, "test.toml").spec;
+}
+
+void expect_same(const Spec& a, const Spec& b) {
+  const SystemSpec &x = a.system, &y = b.system;
+  EXPECT_EQ(x.particles, y.particles);
+  EXPECT_EQ(x.number_density, y.number_density);
+  EXPECT_EQ(x.box_aspect, y.box_aspect);
+  EXPECT_EQ(x.boundary, y.boundary);
+  EXPECT_EQ(x.gravity, y.gravity);
+  ASSERT_EQ(x.species.size(), y.species.size());
+  for (std::size_t i = 0; i < x.species.size(); ++i) {
+    EXPECT_EQ(x.species[i].name, y.species[i].name);
+    EXPECT_EQ(x.species[i].mass, y.species[i].mass);
+    EXPECT_EQ(x.species[i].diameter, y.species[i].diameter);
+    EXPECT_EQ(x.species[i].fraction, y.species[i].fraction);
+  }
+  EXPECT_EQ(x.restitution, y.restitution);
+  EXPECT_EQ(x.tc, y.tc);
+  EXPECT_EQ(x.base.amplitude, y.base.amplitude);
+  EXPECT_EQ(x.base.frequency, y.base.frequency);
+  EXPECT_EQ(x.base.restitution, y.base.restitution);
+  EXPECT_EQ(x.base.model, y.base.model);
+  EXPECT_EQ(x.lid_restitution, y.lid_restitution);
+  EXPECT_EQ(x.cell_size, y.cell_size);
+  const RunSpec &r = a.run, &s = b.run;
+  EXPECT_EQ(r.seed, s.seed);
+  EXPECT_EQ(r.initial_temperature, s.initial_temperature);
+  EXPECT_EQ(r.relax_time, s.relax_time);
+  EXPECT_EQ(r.time, s.time);
+  EXPECT_EQ(r.sample_interval, s.sample_interval);
+  EXPECT_EQ(r.snapshot_interval, s.snapshot_interval);
+  EXPECT_EQ(r.vacf_waiting_times, s.vacf_waiting_times);
+  EXPECT_EQ(r.vacf_origins, s.vacf_origins);
+  EXPECT_EQ(r.vacf_origin_spacing, s.vacf_origin_spacing);
+  EXPECT_EQ(r.profile_bins, s.profile_bins);
+}
+
+// ---- the spec itself --------------------------------------------------------
+
+TEST(Spec, DefaultBinarySpecIsThePapersMixture) {
+  const Spec s = default_binary_spec();
+  EXPECT_TRUE(validate(s).empty());
+  ASSERT_EQ(s.system.species.size(), 2u);
+  EXPECT_EQ(s.system.species[0].mass, 1.0);
+  EXPECT_EQ(s.system.species[1].mass, 0.1);
+  EXPECT_EQ(s.system.species[0].fraction, 0.5);
+  EXPECT_EQ(s.system.species[1].diameter, 1.0);
+  EXPECT_EQ(s.system.restitution, std::vector<double>(4, 0.9));
+  EXPECT_EQ(s.system.particles, 2000u);
+  EXPECT_EQ(s.system.number_density, 0.02);
+  EXPECT_EQ(s.system.boundary, Boundary::vibrated);
+  EXPECT_EQ(s.system.base.amplitude, 0.1);
+  EXPECT_EQ(s.system.base.frequency, 1.0);
+  EXPECT_TRUE(s.system.base.restitution.empty());
+  EXPECT_EQ(s.run.relax_time, 10.0);
+  EXPECT_EQ(s.run.time, 100.0);
+  EXPECT_EQ(s.run.sample_interval, 1.0);
+  EXPECT_EQ(s.run.vacf_waiting_times, (std::vector<double>{10.0, 50.0}));
+}
+
+TEST(Spec, RestitutionFromLikeUsesTheMeanForUnlikePairs) {
+  const auto m = restitution_from_like({0.8, 0.9, 1.0});
+  ASSERT_EQ(m.size(), 9u);
+  EXPECT_EQ(m[0], 0.8);
+  EXPECT_EQ(m[4], 0.9);
+  EXPECT_EQ(m[8], 1.0);
+  EXPECT_DOUBLE_EQ(m[1], 0.85);
+  EXPECT_EQ(m[1], m[3]);
+  EXPECT_DOUBLE_EQ(m[2], 0.9);
+  EXPECT_DOUBLE_EQ(m[5], 0.95);
+  EXPECT_EQ(m[5], m[7]);
+}
+
+// Every field validate() checks, each with a message naming it.
+TEST(Spec, ValidateNamesEveryBadField) {
+  auto problems = [](auto mutate) {
+    Spec s = default_binary_spec();
+    mutate(s);
+    std::string all;
+    for (const auto& p : validate(s)) all += p + "\n";
+    return all;
+  };
+  EXPECT_THAT(problems([](Spec& s) { s.system.particles = 0; }),
+              HasSubstr("system.particles must be at least 1 (got 0)"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.number_density = 0; }),
+              HasSubstr("system.number_density must be positive"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.box_aspect[2] = -1; }), HasSubstr("system.box_aspect[2]"));
+  EXPECT_THAT(problems([](Spec& s) {
+                s.system.boundary = Boundary::periodic;
+                s.system.gravity = 1;
+              }),
+              HasSubstr("system.gravity applies only"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.cell_size = 0.5; }), HasSubstr("system.cell_size"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species[1].mass = -1; }),
+              HasSubstr("species[1].mass must be positive"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species[0].diameter = 0; }),
+              HasSubstr("species[0].diameter must be positive"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species[1].fraction = 0.4; }),
+              HasSubstr("species fractions must sum to 1 (got 0.9)"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species[1].name = "A"; }), HasSubstr("species[1].name"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species.clear(); }), HasSubstr("at least one species"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.restitution[1] = 1.2; }),
+              AllOf(HasSubstr("collisions.restitution[0][1] must be in (0, 1] (got 1.2)"),
+                    HasSubstr("symmetric")));
+  EXPECT_THAT(problems([](Spec& s) { s.system.restitution[0] = 0.0; }),
+              HasSubstr("collisions.restitution[0][0] must be in (0, 1] (got 0)"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.restitution.resize(3); }),
+              HasSubstr("collisions.restitution must be a 2 x 2 matrix"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.tc = -1; }), HasSubstr("collisions.tc"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.base.amplitude = -0.1; }), HasSubstr("base.amplitude"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.base.frequency = 0; }), HasSubstr("base.frequency"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.base.restitution = {0.9, 1.5}; }),
+              HasSubstr("base.restitution[1] must be in (0, 1]"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.base.restitution = {0.9}; }),
+              HasSubstr("base.restitution must have one value per species"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.lid_restitution = 0; }), HasSubstr("lid.restitution"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.initial_temperature = 0; }),
+              HasSubstr("run.initial_temperature"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.relax_time = -1; }), HasSubstr("run.relax_time"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.time = 0; }), HasSubstr("run.time must be positive"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.sample_interval = 0; }), HasSubstr("run.sample_interval"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.sample_interval = 1e-9; }),
+              HasSubstr("run.sample_interval"));  // 10^11 samples: would exhaust memory
+  EXPECT_THAT(problems([](Spec& s) { s.run.snapshot_interval = -1; }),
+              HasSubstr("run.snapshot_interval"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.vacf_waiting_times = {10, 1200}; }),
+              HasSubstr("vacf.waiting_times: 1200 is beyond run.time = 100"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.vacf_origins = 0; }), HasSubstr("vacf.origins"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.vacf_origin_spacing = 0; }), HasSubstr("vacf.origin_spacing"));
+  EXPECT_THAT(problems([](Spec& s) {
+                s.run.vacf_origins = 11;
+                s.run.vacf_waiting_times = {95};
+              }),
+              HasSubstr("vacf.waiting_times: the last time origin for 95"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.profile_bins = 0; }), HasSubstr("profiles.bins"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.restitution[2] = std::nan(""); }),
+              HasSubstr("collisions.restitution[1][0]"));
+}
+
+TEST(Spec, PackingAtOrAboveClosePackingRejected) {
+  Spec s = default_binary_spec();
+  // phi = n pi / 6 for unit spheres: close packing at n = sqrt(2).
+  s.system.number_density = std::numbers::sqrt2 * 1.0001;
+  std::string all;
+  for (const auto& p : validate(s)) all += p;
+  EXPECT_THAT(all, AllOf(HasSubstr("system.number_density"), HasSubstr("close packing")));
+  s.system.number_density = 1.0;  // phi = 0.52: placement is the engine's problem
+  EXPECT_TRUE(validate(s).empty());
+}
+
+// ---- bad input --------------------------------------------------------------
+
+TEST(Config, UnknownKeyNamesKeyAndLine) {
+  const std::string msg = error_of("[system]\nparticles = 100\npartcles = 5\n");
+  EXPECT_THAT(msg, HasSubstr("test.toml:3:"));
+  EXPECT_THAT(msg, HasSubstr("unknown key 'system.partcles'"));
+  EXPECT_THAT(msg, HasSubstr("did you mean 'system.particles'?"));
+}
+
+TEST(Config, UnknownSectionRejected) {
+  const std::string msg = error_of("[sytem]\nparticles = 100\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:1:"), HasSubstr("unknown section [sytem]"),
+                         HasSubstr("did you mean [system]?")));
+}
+
+TEST(Config, KeyInWrongSectionSuggestsItsSection) {
+  const std::string msg = error_of("[run]\nwaiting_times = [10]\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:2:"), HasSubstr("unknown key 'run.waiting_times'"),
+                         HasSubstr("did you mean 'vacf.waiting_times'?")));
+  EXPECT_THAT(error_of("seed = 3\n"), HasSubstr("did you mean 'run.seed'?"));
+}
+
+TEST(Config, UnknownKeyInSpeciesRejected) {
+  const std::string msg = error_of(
+      "[[species]]\nname = \"A\"\nfraction = 0.5\n[[species]]\nname = \"B\"\nmas = 0.1\n"
+      "fraction = 0.5\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:6:"), HasSubstr("unknown key 'mas' in species[1]"),
+                         HasSubstr("(did you mean 'mass'?)")));
+}
+
+TEST(Config, WrongTypeIsRejected) {
+  EXPECT_THAT(error_of("[run]\nseed = \"7\"\n"),
+              AllOf(HasSubstr("test.toml:2:"), HasSubstr("run.seed must be an integer, got string")));
+  EXPECT_THAT(error_of("[system]\nnumber_density = true\n"),
+              HasSubstr("system.number_density must be a number, got boolean"));
+  EXPECT_THAT(error_of("[system]\nboundary = 3\n"),
+              HasSubstr("system.boundary must be a string, got integer 3"));
+  EXPECT_THAT(error_of("[vacf]\nwaiting_times = [10, \"x\"]\n"),
+              HasSubstr("vacf.waiting_times[1] must be a number, got string"));
+  EXPECT_THAT(error_of("[system]\nbox_aspect = [1, 1]\n"),
+              HasSubstr("system.box_aspect must be an array of 3 numbers"));
+  EXPECT_THAT(error_of("[run]\nseed = 1.5\n"),
+              HasSubstr("run.seed must be an integer, got floating-point 1.5"));
+  EXPECT_THAT(error_of("system = 3\n"), HasSubstr("'system' must be a section"));
+  EXPECT_THAT(error_of("[species]\nname = \"A\"\n"),
+              HasSubstr("species must be an array of tables ([[species]] sections)"));
+}
+
+TEST(Config, BadEnumNamesTheChoices) {
+  EXPECT_THAT(error_of("[system]\nboundary = \"vibrate\"\n"),
+              HasSubstr("system.boundary must be \"vibrated\" or \"periodic\" (got \"vibrate\")"));
+  EXPECT_THAT(error_of("[base]\nmodel = \"kick\"\n"),
+              HasSubstr("base.model must be \"moving\" or \"velocity-kick\""));
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  const std::string msg = error_of("[system]\nparticles = 100\nnumber_density = \n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:3:"), HasSubstr("TOML syntax error")));
+  EXPECT_THAT(error_of("[run]\nseed = 1\nseed = 2\n"), HasSubstr("TOML syntax error"));
+}
+
+TEST(Config, ZeroParticlesRejected) {
+  const std::string msg = error_of("[system]\nparticles = 0\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:2:"), HasSubstr("system.particles must be at least 1 (got 0)")));
+  EXPECT_THAT(error_of("[system]\nparticles = -5\n"),
+              HasSubstr("system.particles must be at least 1 (got -5)"));
+}
+
+TEST(Config, FractionsNotSummingToOneRejected) {
+  const std::string msg = error_of(
+      "[[species]]\nmass = 1\nfraction = 0.5\n[[species]]\nmass = 0.1\nfraction = 0.4\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:1:"), HasSubstr("species fractions must sum to 1 (got 0.9)")));
+}
+
+TEST(Config, SomeFractionsMissingRejected) {
+  EXPECT_THAT(error_of("[[species]]\nfraction = 0.5\n[[species]]\nmass = 0.1\n"),
+              HasSubstr("species[1].fraction is missing"));
+}
+
+TEST(Config, RestitutionAboveOneRejected) {
+  EXPECT_THAT(error_of("[collisions]\nrestitution = 1.2\n"),
+              AllOf(HasSubstr("test.toml:2:"), HasSubstr("collisions.restitution must be in (0, 1] (got 1.2)")));
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [[0.9, 1.2], [1.2, 0.9]]\n"),
+              HasSubstr("collisions.restitution[0][1] must be in (0, 1] (got 1.2)"));
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [0.9, 1.1]\n"),
+              HasSubstr("collisions.restitution[1][1] must be in (0, 1] (got 1.1)"));
+}
+
+TEST(Config, RestitutionZeroOrNegativeRejected) {
+  EXPECT_THAT(error_of("[collisions]\nrestitution = 0\n"),
+              HasSubstr("collisions.restitution must be in (0, 1] (got 0)"));
+  EXPECT_THAT(error_of("[lid]\nrestitution = -0.5\n"), HasSubstr("lid.restitution must be in (0, 1]"));
+  EXPECT_THAT(error_of("[base]\nrestitution = [0.9, 0]\n"),
+              HasSubstr("base.restitution[1] must be in (0, 1] (got 0)"));
+}
+
+TEST(Config, RestitutionMatrixShapeAndSymmetryChecked) {
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [[0.9, 0.8], [0.7, 0.9]]\n"),
+              HasSubstr("collisions.restitution must be symmetric"));
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [[0.9, 0.8, 0.8], [0.8, 0.9, 0.9]]\n"),
+              HasSubstr("collisions.restitution[0] must have 2 entries, got 3"));
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [[0.9, 0.9]]\n"),
+              HasSubstr("must be a 2 x 2 matrix"));
+  EXPECT_THAT(error_of("[collisions]\nrestitution = [0.9, 0.9, 0.9]\n"),
+              HasSubstr("has 3 like-pair values but there are 2 species"));
+}
+
+TEST(Config, NonPositiveMassRejected) {
+  const std::string msg = error_of(
+      "[[species]]\nmass = 1\nfraction = 0.5\n[[species]]\nmass = 0\nfraction = 0.5\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:5:"), HasSubstr("species[1].mass must be positive (got 0)")));
+  EXPECT_THAT(error_of("[[species]]\nmass = -1\n"), HasSubstr("species[0].mass must be positive"));
+}
+
+TEST(Config, NonPositiveDiameterRejected) {
+  EXPECT_THAT(error_of("[[species]]\ndiameter = 0\n"), HasSubstr("species[0].diameter must be positive"));
+}
+
+TEST(Config, WaitingTimeBeyondRunRejected) {
+  const std::string msg = error_of("[run]\ntime = 1000\n[vacf]\nwaiting_times = [10, 1200]\n");
+  EXPECT_THAT(msg, AllOf(HasSubstr("test.toml:4:"),
+                         HasSubstr("vacf.waiting_times: 1200 is beyond run.time = 1000")));
+}
+
+TEST(Config, DensityAboveClosePackingRejected) {
+  EXPECT_THAT(error_of("[system]\nnumber_density = 2.0\n"),
+              AllOf(HasSubstr("system.number_density"), HasSubstr("close packing")));
+}
+
+TEST(Config, GravityInPeriodicBoxRejected) {
+  EXPECT_THAT(error_of("[system]\nboundary = \"periodic\"\ngravity = 1.0\n"),
+              HasSubstr("system.gravity applies only with system.boundary = \"vibrated\""));
+}
+
+TEST(Config, AllProblemsReportedInLineOrder) {
+  const std::string msg = error_of("[system]\nparticles = 0\n[run]\ntime = -1\nsample_interval = 0\n");
+  const auto a = msg.find("system.particles"), b = msg.find("run.time"), c = msg.find("run.sample_interval");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(c, std::string::npos);
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+  try {
+    load_config_string("[system]\nparticles = 0\n[run]\ntime = -1\n", {}, "t");
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.problems().size(), 2u);
+  }
+}
+
+TEST(Config, MissingFileRejected) {
+  try {
+    load_config("/nonexistent/granmix.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot read config '/nonexistent/granmix.toml'"));
+  }
+}
+
+TEST(Config, ErrorsInAFileNameTheFile) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("granmix_config_test_" + std::to_string(::getpid()) + ".toml");
+  {
+    std::ofstream(path) << "[system]\n\nparticles = 0\n";
+  }
+  try {
+    load_config(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path.string() + ":3: system.particles must be at least 1"));
+  }
+  std::filesystem::remove(path);
+}
+
+// ---- overrides ----------------------------------------------------------------
+
+TEST(Config, OverrideSetsValue) {
+  const Spec s = spec_of("[run]\nseed = 3\n", {"run.seed=7", "collisions.restitution=0.8",
+                                                 "vacf.waiting_times=[10,20]"});
+  EXPECT_EQ(s.run.seed, 7u);
+  EXPECT_EQ(s.system.restitution, std::vector<double>(4, 0.8));
+  EXPECT_EQ(s.run.vacf_waiting_times, (std::vector<double>{10, 20}));
+}
+
+TEST(Config, OverrideLaterWins) {
+  EXPECT_EQ(spec_of("", {"run.seed=7", "run.seed=9"}).run.seed, 9u);
+}
+
+TEST(Config, OverrideBareWordIsAString) {
+  const Spec s = spec_of("", {"system.boundary=periodic", "base.model=velocity-kick"});
+  EXPECT_EQ(s.system.boundary, Boundary::periodic);
+  EXPECT_EQ(s.system.base.model, PlateModel::velocity_kick);
+  EXPECT_EQ(spec_of("", {"system.boundary=\"periodic\""}).system.boundary, Boundary::periodic);
+}
+
+TEST(Config, OverrideSpeciesByIndex) {
+  const Spec s = spec_of("", {"species[1].mass=0.25", "species[0].name=heavy"});
+  EXPECT_EQ(s.system.species[1].mass, 0.25);
+  EXPECT_EQ(s.system.species[0].name, "heavy");
+  EXPECT_EQ(s.system.species[0].mass, 1.0);
+  EXPECT_THAT(error_of("", {"species[2].mass=1"}), HasSubstr("only 2 species"));
+}
+
+TEST(Config, OverrideUnknownKeyRejected) {
+  const std::string msg = error_of("", {"system.partcles=5"});
+  EXPECT_THAT(msg, AllOf(HasSubstr("--set system.partcles=5"), HasSubstr("unknown key 'system.partcles'"),
+                         HasSubstr("did you mean 'system.particles'?")));
+  EXPECT_THAT(error_of("", {"sytem.particles=5"}), HasSubstr("unknown section 'sytem'"));
+  EXPECT_THAT(error_of("", {"run.seed"}), HasSubstr("expected the form section.key=value"));
+  EXPECT_THAT(error_of("", {"seed=5"}), HasSubstr("expected the form section.key=value"));
+  EXPECT_THAT(error_of("", {"run.seed="}), HasSubstr("missing value"));
+  EXPECT_THAT(error_of("", {"species.mass=1"}), HasSubstr("species[i].mass"));
+  // A species key outside [[species]] points there.
+  EXPECT_THAT(error_of("[system]\nmass = 1\n"), HasSubstr("did you mean 'species[i].mass'?"));
+}
+
+TEST(Config, OverrideIsValidatedAndNamed) {
+  const std::string msg = error_of("[system]\nparticles = 100\n", {"system.particles=0"});
+  EXPECT_THAT(msg, AllOf(HasSubstr("--set system.particles=0"),
+                         HasSubstr("system.particles must be at least 1 (got 0)")));
+  EXPECT_THAT(error_of("", {"collisions.restitution=1.2"}),
+              AllOf(HasSubstr("--set collisions.restitution=1.2"), HasSubstr("(got 1.2)")));
+  EXPECT_THAT(error_of("", {"run.seed=x y"}), HasSubstr("not valid TOML"));
+  EXPECT_THAT(error_of("", {"run.seed=abc"}), HasSubstr("run.seed must be an integer, got string \"abc\""));
+}
+
+// ---- good input ----------------------------------------------------------------
+
+TEST(Config, EmptyConfigGivesDefaults) { expect_same(spec_of(""), default_binary_spec()); }
+
+TEST(Config, SpeciesOmittedGivesThePapersPair) {
+  const Spec s = spec_of("[system]\nparticles = 100\n");
+  ASSERT_EQ(s.system.species.size(), 2u);
+  EXPECT_EQ(s.system.species[0].mass, 1.0);
+  EXPECT_EQ(s.system.species[1].mass, 0.1);
+  EXPECT_EQ(s.system.particles, 100u);
+}
+
+TEST(Config, SpeciesFractionsOmittedAreEqual) {
+  const Spec s = spec_of("[[species]]\nmass = 1\n[[species]]\nmass = 2\n[[species]]\nmass = 3\n");
+  ASSERT_EQ(s.system.species.size(), 3u);
+  for (const auto& sp : s.system.species) EXPECT_DOUBLE_EQ(sp.fraction, 1.0 / 3.0);
+  EXPECT_EQ(s.system.species[0].name, "A");
+  EXPECT_EQ(s.system.species[2].name, "C");
+  EXPECT_EQ(s.system.restitution, std::vector<double>(9, 0.9));
+}
+
+TEST(Config, OneSpecies) {
+  const Spec s = spec_of("[[species]]\nname = \"grain\"\n[collisions]\nrestitution = [0.7]\n");
+  ASSERT_EQ(s.system.species.size(), 1u);
+  EXPECT_EQ(s.system.species[0].fraction, 1.0);
+  EXPECT_EQ(s.system.restitution, std::vector<double>{0.7});
+}
+
+TEST(Config, LikeRestitutionArrayGivesMeanForUnlikePairs) {
+  const Spec s = spec_of("[collisions]\nrestitution = [0.8, 0.9]\n");
+  ASSERT_EQ(s.system.restitution.size(), 4u);
+  EXPECT_EQ(s.system.restitution[0], 0.8);
+  EXPECT_EQ(s.system.restitution[3], 0.9);
+  EXPECT_DOUBLE_EQ(s.system.restitution[1], 0.85);
+  EXPECT_EQ(s.system.restitution[2], s.system.restitution[1]);
+}
+
+TEST(Config, FullRestitutionMatrixAccepted) {
+  const Spec s = spec_of("[collisions]\nrestitution = [[0.8, 0.7], [0.7, 0.95]]\n");
+  EXPECT_EQ(s.system.restitution, (std::vector<double>{0.8, 0.7, 0.7, 0.95}));
+}
+
+TEST(Config, BaseRestitutionNumberOrPerSpecies) {
+  EXPECT_TRUE(spec_of("").system.base.restitution.empty());
+  EXPECT_EQ(spec_of("[base]\nrestitution = 0.7\n").system.base.restitution, (std::vector<double>{0.7, 0.7}));
+  EXPECT_EQ(spec_of("[base]\nrestitution = [0.7, 0.8]\n").system.base.restitution,
+            (std::vector<double>{0.7, 0.8}));
+}
+
+TEST(Config, IntegersWhereNumbersAreExpected) {
+  const Spec s = spec_of("[system]\nnumber_density = 1\nbox_aspect = [1, 2, 3]\n[run]\ntime = 200\n");
+  EXPECT_EQ(s.system.number_density, 1.0);
+  EXPECT_EQ(s.system.box_aspect, (std::array<double, 3>{1, 2, 3}));
+  EXPECT_EQ(s.run.time, 200.0);
+  // And whole floats where integers are expected.
+  EXPECT_EQ(spec_of("[system]\nparticles = 5e3\n").system.particles, 5000u);
+}
+
+TEST(Config, EverySectionRead) {
+  const Spec s = spec_of(R"(
+[system]
+particles = 300
+number_density = 0.05
+box_aspect = [1, 1, 4]
+boundary = "vibrated"
+gravity = 0.5
+cell_size = 2.5
+[[species]]
+name = "big"
+mass = 8
+diameter = 2
+fraction = 0.25
+[[species]]
+name = "small"
+mass = 1
+diameter = 1
+fraction = 0.75
+[collisions]
+restitution = 0.85
+tc = 0
+[base]
+amplitude = 0.2
+frequency = 2
+restitution = [0.6, 0.7]
+model = "velocity-kick"
+[lid]
+restitution = 0.5
+[run]
+seed = 42
+initial_temperature = 2
+relax_time = 0
+time = 50
+sample_interval = 0.25
+snapshot_interval = 10
+[vacf]
+waiting_times = [0, 5]
+origins = 3
+origin_spacing = 0.5
+[profiles]
+bins = 10
+)");
+  EXPECT_EQ(s.system.particles, 300u);
+  EXPECT_EQ(s.system.number_density, 0.05);
+  EXPECT_EQ(s.system.box_aspect, (std::array<double, 3>{1, 1, 4}));
+  EXPECT_EQ(s.system.gravity, 0.5);
+  EXPECT_EQ(s.system.cell_size, 2.5);
+  EXPECT_EQ(s.system.species[0].name, "big");
+  EXPECT_EQ(s.system.species[0].diameter, 2.0);
+  EXPECT_EQ(s.system.species[1].fraction, 0.75);
+  EXPECT_EQ(s.system.restitution, std::vector<double>(4, 0.85));
+  EXPECT_EQ(s.system.tc, 0.0);
+  EXPECT_EQ(s.system.base.amplitude, 0.2);
+  EXPECT_EQ(s.system.base.frequency, 2.0);
+  EXPECT_EQ(s.system.base.restitution, (std::vector<double>{0.6, 0.7}));
+  EXPECT_EQ(s.system.base.model, PlateModel::velocity_kick);
+  EXPECT_EQ(s.system.lid_restitution, 0.5);
+  EXPECT_EQ(s.run.seed, 42u);
+  EXPECT_EQ(s.run.initial_temperature, 2.0);
+  EXPECT_EQ(s.run.relax_time, 0.0);
+  EXPECT_EQ(s.run.time, 50.0);
+  EXPECT_EQ(s.run.sample_interval, 0.25);
+  EXPECT_EQ(s.run.snapshot_interval, 10.0);
+  EXPECT_EQ(s.run.vacf_waiting_times, (std::vector<double>{0, 5}));
+  EXPECT_EQ(s.run.vacf_origins, 3);
+  EXPECT_EQ(s.run.vacf_origin_spacing, 0.5);
+  EXPECT_EQ(s.run.profile_bins, 10);
+}
+
+TEST(Config, EnsembleSectionAcceptedAndIgnored) {
+  const Config c = load_config_string(
+      "[ensemble]\nreplicas = 40\nsweep = { \"collisions.restitution\" = [0.8, 0.9] }\nanything = 1\n");
+  expect_same(c.spec, default_binary_spec());
+  EXPECT_THAT(c.ensemble_toml, AllOf(HasSubstr("replicas = 40"), HasSubstr("collisions.restitution")));
+  EXPECT_THAT(c.resolved_toml, Not(HasSubstr("ensemble")));
+  EXPECT_TRUE(load_config_string("").ensemble_toml.empty());
+}
+
+TEST(Config, ResolvedConfigRoundTrips) {
+  const Config a = load_config_string(
+      "[[species]]\nname = \"x\\\"y\"\nmass = 3\nfraction = 0.3\n[[species]]\nmass = 0.1\nfraction = 0.7\n"
+      "[collisions]\nrestitution = [0.8, 0.95]\ntc = 1e-6\n[base]\nrestitution = [0.5, 0.6]\n",
+      {"run.seed=11", "vacf.waiting_times=[1, 2.5]", "system.boundary=periodic"});
+  EXPECT_THAT(a.resolved_toml, AllOf(HasSubstr("[system]"), HasSubstr("[[species]]"), HasSubstr("[run]"),
+                                     HasSubstr("# --set run.seed=11"), HasSubstr("seed = 11")));
+  const Config b = load_config_string(a.resolved_toml);
+  expect_same(a.spec, b.spec);
+  // And the default (base.restitution omitted) survives too.
+  const Config c = load_config_string("");
+  expect_same(load_config_string(c.resolved_toml).spec, c.spec);
+}
+
+TEST(Config, AssetsParse) {
+  const std::filesystem::path dir = GRANMIX_ASSETS_DIR;
+  const Config quick = load_config(dir / "quick.toml");
+  EXPECT_EQ(quick.spec.system.particles, 2000u);
+  EXPECT_EQ(quick.spec.system.boundary, Boundary::vibrated);
+  EXPECT_EQ(quick.spec.run.sample_interval, 0.5);
+  EXPECT_EQ(quick.spec.run.vacf_waiting_times, (std::vector<double>{10, 50}));
+
+  const Config paper = load_config(dir / "paper.toml");
+  EXPECT_EQ(paper.spec.system.particles, 500000u);
+  EXPECT_EQ(paper.spec.system.number_density, 0.02);
+  EXPECT_EQ(paper.spec.system.restitution, std::vector<double>(4, 0.9));
+  EXPECT_EQ(paper.spec.system.base.amplitude, 0.1);
+  EXPECT_EQ(paper.spec.system.base.frequency, 1.0);
+  EXPECT_EQ(paper.spec.run.relax_time, 100.0);
+  EXPECT_EQ(paper.spec.run.time, 1000.0);
+  EXPECT_EQ(paper.spec.run.vacf_waiting_times, (std::vector<double>{10, 50, 100, 200}));
+  ASSERT_EQ(paper.spec.system.species.size(), 2u);
+  EXPECT_EQ(paper.spec.system.species[1].mass, 0.1);
+  EXPECT_THAT(paper.ensemble_toml, AllOf(HasSubstr("replicas = 40"), HasSubstr("collisions.restitution")));
+
+  const Config hcs = load_config(dir / "hcs.toml");
+  EXPECT_EQ(hcs.spec.system.boundary, Boundary::periodic);
+  EXPECT_EQ(hcs.spec.system.particles, 20000u);
+  EXPECT_EQ(hcs.spec.run.time, 200.0);
+
+  for (const Config* c : {&quick, &paper, &hcs}) {
+    EXPECT_TRUE(validate(c->spec).empty());
+    expect_same(load_config_string(c->resolved_toml).spec, c->spec);
+  }
+}
+
+TEST(Config, KnownKeysListsTheContract) {
+  const auto& k = known_keys();
+  for (const char* key : {"system.particles", "system.number_density", "system.box_aspect",
+                          "system.boundary", "system.gravity", "species.name", "species.mass",
+                          "species.diameter", "species.fraction", "collisions.restitution",
+                          "collisions.tc", "base.amplitude", "base.frequency", "base.restitution",
+                          "base.model", "lid.restitution", "run.seed", "run.initial_temperature",
+                          "run.relax_time", "run.time", "run.sample_interval",
+                          "run.snapshot_interval", "vacf.waiting_times"})
+    EXPECT_NE(std::find(k.begin(), k.end(), key), k.end()) << key;
+}
+
+}  // namespace
+}  // namespace granmix::io

@@ -1,0 +1,56 @@
+// Every event queue implementation against a brute-force minimum.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <vector>
+
+#include "event_queue.hpp"
+#include "random.hpp"
+
+namespace granmix {
+namespace {
+
+class EventQueueTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EventQueueTest, TopIsTheMinimumAfterRandomUpdates) {
+  auto q = make_event_queue(GetParam());
+  const std::size_t n = 1000;
+  q->reset(n);
+  std::vector<double> times(n, std::numeric_limits<double>::infinity());
+  Random rng(3);
+  double now = 0.0;
+  for (int step = 0; step < 20000; ++step) {
+    // as in the engine: pop the earliest, move it later; now and then move another earlier
+    const std::uint32_t top = q->top();
+    now = q->top_time() == std::numeric_limits<double>::infinity() ? now : q->top_time();
+    const std::uint32_t id = step % 3 == 0 ? static_cast<std::uint32_t>(rng.uniform() * n) : top;
+    times[id] = now + rng.uniform() * 10.0;
+    q->update(id, times[id]);
+    const double expected = *std::min_element(times.begin(), times.end());
+    ASSERT_EQ(q->top_time(), expected) << "step " << step;
+    ASSERT_EQ(times[q->top()], expected);
+    ASSERT_EQ(q->time_of(id), times[id]);
+  }
+}
+
+TEST_P(EventQueueTest, ResetPutsEveryEntryAtInfinity) {
+  auto q = make_event_queue(GetParam());
+  q->reset(10);
+  EXPECT_EQ(q->top_time(), std::numeric_limits<double>::infinity());
+  q->update(4, 2.5);
+  EXPECT_EQ(q->top(), 4u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllQueues, EventQueueTest, ::testing::ValuesIn(event_queue_kinds()));
+
+TEST(EventQueueFactory, UnknownNameListsTheValidOnes) {
+  try {
+    make_event_queue("fibonacci");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("heap"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace granmix

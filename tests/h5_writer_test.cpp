@@ -1,0 +1,495 @@
+// HDF5 output: a synthetic run written and read back, the H5MD layout checked
+// with the plain HDF5 C API, and failed writes leaving nothing behind.
+#include "io/h5_writer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+
+namespace granmix::io {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// A scratch directory per test, removed afterwards.
+class H5WriterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("granmix_h5_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  // Files in the scratch directory other than `keep`.
+  std::vector<std::string> stray_files(const std::string& keep = "") const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename() != keep) out.push_back(e.path().filename().string());
+    return out;
+  }
+  fs::path dir_;
+};
+
+// A small but complete run: 2 species, 5 samples, 2 waiting times x 4 lags,
+// 3 profile bins, 2 snapshots of 4 particles, a steered parameter.
+RunOutput synthetic_run() {
+  RunOutput r;
+  Config cfg = load_config_string("[system]\nparticles = 4\n[run]\nsnapshot_interval = 50\n");
+  r.config_text = cfg.resolved_toml;
+  r.spec = cfg.spec;
+  const std::size_t S = 2;
+  for (int i = 0; i < 5; ++i) {
+    Sample s;
+    s.tau = -1.0 + 0.5 * i;
+    s.kinetic_energy = {1.0 + i, 2.0 + i};
+    s.temperature = {0.5 + i, 0.25 + i};
+    s.mean_square_velocity = {0.1 * i, 0.2 * i};
+    s.momentum = {1e-15 * i, -2e-15, 3e-15};
+    s.temperature_ratio = 1.0 + 0.1 * i;
+    s.cooling_rate = 0.01 * i;
+    s.enskog_cooling_rate = 0.011 * i;
+    s.counters.events = 1000u * i;
+    s.counters.pair_collisions = 100u * i;
+    s.counters.pair_collisions_by_species = {10u * i, 20u * i, 20u * i, 50u * i};
+    s.counters.cell_crossings = 700u * i;
+    s.counters.plate_contacts = 7u * i;
+    s.counters.lid_contacts = 3u * i;
+    s.counters.tc_activations = static_cast<std::uint64_t>(i);
+    s.counters.kick_reversals = 0;
+    s.counters.stale_events = 50u * i;
+    s.counters.energy_injected = 0.3 * i;
+    s.counters.energy_dissipated = 0.2 * i;
+    s.counters.pair_energy_dissipated = 0.15 * i;
+    s.counters.virial = 12.5 * i;
+    s.potential_energy = 0.125 * i;
+    s.plate_height = std::sin(i);
+    s.plate_velocity = std::cos(i);
+    r.samples.push_back(s);
+  }
+  VacfResult& v = r.vacf;
+  v.waiting_times = {10, 50};
+  v.lag = {0, 1, 2, 3};
+  v.species = S;
+  for (std::size_t w = 0; w < 2; ++w)
+    for (std::size_t k = 0; k < 4; ++k)
+      for (std::size_t a = 0; a < S; ++a) {
+        const double x = 100.0 * w + 10.0 * k + a;
+        v.raw.push_back(x);
+        v.normalized.push_back(k == 3 && w == 1 ? std::numeric_limits<double>::quiet_NaN() : x / 1000);
+        v.paper_form.push_back(x / 500);
+      }
+  v.origins_used = {1, 1};
+  HeightProfiles& p = r.profiles;
+  p.z = {0.5, 1.5, 2.5};
+  p.bin_width = 1.0;
+  p.density = {1, 2, 3, 4, 5, 6};
+  p.temperature = {6, 5, 4, 3, 2, 1};
+  p.temperature_total = {5.5, 3.5, 1.5};
+  p.samples = 17;
+  p.fit_t0 = 6.1;
+  p.fit_lambda = 0.3;
+  p.fit_lambda_stderr = 0.01;
+  for (int f = 0; f < 2; ++f) {
+    Snapshot s;
+    s.tau = 50.0 * f;
+    s.phase = Phase::inelastic;
+    s.box = {10, 10, 10};
+    for (int i = 0; i < 4; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        s.position.push_back(i + 0.1 * d + f);
+        s.velocity.push_back(-i - 0.1 * d - f);
+      }
+      s.species.push_back(static_cast<std::uint8_t>(i % 2));
+    }
+    s.plate_height = 0.05 * f;
+    s.plate_velocity = -0.5 * f;
+    r.snapshots.push_back(s);
+  }
+  r.parameter_log = {{12.5, "restitution 0.8"}, {40.0, "plate A = 0.2, f = 2"}};
+  r.box = {10, 10, 10};
+  r.counters = r.samples.back().counters;
+  r.wall_seconds = 1.25;
+  r.collisions_per_second = 3.2e6;
+  return r;
+}
+
+// ---- plain HDF5 access for checking the layout -------------------------------
+
+std::vector<hsize_t> dims_of(hid_t file, const char* path) {
+  const hid_t ds = H5Dopen2(file, path, H5P_DEFAULT);
+  EXPECT_GE(ds, 0) << path;
+  if (ds < 0) return {};
+  const hid_t sp = H5Dget_space(ds);
+  std::vector<hsize_t> d(static_cast<std::size_t>(H5Sget_simple_extent_ndims(sp)));
+  H5Sget_simple_extent_dims(sp, d.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  return d;
+}
+
+std::string string_attr(hid_t loc, const char* obj, const char* name) {
+  const hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+  EXPECT_GE(a, 0) << obj << "@" << name;
+  if (a < 0) return "";
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);  // granmix writes UTF-8 strings
+  char* p = nullptr;
+  H5Aread(a, t, &p);
+  std::string s = p ? p : "";
+  H5free_memory(p);
+  H5Tclose(t);
+  H5Aclose(a);
+  return s;
+}
+
+std::vector<int> int_attr(hid_t loc, const char* obj, const char* name) {
+  const hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+  EXPECT_GE(a, 0) << obj << "@" << name;
+  if (a < 0) return {};
+  const hid_t sp = H5Aget_space(a);
+  std::vector<int> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
+  H5Aread(a, H5T_NATIVE_INT, v.data());
+  H5Sclose(sp);
+  H5Aclose(a);
+  return v;
+}
+
+// ---- tests ---------------------------------------------------------------------
+
+TEST_F(H5WriterTest, WritesTheH5mdLayout) {
+  const fs::path out = dir_ / "run.h5";
+  const RunOutput r = synthetic_run();
+  write_run(out, r);
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_TRUE(stray_files("run.h5").empty());
+
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(int_attr(f, "/h5md", "version"), (std::vector<int>{1, 1}));
+  EXPECT_EQ(string_attr(f, "/h5md/creator", "name"), "granmix");
+  EXPECT_FALSE(string_attr(f, "/h5md/creator", "version").empty());
+  EXPECT_FALSE(string_attr(f, "/h5md/author", "name").empty());
+
+  using D = std::vector<hsize_t>;
+  for (const char* name : {"kinetic_energy", "temperature", "mean_square_velocity"}) {
+    const std::string g = std::string("/observables/") + name;
+    EXPECT_EQ(dims_of(f, (g + "/value").c_str()), (D{5, 2})) << name;
+    EXPECT_EQ(dims_of(f, (g + "/step").c_str()), (D{5})) << name;
+    EXPECT_EQ(dims_of(f, (g + "/time").c_str()), (D{5})) << name;
+  }
+  for (const char* name :
+       {"kinetic_energy_total", "temperature_ratio", "cooling_rate", "enskog_cooling_rate", "collisions",
+        "plate_contacts", "lid_contacts", "tc_activations", "kick_reversals", "cell_crossings", "events",
+        "energy_injected", "energy_dissipated", "pair_energy_dissipated", "virial", "potential_energy",
+        "plate_height", "plate_velocity"})
+    EXPECT_EQ(dims_of(f, (std::string("/observables/") + name + "/value").c_str()), (D{5})) << name;
+  EXPECT_EQ(dims_of(f, "/observables/momentum/value"), (D{5, 3}));
+  EXPECT_EQ(dims_of(f, "/observables/collisions_by_pair/value"), (D{5, 4}));
+
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/waiting_times"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/lag"), (D{4}));
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/raw"), (D{2, 4, 2}));
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/normalized"), (D{2, 4, 2}));
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/origins"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/paper_form"), (D{2, 4, 2}));
+  EXPECT_EQ(dims_of(f, "/analysis/profiles/z"), (D{3}));
+  EXPECT_EQ(dims_of(f, "/analysis/profiles/density"), (D{3, 2}));
+  EXPECT_EQ(dims_of(f, "/analysis/profiles/temperature"), (D{3, 2}));
+  EXPECT_EQ(dims_of(f, "/analysis/profiles/temperature_total"), (D{3}));
+  for (const char* a : {"fit_T0", "fit_lambda", "fit_lambda_stderr", "samples", "bin_width"})
+    EXPECT_GT(H5Aexists_by_name(f, "/analysis/profiles", a, H5P_DEFAULT), 0) << a;
+
+  EXPECT_EQ(dims_of(f, "/particles/all/position/value"), (D{2, 4, 3}));
+  EXPECT_EQ(dims_of(f, "/particles/all/velocity/value"), (D{2, 4, 3}));
+  EXPECT_EQ(dims_of(f, "/particles/all/species/value"), (D{2, 4}));
+  EXPECT_EQ(dims_of(f, "/particles/all/position/step"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/particles/all/position/time"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/particles/all/box/edges"), (D{3}));
+  EXPECT_EQ(int_attr(f, "/particles/all/box", "dimension"), (std::vector<int>{3}));
+  {
+    const hid_t a = H5Aopen_by_name(f, "/particles/all/box", "boundary", H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(a, 0);
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+    char* p[3] = {nullptr, nullptr, nullptr};
+    H5Aread(a, t, p);
+    EXPECT_STREQ(p[0], "periodic");
+    EXPECT_STREQ(p[1], "periodic");
+    EXPECT_STREQ(p[2], "none");
+    for (char* s : p) H5free_memory(s);
+    H5Tclose(t);
+    H5Aclose(a);
+  }
+
+  EXPECT_EQ(string_attr(f, "/parameters", "config"), r.config_text);
+  EXPECT_EQ(dims_of(f, "/parameters/parameter_log/tau"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/parameters/parameter_log/text"), (D{2}));
+  EXPECT_EQ(int_attr(f, "/granmix", "completed"), (std::vector<int>{1}));
+  EXPECT_EQ(dims_of(f, "/granmix/species_names"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/granmix/masses"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/granmix/diameters"), (D{2}));
+  EXPECT_EQ(dims_of(f, "/granmix/restitution"), (D{2, 2}));
+  EXPECT_EQ(dims_of(f, "/granmix/counters/pair_collisions_by_species"), (D{2, 2}));
+  EXPECT_GT(H5Aexists_by_name(f, "/granmix", "wall_seconds", H5P_DEFAULT), 0);
+  H5Fclose(f);
+}
+
+TEST_F(H5WriterTest, RoundTrip) {
+  const fs::path out = dir_ / "run.h5";
+  const RunOutput a = synthetic_run();
+  write_run(out, a);
+  EXPECT_TRUE(is_complete(out));
+  const RunOutput b = read_run(out);
+
+  EXPECT_EQ(b.config_text, a.config_text);
+  EXPECT_EQ(b.spec.system.particles, a.spec.system.particles);
+  EXPECT_EQ(b.spec.run.snapshot_interval, a.spec.run.snapshot_interval);
+  ASSERT_EQ(b.samples.size(), a.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const Sample &x = a.samples[i], &y = b.samples[i];
+    EXPECT_EQ(y.tau, x.tau);
+    EXPECT_EQ(y.kinetic_energy, x.kinetic_energy);
+    EXPECT_EQ(y.temperature, x.temperature);
+    EXPECT_EQ(y.mean_square_velocity, x.mean_square_velocity);
+    EXPECT_EQ(y.momentum, x.momentum);
+    EXPECT_EQ(y.temperature_ratio, x.temperature_ratio);
+    EXPECT_EQ(y.cooling_rate, x.cooling_rate);
+    EXPECT_EQ(y.enskog_cooling_rate, x.enskog_cooling_rate);
+    EXPECT_EQ(y.counters.events, x.counters.events);
+    EXPECT_EQ(y.counters.pair_collisions, x.counters.pair_collisions);
+    EXPECT_EQ(y.counters.pair_collisions_by_species, x.counters.pair_collisions_by_species);
+    EXPECT_EQ(y.counters.cell_crossings, x.counters.cell_crossings);
+    EXPECT_EQ(y.counters.plate_contacts, x.counters.plate_contacts);
+    EXPECT_EQ(y.counters.lid_contacts, x.counters.lid_contacts);
+    EXPECT_EQ(y.counters.tc_activations, x.counters.tc_activations);
+    EXPECT_EQ(y.counters.kick_reversals, x.counters.kick_reversals);
+    EXPECT_EQ(y.counters.stale_events, x.counters.stale_events);
+    EXPECT_EQ(y.counters.energy_injected, x.counters.energy_injected);
+    EXPECT_EQ(y.counters.energy_dissipated, x.counters.energy_dissipated);
+    EXPECT_EQ(y.counters.pair_energy_dissipated, x.counters.pair_energy_dissipated);
+    EXPECT_EQ(y.counters.virial, x.counters.virial);
+    EXPECT_EQ(y.potential_energy, x.potential_energy);
+    EXPECT_EQ(y.plate_height, x.plate_height);
+    EXPECT_EQ(y.plate_velocity, x.plate_velocity);
+  }
+  EXPECT_EQ(b.vacf.waiting_times, a.vacf.waiting_times);
+  EXPECT_EQ(b.vacf.lag, a.vacf.lag);
+  EXPECT_EQ(b.vacf.raw, a.vacf.raw);
+  EXPECT_EQ(b.vacf.origins_used, a.vacf.origins_used);
+  EXPECT_EQ(b.vacf.paper_form, a.vacf.paper_form);
+  EXPECT_EQ(b.vacf.species, 2u);
+  ASSERT_EQ(b.vacf.normalized.size(), a.vacf.normalized.size());
+  for (std::size_t i = 0; i < a.vacf.normalized.size(); ++i) {
+    if (std::isnan(a.vacf.normalized[i]))
+      EXPECT_TRUE(std::isnan(b.vacf.normalized[i]));
+    else
+      EXPECT_EQ(b.vacf.normalized[i], a.vacf.normalized[i]);
+  }
+  EXPECT_EQ(b.vacf.at(b.vacf.raw, 1, 2, 1), 121.0);  // [w][k][a]
+  EXPECT_EQ(b.profiles.z, a.profiles.z);
+  EXPECT_EQ(b.profiles.density, a.profiles.density);
+  EXPECT_EQ(b.profiles.temperature, a.profiles.temperature);
+  EXPECT_EQ(b.profiles.temperature_total, a.profiles.temperature_total);
+  EXPECT_EQ(b.profiles.samples, 17u);
+  EXPECT_EQ(b.profiles.bin_width, 1.0);
+  EXPECT_EQ(b.profiles.fit_t0, 6.1);
+  EXPECT_EQ(b.profiles.fit_lambda, 0.3);
+  EXPECT_EQ(b.profiles.fit_lambda_stderr, 0.01);
+  ASSERT_EQ(b.snapshots.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(b.snapshots[k].tau, a.snapshots[k].tau);
+    EXPECT_EQ(b.snapshots[k].position, a.snapshots[k].position);
+    EXPECT_EQ(b.snapshots[k].velocity, a.snapshots[k].velocity);
+    EXPECT_EQ(b.snapshots[k].species, a.snapshots[k].species);
+    EXPECT_EQ(b.snapshots[k].box, a.snapshots[k].box);
+    EXPECT_EQ(b.snapshots[k].plate_height, a.snapshots[k].plate_height);
+    EXPECT_EQ(b.snapshots[k].plate_velocity, a.snapshots[k].plate_velocity);
+  }
+  ASSERT_EQ(b.parameter_log.size(), 2u);
+  EXPECT_EQ(b.parameter_log[1].tau, 40.0);
+  EXPECT_EQ(b.parameter_log[1].what, "plate A = 0.2, f = 2");
+  EXPECT_EQ(b.box, a.box);
+  EXPECT_EQ(b.wall_seconds, 1.25);
+  EXPECT_EQ(b.collisions_per_second, 3.2e6);
+  EXPECT_EQ(b.counters.pair_collisions, a.counters.pair_collisions);
+  EXPECT_EQ(b.counters.pair_collisions_by_species, a.counters.pair_collisions_by_species);
+  EXPECT_EQ(b.counters.energy_injected, a.counters.energy_injected);
+  EXPECT_EQ(b.counters.virial, a.counters.virial);
+  EXPECT_EQ(b.counters.pair_energy_dissipated, a.counters.pair_energy_dissipated);
+  EXPECT_TRUE(b.completed);
+}
+
+TEST_F(H5WriterTest, SeriesReaders) {
+  const fs::path out = dir_ / "run.h5";
+  write_run(out, synthetic_run());
+  const Series t = read_series(out, "temperature");
+  EXPECT_EQ(t.shape, (std::vector<std::size_t>{5, 2}));
+  EXPECT_EQ(t.width(), 2u);
+  EXPECT_EQ(t.step, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(t.time, (std::vector<double>{-1.0, -0.5, 0.0, 0.5, 1.0}));
+  EXPECT_EQ(t.at(3, 1), 3.25);
+  const Series c = read_series(out, "collisions");
+  EXPECT_EQ(c.at(4), 400.0);
+  EXPECT_EQ(read_series(out, "kinetic_energy_total").at(2), 3.0 + 4.0);
+  const auto names = list_series(out);
+  for (const char* n : {"kinetic_energy", "temperature", "collisions", "energy_injected", "energy_dissipated",
+                        "temperature_ratio", "momentum", "cooling_rate", "enskog_cooling_rate"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  EXPECT_THROW(read_series(out, "no_such_thing"), OutputError);
+  EXPECT_EQ(read_config_text(out), synthetic_run().config_text);
+}
+
+TEST_F(H5WriterTest, NoSnapshotsNoParticlesGroupAndEmptyVacf) {
+  RunOutput r = synthetic_run();
+  r.snapshots.clear();
+  r.parameter_log.clear();
+  r.vacf = VacfResult{};
+  r.profiles = HeightProfiles{};  // e.g. a periodic box
+  r.spec.system.boundary = Boundary::periodic;
+  const fs::path out = dir_ / "run.h5";
+  write_run(out, r);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_LE(H5Lexists(f, "/particles", H5P_DEFAULT), 0);
+  EXPECT_LE(H5Lexists(f, "/parameters/parameter_log", H5P_DEFAULT), 0);
+  EXPECT_EQ(dims_of(f, "/analysis/vacf/raw"), (std::vector<hsize_t>{0, 0, 2}));
+  H5Fclose(f);
+  const RunOutput b = read_run(out);
+  EXPECT_TRUE(b.snapshots.empty());
+  EXPECT_TRUE(b.parameter_log.empty());
+  EXPECT_TRUE(b.vacf.waiting_times.empty());
+  EXPECT_TRUE(b.profiles.z.empty());
+}
+
+TEST_F(H5WriterTest, IncompleteRunMarked) {
+  RunOutput r = synthetic_run();
+  r.completed = false;
+  const fs::path out = dir_ / "run.h5";
+  write_run(out, r);
+  EXPECT_FALSE(is_complete(out));
+}
+
+TEST_F(H5WriterTest, WriteThatThrowsMidwayLeavesNoFile) {
+  RunOutput r = synthetic_run();
+  r.samples[3].kinetic_energy.pop_back();  // discovered after the file is created
+  const fs::path out = dir_ / "run.h5";
+  try {
+    write_run(out, r);
+    FAIL() << "no error";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sample 3"));
+    EXPECT_THAT(e.what(), HasSubstr("kinetic_energy"));
+    EXPECT_THAT(e.what(), HasSubstr(out.string()));
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(stray_files().empty());
+
+  // Late failures too: VACF and snapshots are written after the observables.
+  r = synthetic_run();
+  r.snapshots[1].velocity.pop_back();
+  EXPECT_THROW(write_run(out, r), OutputError);
+  EXPECT_FALSE(fs::exists(out));
+  r = synthetic_run();
+  r.vacf.raw.pop_back();
+  EXPECT_THROW(write_run(out, r), OutputError);
+  EXPECT_FALSE(fs::exists(out));
+  r = synthetic_run();
+  r.counters.pair_collisions_by_species.clear();  // the very last dataset
+  EXPECT_THROW(write_run(out, r), OutputError);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(stray_files().empty());
+}
+
+TEST_F(H5WriterTest, FailedWriteKeepsTheExistingFile) {
+  const fs::path out = dir_ / "run.h5";
+  std::ofstream(out) << "previous results";
+  RunOutput r = synthetic_run();
+  r.profiles.density.pop_back();
+  EXPECT_THROW(write_run(out, r), OutputError);
+  std::ifstream in(out);
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(content, "previous results");
+  EXPECT_TRUE(stray_files("run.h5").empty());
+  // A good write replaces it.
+  write_run(out, synthetic_run());
+  EXPECT_TRUE(is_complete(out));
+}
+
+TEST_F(H5WriterTest, UnwritableOutputRejectedUpFront) {
+  const fs::path out = dir_ / "nonexistent_dir" / "x.h5";
+  try {
+    check_output_writable(out);
+    FAIL() << "no error";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot write output '" + out.string() + "'"));
+    EXPECT_THAT(e.what(), HasSubstr("directory '" + (dir_ / "nonexistent_dir").string() + "' does not exist"));
+  }
+  EXPECT_THROW(write_run(out, synthetic_run()), OutputError);
+  EXPECT_FALSE(fs::exists(dir_ / "nonexistent_dir"));
+
+  // The output names a directory.
+  EXPECT_THROW(check_output_writable(dir_), OutputError);
+  // Its "directory" is a file.
+  std::ofstream(dir_ / "file") << "x";
+  EXPECT_THAT([&] {
+    try {
+      check_output_writable(dir_ / "file" / "x.h5");
+    } catch (const OutputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }(),
+              HasSubstr("is not a directory"));
+  // A writable directory passes and leaves nothing behind.
+  EXPECT_NO_THROW(check_output_writable(dir_ / "ok.h5"));
+  EXPECT_NO_THROW(check_output_writable("relative_name_in_cwd.h5"));
+  EXPECT_EQ(stray_files("file").size(), 0u);
+}
+
+TEST_F(H5WriterTest, AtomicFileRemovesTemporaryUnlessCommitted) {
+  const fs::path out = dir_ / "a.dat";
+  fs::path temp;
+  {
+    AtomicFile f(out);
+    temp = f.temp_path();
+    EXPECT_EQ(temp.parent_path(), out.parent_path());
+    EXPECT_THAT(temp.filename().string(), HasSubstr("a.dat.partial-"));
+    std::ofstream(temp) << "half";
+    EXPECT_TRUE(fs::exists(temp));
+  }
+  EXPECT_FALSE(fs::exists(temp));
+  EXPECT_FALSE(fs::exists(out));
+  {
+    AtomicFile f(out);
+    std::ofstream(f.temp_path()) << "whole";
+    f.commit();
+    EXPECT_TRUE(f.committed());
+  }
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_TRUE(stray_files("a.dat").empty());
+  // Committing without a temporary file is an error, not a silent success.
+  AtomicFile g(dir_ / "b.dat");
+  EXPECT_THROW(g.commit(), OutputError);
+}
+
+}  // namespace
+}  // namespace granmix::io

@@ -1,0 +1,120 @@
+// Time to contact: pairs, cell faces under gravity, and the moving plate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "motion.hpp"
+#include "random.hpp"
+
+namespace granmix {
+namespace {
+
+using motion::kNever;
+
+TEST(PairContact, HeadOnApproachMeetsAtTheAnalyticTime) {
+  const double dr[3] = {3.0, 0.0, 0.0}, dv[3] = {-2.0, 0.0, 0.0};
+  EXPECT_DOUBLE_EQ(motion::pair_contact_time(dr, dv, 1.0), 1.0);  // gap 2 closed at speed 2
+}
+
+TEST(PairContact, OffsetLineMissesWhenImpactParameterExceedsContact) {
+  const double dr[3] = {3.0, 1.01, 0.0}, dv[3] = {-1.0, 0.0, 0.0};
+  EXPECT_EQ(motion::pair_contact_time(dr, dv, 1.0), kNever);
+}
+
+TEST(PairContact, SeparatingSpheresNeverMeet) {
+  const double dr[3] = {1.5, 0.0, 0.0}, dv[3] = {0.1, 0.0, 0.0};
+  EXPECT_EQ(motion::pair_contact_time(dr, dv, 1.0), kNever);
+}
+
+TEST(PairContact, OverlapByRoundOffWhileApproachingCollidesNow) {
+  const double dr[3] = {1.0 - 1e-14, 0.0, 0.0}, dv[3] = {-1.0, 0.0, 0.0};
+  EXPECT_EQ(motion::pair_contact_time(dr, dv, 1.0), 0.0);
+}
+
+TEST(PairContact, GrazingContactIsAccurate) {
+  // impact parameter b = 0.999: contact at x = sqrt(1 - b^2)
+  const double b = 0.999;
+  const double dr[3] = {10.0, b, 0.0}, dv[3] = {-1.0, 0.0, 0.0};
+  EXPECT_NEAR(motion::pair_contact_time(dr, dv, 1.0), 10.0 - std::sqrt(1 - b * b), 1e-12);
+}
+
+TEST(Ballistic, UpTimeIsTheFirstCrossingOfTheLevel) {
+  // z = v s - g s^2 / 2 reaches 1 at s = (v - sqrt(v^2 - 2g)) / g
+  const double v = 3.0, g = 2.0;
+  EXPECT_NEAR(motion::ballistic_up_time(0.0, v, g, 1.0), (v - std::sqrt(v * v - 2 * g)) / g, 1e-14);
+  EXPECT_EQ(motion::ballistic_up_time(0.0, 1.0, g, 1.0), kNever);  // apex at 0.25
+}
+
+TEST(Ballistic, DownTimeComesAfterTheApex) {
+  const double v = 1.0, g = 2.0;  // from z = 0 back to z = 0 after 2v/g
+  EXPECT_NEAR(motion::ballistic_down_time(0.0, v, g, 0.0), 1.0, 1e-14);
+}
+
+// The first contact found by a fine scan of the gap, refined by bisection.
+double brute_force_contact(double z, double vz, double g, double half, const motion::PlateMotion& p,
+                           double horizon) {
+  auto gap = [&](double s) { return z + vz * s - 0.5 * g * s * s - half - p.height(s); };
+  const double step = 1e-5;
+  for (double s = 0.0; s < horizon; s += step) {
+    if (gap(s + step) <= 0.0) {
+      double lo = s, hi = s + step;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (gap(mid) > 0.0 ? lo : hi) = mid;
+      }
+      return hi;
+    }
+  }
+  return kNever;
+}
+
+TEST(PlateContact, AgreesWithAFineBruteForceSearch) {
+  Random rng(7);
+  motion::PlateMotion plate;
+  plate.amplitude = 0.1;
+  plate.omega = 2.0 * M_PI;
+  int contacts = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double z = 0.5 + 0.1 + rng.uniform() * 2.0;
+    const double vz = -1.5 + 2.0 * rng.uniform();
+    const double g = trial % 2 ? 0.0 : 1.0;
+    const double horizon = 3.0;
+    const double expected = brute_force_contact(z, vz, g, 0.5, plate, horizon);
+    motion::PlateContact found{0.0, false};
+    double now = 0.0;
+    // follow "look again" answers as the engine would
+    motion::PlateMotion shifted = plate;
+    for (int k = 0; k < 100 && !found.contact; ++k) {
+      const double zk = z + vz * now - 0.5 * g * now * now, vk = vz - g * now;
+      found = motion::plate_contact_time(now, zk, vk, g, 0.5, shifted, horizon - now);
+      if (found.time == kNever) break;
+      if (!found.contact) now += found.time;
+    }
+    if (expected == kNever) {
+      EXPECT_FALSE(found.contact) << "trial " << trial;
+      continue;
+    }
+    ASSERT_TRUE(found.contact) << "missed contact at " << expected << " in trial " << trial;
+    EXPECT_NEAR(now + found.time, expected, 1e-8) << "trial " << trial;
+    ++contacts;
+  }
+  EXPECT_GT(contacts, 100);
+}
+
+TEST(PlateContact, ParticleMovingAwayFromARestingPlateNeverTouches) {
+  motion::PlateMotion at_rest;
+  EXPECT_FALSE(motion::plate_contact_time(0.0, 2.0, 0.5, 0.0, 0.5, at_rest, 100.0).contact);
+}
+
+TEST(PlateContact, RisingPlateCatchesAParticleAtRest) {
+  motion::PlateMotion plate;
+  plate.amplitude = 0.1;
+  plate.omega = 2.0 * M_PI;
+  // gap 0.05: the plate reaches z = 0.05 at sin(omega t) = 0.5, t = 1/12
+  const motion::PlateContact c = motion::plate_contact_time(0.0, 0.55, 0.0, 0.0, 0.5, plate, 1.0);
+  ASSERT_TRUE(c.contact);
+  EXPECT_NEAR(c.time, 1.0 / 12.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace granmix

@@ -1,0 +1,182 @@
+// The whole engine on small systems: conservation, no overlaps, the Enskog
+// collision frequency, determinism, and the run protocol.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "granmix/simulation.hpp"
+#include "granmix/theory.hpp"
+#include "test_support.hpp"
+
+namespace granmix {
+namespace {
+
+using test::periodic_gas;
+using test::total_kinetic;
+
+TEST(ElasticGas, ConservesEnergyAndMomentumOverAMillionCollisions) {
+  Spec spec = periodic_gas(10000, 0.05, 1.0, 11);
+  spec.system.species = {SpeciesSpec{"A", 1.0, 1.0, 0.5}, SpeciesSpec{"B", 0.1, 1.0, 0.5}};
+  spec.system.restitution = {1, 1, 1, 1};
+  spec.run.time = 1e6;
+  Simulation sim(spec);
+  const double e0 = sim.kinetic_energy();
+  const auto p0 = sim.samples().front().momentum;
+  double worst_gap = 0.0;
+  while (sim.counters().pair_collisions < 1000000) {
+    sim.advance_to(sim.tau() + 10.0);
+    worst_gap = std::min(worst_gap, sim.min_gap());
+  }
+  const auto& last = sim.samples().back();
+  EXPECT_NEAR(total_kinetic(last) / e0, 1.0, 1e-10);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(last.momentum[d] - p0[d], 0.0, 1e-10 * std::sqrt(2 * e0));
+  EXPECT_GT(worst_gap, -1e-9) << "spheres overlapped";
+}
+
+TEST(ElasticGas, NoTwoSpheresEverOverlapAtAnySample) {
+  Spec spec = periodic_gas(3000, 0.3, 1.0, 5);  // dense: packing fraction 0.157
+  spec.run.time = 20.0;
+  spec.run.sample_interval = 0.5;
+  Simulation sim(spec);
+  while (!sim.finished()) {
+    sim.advance_to(sim.tau() + 0.5);
+    ASSERT_GT(sim.min_gap(), -1e-9) << "at tau = " << sim.tau();
+  }
+}
+
+// Collision frequency per particle against Enskog's nu = 4 sqrt(pi) n sigma^2
+// g(sigma) sqrt(T/m) with the Carnahan-Starling contact value (exact for hard
+// spheres given the true g(sigma); CS is within 1% of it up to phi ~ 0.3).
+double measured_collision_frequency(double density, std::uint64_t seed) {
+  Spec spec = periodic_gas(4000, density, 1.0, seed);
+  spec.run.relax_time = 20.0;  // equilibrate the lattice or random start
+  spec.run.time = 200.0;
+  Simulation sim(spec);
+  sim.advance_to(0.0);
+  const std::uint64_t before = sim.counters().pair_collisions;
+  const double duration = density > 0.1 ? 20.0 : 200.0;
+  sim.advance_to(duration);
+  const double collisions = static_cast<double>(sim.counters().pair_collisions - before);
+  return 2.0 * collisions / (4000.0 * duration);
+}
+
+TEST(ElasticGas, CollisionFrequencyMatchesEnskogAtPackingFractionOnePercent) {
+  const double phi = 0.01, n = phi * 6.0 / M_PI;
+  const double g = theory::cs_contact_value(phi);
+  const double expected = theory::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  EXPECT_NEAR(measured_collision_frequency(n, 21) / expected, 1.0, 0.02);
+}
+
+TEST(ElasticGas, CollisionFrequencyMatchesEnskogAtPackingFractionTwentyPercent) {
+  const double phi = 0.2, n = phi * 6.0 / M_PI;
+  const double g = theory::cs_contact_value(phi);
+  const double expected = theory::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  EXPECT_NEAR(measured_collision_frequency(n, 22) / expected, 1.0, 0.02);
+}
+
+TEST(Determinism, SameSpecAndSeedGiveTheSameTrajectoryBitForBit) {
+  const Spec spec = test::vibrated_binary(2000, 0.85, 99);
+  Simulation a(spec), b(spec);
+  a.advance_to(20.0);
+  b.advance_to(20.0);
+  EXPECT_EQ(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
+  EXPECT_EQ(a.counters().events, b.counters().events);
+}
+
+TEST(Determinism, AnotherSeedGivesAnotherTrajectory) {
+  Simulation a(test::vibrated_binary(2000, 0.85, 1)), b(test::vibrated_binary(2000, 0.85, 2));
+  a.advance_to(5.0);
+  b.advance_to(5.0);
+  EXPECT_NE(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
+}
+
+TEST(Determinism, BatchSizesDoNotChangeTheTrajectory) {
+  Spec spec = test::vibrated_binary(1000, 0.9, 4);
+  spec.run.time = 15.0;
+  Simulation a(spec), b(spec);
+  a.advance_to(spec.run.time);
+  while (!b.finished()) b.advance_events(777);  // batches end between events
+  EXPECT_EQ(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
+}
+
+TEST(InitialState, HasZeroMomentumAndExactlyTheInitialTemperature) {
+  Spec spec = test::vibrated_binary(5000, 0.9, 8);
+  spec.run.initial_temperature = 2.5;
+  Simulation sim(spec);
+  const Sample& s = sim.samples().front();
+  EXPECT_NEAR(total_kinetic(s) / (1.5 * 5000), 2.5, 1e-12);
+  for (double p : s.momentum) EXPECT_NEAR(p, 0.0, 1e-9);
+}
+
+TEST(InitialState, DenseSystemsArePlacedOnALatticeWithoutOverlap) {
+  Spec spec = periodic_gas(2000, 0.95, 1.0, 3);  // packing fraction 0.50, beyond random insertion
+  Simulation sim(spec);
+  EXPECT_GT(sim.min_gap(), -1e-12);
+}
+
+TEST(InitialState, TooDenseToPlaceIsASpecError) {
+  Spec spec = periodic_gas(2000, 1.40, 1.0, 3);  // packing fraction 0.733: no FCC lattice fits this box
+  EXPECT_THROW(Simulation sim(spec), SpecError);
+}
+
+TEST(RunProtocol, TauIsNegativeDuringRelaxationAndRelaxationIsElastic) {
+  Spec spec = test::vibrated_binary(2000, 0.8, 6);
+  spec.run.relax_time = 10.0;
+  Simulation sim(spec);
+  EXPECT_DOUBLE_EQ(sim.tau(), -10.0);
+  EXPECT_EQ(sim.phase(), Phase::relaxation);
+  const double e0 = sim.kinetic_energy();
+  sim.advance_to(-1.0);
+  EXPECT_GT(sim.counters().pair_collisions, 100u);
+  EXPECT_NEAR(sim.kinetic_energy() / e0, 1.0, 1e-12);
+  sim.advance_to(5.0);
+  EXPECT_EQ(sim.phase(), Phase::inelastic);
+  EXPECT_LT(sim.kinetic_energy(), e0);
+}
+
+TEST(RunProtocol, SamplesSitOnTheSamplingGrid) {
+  Spec spec = test::vibrated_binary(500, 0.9, 6);
+  spec.run.relax_time = 2.0;
+  spec.run.time = 5.0;
+  spec.run.sample_interval = 0.5;
+  spec.run.vacf_waiting_times = {1.0};
+  Simulation sim(spec);
+  sim.advance_to(1e9);
+  ASSERT_EQ(sim.samples().size(), 15u);  // tau = -2, -1.5, ..., 5
+  EXPECT_DOUBLE_EQ(sim.samples().front().tau, -2.0);
+  EXPECT_DOUBLE_EQ(sim.samples().back().tau, 5.0);
+  EXPECT_TRUE(sim.finished());
+}
+
+TEST(Steering, RestitutionChangeIsAppliedAndLogged) {
+  Simulation sim(test::vibrated_binary(1000, 0.9, 2));
+  sim.advance_to(5.0);
+  sim.set_restitution(restitution_from_like({0.8, 0.8}));
+  ASSERT_EQ(sim.parameter_log().size(), 1u);
+  EXPECT_DOUBLE_EQ(sim.parameter_log()[0].tau, 5.0);
+  EXPECT_EQ(sim.spec().system.restitution[0], 0.8);
+  EXPECT_THROW(sim.set_restitution({1.2, 1, 1, 1}), std::invalid_argument);
+}
+
+TEST(Steering, PlateChangeWaitsForTheNextUpwardZeroCrossing) {
+  Simulation sim(test::vibrated_binary(1000, 0.9, 2));
+  sim.advance_to(5.3);  // phase 0.3 of a period of 1
+  sim.set_plate(0.2, 1.0);
+  sim.advance_to(5.9);
+  EXPECT_EQ(sim.spec().system.base.amplitude, 0.1);
+  sim.advance_to(6.2);
+  EXPECT_EQ(sim.spec().system.base.amplitude, 0.2);
+  ASSERT_EQ(sim.parameter_log().size(), 1u);
+  EXPECT_NEAR(sim.parameter_log()[0].tau, 6.0, 1e-9);
+  EXPECT_GT(sim.min_plate_gap(), -1e-9);
+}
+
+TEST(Memory, StaysUnderTwoHundredBytesPerParticle) {
+  Spec spec = test::vibrated_binary(20000, 0.9, 1);
+  spec.run.vacf_waiting_times.clear();
+  Simulation sim(spec);
+  EXPECT_LT(static_cast<double>(sim.memory_bytes()) / 20000.0, 200.0);
+}
+
+}  // namespace
+}  // namespace granmix

@@ -1,0 +1,68 @@
+// Small helpers shared by the engine tests.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "granmix/simulation.hpp"
+#include "granmix/spec.hpp"
+
+namespace granmix::test {
+
+// One species of unit spheres in a fully periodic box.
+inline Spec periodic_gas(std::size_t particles, double density, double restitution, std::uint64_t seed) {
+  Spec spec = default_binary_spec();
+  spec.system.particles = particles;
+  spec.system.number_density = density;
+  spec.system.boundary = Boundary::periodic;
+  spec.system.species = {SpeciesSpec{"A", 1.0, 1.0, 1.0}};
+  spec.system.restitution = {restitution};
+  spec.system.base.restitution.clear();
+  spec.run.seed = seed;
+  spec.run.relax_time = 0.0;
+  spec.run.time = 10.0;
+  spec.run.sample_interval = 1.0;
+  spec.run.vacf_waiting_times.clear();
+  return spec;
+}
+
+// The paper's vibrated binary mixture, small.
+inline Spec vibrated_binary(std::size_t particles, double restitution, std::uint64_t seed) {
+  Spec spec = default_binary_spec();
+  spec.system.particles = particles;
+  spec.system.restitution = restitution_from_like({restitution, restitution});
+  spec.system.base.restitution.clear();
+  spec.run.seed = seed;
+  spec.run.relax_time = 5.0;
+  spec.run.time = 50.0;
+  spec.run.sample_interval = 1.0;
+  spec.run.vacf_waiting_times = {10.0};
+  return spec;
+}
+
+// FNV-1a over the bytes of every position and velocity: a fingerprint of the
+// trajectory that changes with any bit.
+inline std::uint64_t state_hash(const Snapshot& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](const std::vector<double>& values) {
+    for (double x : values) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      for (int b = 0; b < 8; ++b) {
+        h ^= (bits >> (8 * b)) & 0xff;
+        h *= 1099511628211ULL;
+      }
+    }
+  };
+  mix(s.position);
+  mix(s.velocity);
+  return h;
+}
+
+inline double total_kinetic(const Sample& s) {
+  double e = 0.0;
+  for (double k : s.kinetic_energy) e += k;
+  return e;
+}
+
+}  // namespace granmix::test
