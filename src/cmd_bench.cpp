@@ -4,7 +4,10 @@
 // collisions/s, events/s (every kind, cell crossings included), cell
 // crossings per collision, and memory per particle (the engine's own count
 // and the process's peak resident size).
+#include <CLI/CLI.hpp>
+
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -62,6 +65,19 @@ int bench(const BenchOptions& o) {
     std::fflush(stdout);
   }
   return kExitOk;
+}
+
+void add_bench_command(CLI::App& app, int& exit_status) {
+  auto o = std::make_shared<BenchOptions>();
+  auto* cmd = app.add_subcommand(
+      "bench", "Measure collisions/s at the paper's state point (binary, n = 0.02, e = 0.9, vibrated)");
+  cmd->add_option("--particles", o->particles, "System sizes")->delimiter(',');
+  cmd->add_option("--events-per-particle", o->events_per_particle, "Measured events per particle")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--restitution", o->restitution, "Restitution of every pair")->check(CLI::Range(1e-9, 1.0));
+  cmd->add_option("--cell-size", o->cell_size, "Cell edge in diameters (0: the engine's choice)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([o, &exit_status] { exit_status = bench(*o); });
 }
 
 }  // namespace granmix::cli

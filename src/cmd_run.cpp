@@ -1,6 +1,9 @@
 // `granmix run`: load and check the config, simulate with a progress display,
 // write the HDF5 file atomically, print a one-screen summary.
+#include <CLI/CLI.hpp>
+
 #include <csignal>
+#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -167,6 +170,16 @@ int run(const RunOptions& options) {
     return kExitFailure;
   }
   return kExitOk;
+}
+
+void add_run_command(CLI::App& app, int& exit_status) {
+  auto options = std::make_shared<RunOptions>();
+  auto* cmd = app.add_subcommand("run", "Simulate one run from a TOML config and write an HDF5 file");
+  cmd->add_option("config", options->config, "TOML config file (see assets/quick.toml)")->required();
+  cmd->add_option("-o,--output", options->output, "HDF5 output file")->required();
+  cmd->add_option("--set", options->overrides, "Override a config value: section.key=value (repeatable)");
+  cmd->add_flag("-q,--quiet", options->quiet, "No progress display");
+  cmd->callback([options, &exit_status] { exit_status = run(*options); });
 }
 
 }  // namespace granmix::cli

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace granmix::cli {
 
 inline constexpr int kExitOk = 0;
@@ -27,9 +31,13 @@ struct BenchOptions {
   double events_per_particle = 20.0;
   double restitution = 0.9;
   double cell_size = 0.0;  // 0: the engine's default
-  std::string queue = "heap";
 };
 int bench(const BenchOptions& options);
+
+// Each subcommand registers itself on the app; when it is the one given, its
+// callback runs it and stores the exit status.
+void add_run_command(CLI::App& app, int& exit_status);
+void add_bench_command(CLI::App& app, int& exit_status);
 
 // Prints "granmix: error: <message>" to stderr.
 void print_error(const std::string& message);
