@@ -180,3 +180,57 @@ TEST(Memory, StaysUnderTwoHundredBytesPerParticle) {
 
 }  // namespace
 }  // namespace granmix
+
+namespace granmix {
+namespace {
+
+TEST(Checkpoint, RestoredRunContinuesBitForBit) {
+  Spec spec = test::vibrated_binary(1500, 0.85, 31);
+  spec.run.time = 30.0;
+  spec.run.snapshot_interval = 10.0;
+  Simulation whole(spec);
+  whole.advance_to(1e9);
+
+  Simulation first(spec);
+  first.advance_to(12.3);
+  first.set_plate(0.15, 1.0);  // a pending steering change must survive too
+  const std::vector<std::uint8_t> bytes = first.checkpoint();
+  Simulation second = Simulation::restore(spec, bytes);
+  Simulation untouched = std::move(first);
+  untouched.advance_to(1e9);
+  second.advance_to(1e9);
+  EXPECT_EQ(test::state_hash(second.snapshot()), test::state_hash(untouched.snapshot()));
+  EXPECT_EQ(second.counters().events, untouched.counters().events);
+  ASSERT_EQ(second.samples().size(), untouched.samples().size());
+  EXPECT_EQ(second.samples().back().kinetic_energy, untouched.samples().back().kinetic_energy);
+  EXPECT_EQ(second.stored_snapshots().size(), 4u);
+  EXPECT_EQ(second.parameter_log().size(), 1u);
+  EXPECT_NE(test::state_hash(whole.snapshot()), test::state_hash(second.snapshot()));  // it was steered
+}
+
+TEST(Checkpoint, UnsteeredRestoreEqualsAnUninterruptedRun) {
+  Spec spec = test::vibrated_binary(1500, 0.85, 32);
+  spec.run.time = 20.0;
+  Simulation whole(spec);
+  whole.advance_to(1e9);
+  Simulation part(spec);
+  part.advance_events(123457);  // stop between two events, anywhere
+  Simulation rest = Simulation::restore(spec, part.checkpoint());
+  rest.advance_to(1e9);
+  EXPECT_EQ(test::state_hash(rest.snapshot()), test::state_hash(whole.snapshot()));
+  EXPECT_EQ(rest.vacf().raw, whole.vacf().raw);
+}
+
+TEST(Checkpoint, DamagedOrForeignCheckpointIsASpecError) {
+  Spec spec = test::vibrated_binary(500, 0.9, 33);
+  Simulation sim(spec);
+  std::vector<std::uint8_t> bytes = sim.checkpoint();
+  bytes.resize(bytes.size() / 2);
+  EXPECT_THROW(Simulation::restore(spec, bytes), SpecError);
+  Spec other = spec;
+  other.system.particles = 600;
+  EXPECT_THROW(Simulation::restore(other, sim.checkpoint()), SpecError);
+}
+
+}  // namespace
+}  // namespace granmix

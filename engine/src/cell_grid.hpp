@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "serialize.hpp"
+
 namespace granmix {
 
 class CellGrid {
@@ -80,6 +82,16 @@ class CellGrid {
     const std::int32_t p = prev_[i], n = next_[i];
     if (p != kEmpty) next_[p] = n; else head_[cell] = n;
     if (n != kEmpty) prev_[n] = p;
+  }
+  void save(ArchiveWriter& out) const {
+    out.put(head_);
+    out.put(next_);
+    out.put(prev_);
+  }
+  void load(ArchiveReader& in) {
+    in.get(head_);
+    in.get(next_);
+    in.get(prev_);
   }
   void clear() { std::fill(head_.begin(), head_.end(), kEmpty); }
   std::int32_t first(std::uint32_t cell) const { return head_[cell]; }

@@ -11,6 +11,30 @@ namespace granmix {
 using motion::kNever;
 
 Engine::Engine(const Model& model, const InitialState& init, const std::string& queue_kind) : model_(model) {
+  set_up(queue_kind);
+  const std::size_t n = model.particles;
+  species_ = init.species;
+  for (std::size_t i = 0; i < n; ++i) {
+    Kinematics& k = kin_[i];
+    for (int d = 0; d < 3; ++d) {
+      k.r[d] = init.position[3 * i + d];
+      k.v[d] = init.velocity[3 * i + d];
+    }
+    k.t = 0.0;
+    k.counter = 0;
+    k.cell = grid_.cell_of(k.r);
+    grid_.insert(static_cast<std::uint32_t>(i), k.cell);
+  }
+  sort_by_cell();
+}
+
+Engine::Engine(const Model& model, ArchiveReader& in, const std::string& queue_kind) : model_(model) {
+  set_up(queue_kind);
+  load(in);
+}
+
+void Engine::set_up(const std::string& queue_kind) {
+  const Model& model = model_;
   const std::size_t n = model.particles;
   const double bottom = model.vibrated ? model.grid_bottom : 0.0;
   const std::array<double, 3> origin{0.0, 0.0, bottom};
@@ -27,30 +51,19 @@ Engine::Engine(const Model& model, const InitialState& init, const std::string& 
     }
   }
   kin_.resize(n);
-  species_ = init.species;
+  species_.assign(n, 0);
   last_collision_.assign(n, -kNever);
   candidate_.assign(n, PairCandidate{});
   kind_.assign(n, EventKind::none);
   cross_axis_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    Kinematics& k = kin_[i];
-    for (int d = 0; d < 3; ++d) {
-      k.r[d] = init.position[3 * i + d];
-      k.v[d] = init.velocity[3 * i + d];
-    }
-    k.t = 0.0;
-    k.counter = 0;
-    k.cell = grid_.cell_of(k.r);
-    grid_.insert(static_cast<std::uint32_t>(i), k.cell);
-  }
+  id_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
   const std::size_t s = model.species;
   counters_.pair_collisions_by_species.assign(s * s, 0);
   uniform_contact_ = std::all_of(model.contact.begin(), model.contact.end(),
                                  [&](double c) { return c == model.contact[0]; });
-  id_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
   queue_ = make_event_queue(queue_kind);
-  sort_by_cell();
+  queue_->reset(n);
 }
 
 void Engine::sort_by_cell() {
@@ -75,6 +88,78 @@ void Engine::sort_by_cell() {
   for (std::size_t slot = n; slot-- > 0;) grid_.insert(static_cast<std::uint32_t>(slot), kin_[slot].cell);
   queue_->reset(n);
   reschedule_all();
+}
+
+// ---------------------------------------------------------------------------
+// Checkpoints
+
+void save_counters(ArchiveWriter& out, const Counters& c) {
+  out.put(c.events);
+  out.put(c.pair_collisions);
+  out.put(c.pair_collisions_by_species);
+  out.put(c.cell_crossings);
+  out.put(c.plate_contacts);
+  out.put(c.lid_contacts);
+  out.put(c.tc_activations);
+  out.put(c.kick_reversals);
+  out.put(c.stale_events);
+  out.put(c.energy_injected);
+  out.put(c.energy_dissipated);
+  out.put(c.pair_energy_dissipated);
+  out.put(c.virial);
+}
+
+void load_counters(ArchiveReader& in, Counters& c) {
+  in.get(c.events);
+  in.get(c.pair_collisions);
+  in.get(c.pair_collisions_by_species);
+  in.get(c.cell_crossings);
+  in.get(c.plate_contacts);
+  in.get(c.lid_contacts);
+  in.get(c.tc_activations);
+  in.get(c.kick_reversals);
+  in.get(c.stale_events);
+  in.get(c.energy_injected);
+  in.get(c.energy_dissipated);
+  in.get(c.pair_energy_dissipated);
+  in.get(c.virial);
+}
+
+void Engine::save(ArchiveWriter& out) const {
+  out.put(kin_);
+  out.put(species_);
+  out.put(id_);
+  out.put(last_collision_);
+  out.put(candidate_);
+  out.put(kind_);
+  out.put(cross_axis_);
+  save_counters(out, counters_);
+  out.put(plate_);
+  out.put(elastic_);
+  out.put(now_);
+  out.put(model_.restitution);
+  out.put(model_.wall_restitution);
+  grid_.save(out);
+  queue_->save(out);
+}
+
+void Engine::load(ArchiveReader& in) {
+  in.get(kin_);
+  in.get(species_);
+  in.get(id_);
+  in.get(last_collision_);
+  in.get(candidate_);
+  in.get(kind_);
+  in.get(cross_axis_);
+  load_counters(in, counters_);
+  in.get(plate_);
+  in.get(elastic_);
+  in.get(now_);
+  in.get(model_.restitution);
+  in.get(model_.wall_restitution);
+  grid_.load(in);
+  queue_->load(in);
+  if (kin_.size() != model_.particles) throw std::runtime_error("checkpoint is for another number of particles");
 }
 
 // ---------------------------------------------------------------------------

@@ -25,6 +25,7 @@
 #include "granmix/observables.hpp"
 #include "model.hpp"
 #include "motion.hpp"
+#include "serialize.hpp"
 
 namespace granmix {
 
@@ -53,9 +54,17 @@ struct InitialState {
   std::vector<std::uint8_t> species;
 };
 
+void save_counters(ArchiveWriter& out, const Counters& c);
+void load_counters(ArchiveReader& in, Counters& c);
+
 class Engine {
  public:
   Engine(const Model& model, const InitialState& init, const std::string& queue_kind = "heap");
+  // The exact state, for checkpoints: load() on an engine built from the same
+  // model continues bit for bit where save() was called.
+  Engine(const Model& model, ArchiveReader& in, const std::string& queue_kind = "heap");
+  void save(ArchiveWriter& out) const;
+  void load(ArchiveReader& in);
 
   // Process events with time <= t_stop, at most `budget` of them. When the
   // budget is not exhausted the clock ends at t_stop. Returns events run.
@@ -94,6 +103,7 @@ class Engine {
   const CellGrid& grid() const { return grid_; }
 
  private:
+  void set_up(const std::string& queue_kind);  // grid, arrays and queue for model_
   // stages of one event
   bool is_stale(std::uint32_t i) const;
   void execute_pair(std::uint32_t i);

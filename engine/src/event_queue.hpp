@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "serialize.hpp"
+
 namespace granmix {
 
 class EventQueue {
@@ -23,6 +25,10 @@ class EventQueue {
   virtual double top_time() const = 0;
   virtual double time_of(std::uint32_t id) const = 0;
   virtual std::size_t memory_bytes() const = 0;
+  // Exact internal state, for checkpoints (the order of equal times matters
+  // for bit-for-bit continuation).
+  virtual void save(ArchiveWriter& out) const = 0;
+  virtual void load(ArchiveReader& in) = 0;
 };
 
 // Names: "heap" (indexed 4-ary heap) and "calendar" (Paul's calendar queue
@@ -41,6 +47,14 @@ class HeapQueue final : public EventQueue {
   double top_time() const override { return heap_[0].time; }
   double time_of(std::uint32_t id) const override { return heap_[position_[id]].time; }
   std::size_t memory_bytes() const override;
+  void save(ArchiveWriter& out) const override {
+    out.put(heap_);
+    out.put(position_);
+  }
+  void load(ArchiveReader& in) override {
+    in.get(heap_);
+    in.get(position_);
+  }
 
  private:
   struct Entry {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine.hpp"
+#include "serialize.hpp"
 #include "granmix/observables.hpp"
 #include "granmix/spec.hpp"
 
@@ -22,6 +23,8 @@ class Sampler {
   VacfResult vacf() const;
   HeightProfiles profiles() const;
   std::size_t memory_bytes() const;
+  void save(ArchiveWriter& out) const;
+  void load(ArchiveReader& in);
 
   // The sampling grid: tau_k = k * sample_interval.
   double interval() const { return run_.sample_interval; }
@@ -55,6 +58,9 @@ class Sampler {
   std::vector<double> profile_mv2_;    // [bin][a]
   std::uint64_t profile_samples_ = 0;
 };
+
+void save_sample(ArchiveWriter& out, const Sample& s);
+void load_sample(ArchiveReader& in, Sample& s);
 
 // Enskog cooling rate of the mixture at per-species temperatures T_a.
 double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature, const std::vector<double>& restitution);

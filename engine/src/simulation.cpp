@@ -10,6 +10,7 @@
 #include "engine.hpp"
 #include "initial_state.hpp"
 #include "sampler.hpp"
+#include "serialize.hpp"
 
 namespace granmix {
 
@@ -76,8 +77,65 @@ const Spec& checked(const Spec& spec) {
 }
 }  // namespace
 
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v1";
+
 class Driver {
  public:
+  // Continue a run from a checkpoint of the same spec.
+  Driver(const Spec& spec, ArchiveReader& in)
+      : spec_(checked(spec)),
+        model_(read_header_and_model(spec_, in)),
+        engine_(model_, in),
+        sampler_(engine_.model(), spec_.run),
+        t_relax_(spec_.run.relax_time),
+        t_end_(spec_.run.relax_time + spec_.run.time) {
+    sampler_.load(in);
+    in.get(phase_);
+    in.get(next_sample_);
+    in.get(next_snapshot_);
+    std::uint64_t count = 0;
+    in.get(count);
+    snapshots_.resize(count);
+    for (Snapshot& s : snapshots_) load_snapshot(in, s);
+    in.get(count);
+    log_.resize(count);
+    for (auto& change : log_) {
+      in.get(change.tau);
+      in.get(change.what);
+    }
+    in.get(pending_plate_);
+    in.get(pending_amplitude_);
+    in.get(pending_frequency_);
+    in.get(plate_change_time_);
+    if (!in.done()) throw std::runtime_error("checkpoint has trailing data");
+  }
+
+  std::vector<std::uint8_t> checkpoint() const {
+    ArchiveWriter out;
+    out.put(std::string(kCheckpointMagic));
+    out.put<std::uint64_t>(model_.particles);
+    out.put(spec_.system.restitution);
+    out.put(model_.plate_amplitude);
+    out.put(model_.plate_frequency);
+    engine_.save(out);
+    sampler_.save(out);
+    out.put(phase_);
+    out.put(next_sample_);
+    out.put(next_snapshot_);
+    out.put<std::uint64_t>(snapshots_.size());
+    for (const Snapshot& s : snapshots_) save_snapshot(out, s);
+    out.put<std::uint64_t>(log_.size());
+    for (const auto& change : log_) {
+      out.put(change.tau);
+      out.put(change.what);
+    }
+    out.put(pending_plate_);
+    out.put(pending_amplitude_);
+    out.put(pending_frequency_);
+    out.put(plate_change_time_);
+    return std::move(out.bytes());
+  }
+
   explicit Driver(const Spec& spec)
       : spec_(checked(spec)),
         model_(Model::from_spec(spec_)),
@@ -232,6 +290,42 @@ class Driver {
     return p;
   }
 
+  // Reads the checkpoint's header and the steered parameters into the spec
+  // and returns the model they give.
+  static Model read_header_and_model(Spec& spec, ArchiveReader& in) {
+    std::string magic;
+    in.get(magic);
+    if (magic != kCheckpointMagic) throw std::runtime_error("not a granmix checkpoint");
+    std::uint64_t particles = 0;
+    in.get(particles);
+    if (particles != spec.system.particles) throw std::runtime_error("checkpoint is for another number of particles");
+    in.get(spec.system.restitution);
+    in.get(spec.system.base.amplitude);
+    in.get(spec.system.base.frequency);
+    return Model::from_spec(spec);
+  }
+
+  static void save_snapshot(ArchiveWriter& out, const Snapshot& s) {
+    out.put(s.tau);
+    out.put(s.phase);
+    out.put(s.box);
+    out.put(s.position);
+    out.put(s.velocity);
+    out.put(s.species);
+    out.put(s.plate_height);
+    out.put(s.plate_velocity);
+  }
+  static void load_snapshot(ArchiveReader& in, Snapshot& s) {
+    in.get(s.tau);
+    in.get(s.phase);
+    in.get(s.box);
+    in.get(s.position);
+    in.get(s.velocity);
+    in.get(s.species);
+    in.get(s.plate_height);
+    in.get(s.plate_velocity);
+  }
+
   void log(const std::string& what) { log_.push_back({tau(), what}); }
   static std::string format(const std::vector<double>& v) {
     std::ostringstream out;
@@ -256,6 +350,18 @@ class Driver {
 };
 
 Simulation::Simulation(const Spec& spec) : driver_(std::make_unique<Driver>(spec)) {}
+Simulation::Simulation(std::unique_ptr<Driver> driver) : driver_(std::move(driver)) {}
+std::vector<std::uint8_t> Simulation::checkpoint() const { return driver_->checkpoint(); }
+Simulation Simulation::restore(const Spec& spec, const std::vector<std::uint8_t>& checkpoint) {
+  ArchiveReader in(checkpoint);
+  try {
+    return Simulation(std::make_unique<Driver>(spec, in));
+  } catch (const SpecError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw SpecError(std::string("cannot restore checkpoint: ") + e.what());
+  }
+}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;

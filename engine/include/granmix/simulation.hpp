@@ -61,6 +61,14 @@ class Simulation {
   // the number of events run.
   std::uint64_t advance_events(std::uint64_t event_budget);
 
+  // Checkpoints: the complete state as bytes, and a Simulation that goes on
+  // from it bit for bit as the original would have. `spec` must be the spec
+  // the run was started with (steered values are restored from the
+  // checkpoint). restore() throws SpecError for a damaged or foreign
+  // checkpoint. The bytes are for the same build on the same kind of machine.
+  std::vector<std::uint8_t> checkpoint() const;
+  static Simulation restore(const Spec& spec, const std::vector<std::uint8_t>& checkpoint);
+
   // Steering between batches (the viewer). Recorded in the parameter log.
   void set_restitution(const std::vector<double>& matrix);
   void set_plate(double amplitude, double frequency);
@@ -92,6 +100,7 @@ class Simulation {
   std::array<double, 3> cell_size() const;
 
  private:
+  explicit Simulation(std::unique_ptr<Driver> driver);
   std::unique_ptr<Driver> driver_;
 };
 
