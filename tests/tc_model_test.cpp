@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "granmix/simulation.hpp"
 #include "test_support.hpp"
@@ -43,11 +44,26 @@ TEST(TcModel, WithoutItTheSameRunStallsInInelasticCollapse) {
 }
 
 // Halving tc changes which rare collisions are made elastic but not the
-// measured physics: energy and temperature ratio averaged over the second
-// half agree within their run-to-run scatter.
+// measured physics. One run is chaotic, so each tc is run over several seeds
+// and the means (energy and temperature ratio over the second half) must agree
+// within three combined standard errors, which are themselves small.
+struct MeanAndError {
+  double mean, error;
+};
+
+MeanAndError over_seeds(const std::vector<double>& values) {
+  double mean = 0.0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double var = 0.0;
+  for (double v : values) var += (v - mean) * (v - mean);
+  var /= static_cast<double>(values.size() - 1);
+  return {mean, std::sqrt(var / static_cast<double>(values.size()))};
+}
+
 TEST(TcModel, HalvingTcDoesNotChangeTheObservables) {
-  auto averages = [](double tc) {
-    Spec spec = test::vibrated_binary(4000, 0.85, 23);
+  auto run = [](double tc, std::uint64_t seed) {
+    Spec spec = test::vibrated_binary(3000, 0.85, seed);
     spec.system.tc = tc;
     spec.run.time = 100.0;
     Simulation sim(spec);
@@ -56,16 +72,27 @@ TEST(TcModel, HalvingTcDoesNotChangeTheObservables) {
     int n = 0;
     for (const Sample& s : sim.samples()) {
       if (s.tau < 50.0) continue;
-      energy += test::total_kinetic(s);
+      energy += test::total_kinetic(s) / test::total_kinetic(sim.samples().front());
       ratio += s.temperature_ratio;
       ++n;
     }
     return std::pair{energy / n, ratio / n};
   };
-  const auto [e1, r1] = averages(1e-5);
-  const auto [e2, r2] = averages(5e-6);
-  EXPECT_NEAR(e2 / e1, 1.0, 0.03);
-  EXPECT_NEAR(r2 / r1, 1.0, 0.03);
+  std::vector<double> energy[2], ratio[2];
+  const double tcs[2] = {1e-5, 5e-6};
+  for (int k = 0; k < 2; ++k) {
+    for (std::uint64_t seed = 40; seed < 45; ++seed) {
+      const auto [e, r] = run(tcs[k], seed);
+      energy[k].push_back(e);
+      ratio[k].push_back(r);
+    }
+  }
+  const MeanAndError e1 = over_seeds(energy[0]), e2 = over_seeds(energy[1]);
+  const MeanAndError r1 = over_seeds(ratio[0]), r2 = over_seeds(ratio[1]);
+  EXPECT_LT(std::abs(e1.mean - e2.mean), 3.0 * std::hypot(e1.error, e2.error));
+  EXPECT_LT(std::abs(r1.mean - r2.mean), 3.0 * std::hypot(r1.error, r2.error));
+  EXPECT_LT(r1.error / r1.mean, 0.02);  // the comparison is sharp enough to mean something
+  EXPECT_LT(e1.error / e1.mean, 0.02);
 }
 
 }  // namespace

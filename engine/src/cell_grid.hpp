@@ -96,6 +96,7 @@ class CellGrid {
   void clear() { std::fill(head_.begin(), head_.end(), kEmpty); }
   std::int32_t first(std::uint32_t cell) const { return head_[cell]; }
   std::int32_t next(std::uint32_t i) const { return next_[i]; }
+  void prefetch_next(std::uint32_t i) const { __builtin_prefetch(&next_[i]); }
 
   const std::array<int, 3>& count() const { return count_; }
   const std::array<double, 3>& width() const { return width_; }

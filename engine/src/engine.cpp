@@ -353,8 +353,12 @@ void Engine::schedule(std::uint32_t i) {
 }
 
 void Engine::schedule_after_crossing(std::uint32_t i, int axis, int direction) {
+  // The old neighbourhood needs no new scan unless the candidate partner has
+  // changed course: the later candidates behind it were not kept. "No
+  // candidate" stays true: a neighbour that changed course since has looked
+  // for i itself.
   const PairCandidate& best = candidate_[i];
-  const bool still_valid = best.time != kNever && kin_[best.partner].counter == best.partner_counter;
+  const bool still_valid = best.time == kNever || kin_[best.partner].counter == best.partner_counter;
   if (!still_valid) {
     schedule(i);
     return;
@@ -365,6 +369,7 @@ void Engine::schedule_after_crossing(std::uint32_t i, int axis, int direction) {
 
 void Engine::scan_neighbourhood(std::uint32_t i, PairCandidate& best) const {
   const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  CellBatch batch;
   for (int oz = -1; oz <= 1; ++oz) {
     int cz;
     double sz;
@@ -377,11 +382,11 @@ void Engine::scan_neighbourhood(std::uint32_t i, PairCandidate& best) const {
         int cx;
         double sx;
         if (!grid_.neighbour(0, c[0], ox, cx, sx)) continue;
-        const double shift[3] = {sx, sy, sz};
-        scan_cell(i, grid_.index({cx, cy, cz}), shift, best);
+        batch.add(grid_.index({cx, cy, cz}), sx, sy, sz);
       }
     }
   }
+  scan_cells(i, batch, best);
 }
 
 // The 9 cells that became neighbours by a crossing along `axis`.
@@ -391,6 +396,7 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
   int face;
   double face_shift;
   if (!grid_.neighbour(axis, c[axis], direction, face, face_shift)) return;
+  CellBatch batch;
   for (int o2 = -1; o2 <= 1; ++o2) {
     int c2;
     double s2;
@@ -407,21 +413,39 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
       shift[a1] = s1;
       cell[a2] = c2;
       shift[a2] = s2;
-      scan_cell(i, grid_.index(cell), shift, best);
+      batch.add(grid_.index(cell), shift[0], shift[1], shift[2]);
     }
+  }
+  scan_cells(i, batch, best);
+}
+
+// At low density most cells hold zero or one particle, so a scan is a chain
+// of cache misses: cell head, then the particle. Reading all the heads first
+// and prefetching their particles lets those misses overlap.
+void Engine::scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const {
+  for (int k = 0; k < batch.size; ++k) {
+    const std::int32_t head = grid_.first(batch.cell[k]);
+    batch.head[k] = head;
+    if (head != CellGrid::kEmpty) {
+      __builtin_prefetch(&kin_[head]);
+      grid_.prefetch_next(static_cast<std::uint32_t>(head));
+    }
+  }
+  for (int k = 0; k < batch.size; ++k) {
+    if (batch.head[k] != CellGrid::kEmpty) scan_cell(i, batch.head[k], batch.shift[k], best);
   }
 }
 
 // The hot loop: test particle i (already at time now) against every particle
 // of one cell, each brought to now on the fly from its own clock.
-void Engine::scan_cell(std::uint32_t i, std::uint32_t cell, const double* shift, PairCandidate& best) const {
+void Engine::scan_cell(std::uint32_t i, std::int32_t first, const double* shift, PairCandidate& best) const {
   const Kinematics& ki = kin_[i];
   const double g = model_.gravity;
   const double now = now_;
   const std::size_t s = model_.species;
   const double* contact_row = &model_.contact[species_[i] * s];
   const double sigma_uniform = model_.contact[0];
-  for (std::int32_t j = grid_.first(cell); j != CellGrid::kEmpty; j = grid_.next(j)) {
+  for (std::int32_t j = first; j != CellGrid::kEmpty; j = grid_.next(j)) {
     if (static_cast<std::uint32_t>(j) == i) continue;
     const Kinematics& kj = kin_[j];
     const double dt = now - kj.t;

@@ -114,7 +114,22 @@ class Engine {
   void schedule(std::uint32_t i);                       // full neighbourhood scan
   void schedule_after_crossing(std::uint32_t i, int axis, int direction);
   void finish_schedule(std::uint32_t i);                // add crossing and wall events
-  void scan_cell(std::uint32_t i, std::uint32_t cell, const double* shift, PairCandidate& best) const;
+  // The cells of one scan with their periodic image shifts.
+  struct CellBatch {
+    std::uint32_t cell[27];
+    std::int32_t head[27];
+    double shift[27][3];
+    int size = 0;
+    void add(std::uint32_t c, double sx, double sy, double sz) {
+      cell[size] = c;
+      shift[size][0] = sx;
+      shift[size][1] = sy;
+      shift[size][2] = sz;
+      ++size;
+    }
+  };
+  void scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const;
+  void scan_cell(std::uint32_t i, std::int32_t first, const double* shift, PairCandidate& best) const;
   void scan_neighbourhood(std::uint32_t i, PairCandidate& best) const;
   void scan_face(std::uint32_t i, int axis, int direction, PairCandidate& best) const;
   // motion helpers

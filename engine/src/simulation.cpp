@@ -14,13 +14,14 @@
 
 namespace granmix {
 
-// Default cell edge. Larger cells mean fewer crossings but more pair tests per
-// scan; the cost per collision is roughly a (n L^3) + b / (n L) in units of
-// the diameter, so the best edge grows as n^(-1/3)... (measured in
-// docs/benchmarks.md: at n = 0.02 the best edge is about 2.2 diameters).
+// Default cell edge. Larger cells mean fewer crossings but more pair tests
+// per scan: per collision the crossings go as 1/(n L) and the tests as
+// n L^3 + const, so the best edge grows as the mean spacing n^(-1/3) does.
+// Measured at the paper's n = 0.02 (docs/benchmarks.md): best near 2.5-3
+// diameters, i.e. 0.73 of the spacing 3.68; never below one diameter.
 double default_cell_edge(double number_density, double diameter) {
   const double spacing = std::cbrt(1.0 / number_density);
-  return std::max(diameter, 0.6 * spacing);
+  return std::max(diameter, 0.73 * spacing);
 }
 
 Model Model::from_spec(const Spec& spec) {
