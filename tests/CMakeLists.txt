@@ -22,6 +22,14 @@ granmix_test(io_tests config_test.cpp h5_writer_test.cpp)
 target_link_libraries(io_tests PRIVATE granmix_io)
 target_compile_definitions(io_tests PRIVATE GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
+# Micro-benchmarks (Google Benchmark), built but not run by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(engine_bench benchmarks/engine_bench.cpp)
+  target_link_libraries(engine_bench PRIVATE granmix_engine benchmark::benchmark)
+  target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+endif()
+
 # The command line, as a user runs it: exit codes and messages for bad input.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -DASSETS=${PROJECT_SOURCE_DIR}/assets

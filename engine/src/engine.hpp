@@ -59,10 +59,10 @@ void load_counters(ArchiveReader& in, Counters& c);
 
 class Engine {
  public:
-  Engine(const Model& model, const InitialState& init, const std::string& queue_kind = "heap");
+  Engine(const Model& model, const InitialState& init, const std::string& queue_kind = "calendar");
   // The exact state, for checkpoints: load() on an engine built from the same
   // model continues bit for bit where save() was called.
-  Engine(const Model& model, ArchiveReader& in, const std::string& queue_kind = "heap");
+  Engine(const Model& model, ArchiveReader& in, const std::string& queue_kind = "calendar");
   void save(ArchiveWriter& out) const;
   void load(ArchiveReader& in);
 

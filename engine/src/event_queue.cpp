@@ -1,5 +1,6 @@
 #include "event_queue.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -55,13 +56,226 @@ std::size_t HeapQueue::memory_bytes() const {
   return heap_.capacity() * sizeof(Entry) + position_.capacity() * sizeof(std::uint32_t);
 }
 
-std::vector<std::string> event_queue_kinds() { return {"heap"}; }
+std::vector<std::string> event_queue_kinds() { return {"heap", "calendar"}; }
 
 std::unique_ptr<EventQueue> make_event_queue(const std::string& kind) {
   if (kind == "heap") return std::make_unique<HeapQueue>();
+  if (kind == "calendar") return std::make_unique<CalendarQueue>();
   std::string valid;
   for (const auto& k : event_queue_kinds()) valid += (valid.empty() ? "" : ", ") + k;
   throw std::invalid_argument("unknown event queue '" + kind + "' (valid: " + valid + ")");
+}
+
+}  // namespace granmix
+
+namespace granmix {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+void CalendarQueue::reset(std::size_t n) {
+  std::size_t buckets = 16;
+  while (buckets < n / 2) buckets *= 2;
+  mask_ = buckets - 1;
+  time_.assign(n, kInf);
+  next_.assign(n, kNone);
+  prev_.assign(n, kNone);
+  list_.assign(n, kNone);
+  head_.assign(buckets + 1, kNone);
+  width_ = 1.0;
+  day_ = 0;
+  overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
+  top_ = n ? 0 : kNone;
+  top_valid_ = false;
+  finds_ = walked_ = scanned_ = 0;
+  finite_ = 0;
+}
+
+void CalendarQueue::push(std::uint32_t id, std::int32_t list) {
+  const std::int32_t first = head_[list];
+  next_[id] = first;
+  prev_[id] = kNone;
+  if (first != kNone) prev_[first] = static_cast<std::int32_t>(id);
+  head_[list] = static_cast<std::int32_t>(id);
+  list_[id] = list;
+}
+
+void CalendarQueue::remove(std::uint32_t id) {
+  const std::int32_t list = list_[id];
+  if (list == kNone) return;
+  const std::int32_t p = prev_[id], n = next_[id];
+  if (p != kNone) next_[p] = n; else head_[list] = n;
+  if (n != kNone) prev_[n] = p;
+  list_[id] = kNone;
+  --finite_;
+}
+
+void CalendarQueue::insert(std::uint32_t id) {
+  const double t = time_[id];
+  if (t == kInf) return;
+  ++finite_;
+  const std::int64_t d = day_of(t);
+  const auto buckets = static_cast<std::int64_t>(mask_ + 1);
+  if (d < day_) {
+    // earlier than the current day (never in the engine): start the year there
+    rebuild(width_, t);
+    return;
+  }
+  if (d < day_ + buckets) {
+    push(id, static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
+  } else {
+    push(id, static_cast<std::int32_t>(mask_ + 1));
+    overflow_min_day_ = std::min(overflow_min_day_, d);
+  }
+}
+
+void CalendarQueue::update(std::uint32_t id, double time) {
+  remove(id);
+  time_[id] = time;
+  insert(id);
+  if (!top_valid_) return;
+  if (static_cast<std::int32_t>(id) == top_) {
+    top_valid_ = false;
+  } else if (time < time_[top_]) {
+    top_ = static_cast<std::int32_t>(id);
+  }
+}
+
+// Move the overflow events that now fall within the year into their buckets.
+void CalendarQueue::pull_overflow() const {
+  const auto buckets = static_cast<std::int64_t>(mask_ + 1);
+  const auto overflow = static_cast<std::int32_t>(mask_ + 1);
+  std::int32_t j = head_[overflow];
+  head_[overflow] = kNone;
+  overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
+  while (j != kNone) {
+    const std::int32_t after = next_[j];
+    const std::int64_t d = day_of(time_[j]);
+    auto* self = const_cast<CalendarQueue*>(this);
+    if (d < day_ + buckets) {
+      self->push(static_cast<std::uint32_t>(j), static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
+    } else {
+      self->push(static_cast<std::uint32_t>(j), overflow);
+      overflow_min_day_ = std::min(overflow_min_day_, d);
+    }
+    j = after;
+  }
+}
+
+void CalendarQueue::rebuild(double width, double earliest) const {
+  auto* self = const_cast<CalendarQueue*>(this);
+  width_ = width;
+  std::fill(head_.begin(), head_.end(), kNone);
+  std::fill(list_.begin(), list_.end(), kNone);
+  day_ = earliest == kInf ? 0 : day_of(earliest);
+  overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
+  self->finite_ = 0;
+  for (std::uint32_t id = 0; id < time_.size(); ++id) self->insert(id);
+  top_valid_ = false;
+}
+
+void CalendarQueue::find_top() const {
+  ++finds_;
+  if (finite_ == 0) {
+    top_ = time_.empty() ? kNone : 0;
+    top_valid_ = true;
+    return;
+  }
+  const auto buckets = static_cast<std::int64_t>(mask_ + 1);
+  for (;;) {
+    for (std::int64_t d = day_; d < day_ + buckets; ++d) {
+      if (d >= overflow_min_day_) {
+        day_ = d;
+        pull_overflow();
+      }
+      const std::int32_t first = head_[d & static_cast<std::int64_t>(mask_)];
+      ++walked_;
+      if (first == kNone) continue;
+      day_ = d;
+      std::int32_t best = first;
+      for (std::int32_t j = next_[first]; j != kNone; j = next_[j]) {
+        ++scanned_;
+        if (time_[j] < time_[best]) best = j;
+      }
+      top_ = best;
+      top_valid_ = true;
+      adapt();
+      return;
+    }
+    // a whole year empty: jump to the earliest overflow event
+    day_ = overflow_min_day_;
+    pull_overflow();
+  }
+}
+
+// Keep about two events per scanned bucket and few empty days per search.
+void CalendarQueue::adapt() const {
+  if (finds_ < 4096) return;
+  const double scanned = static_cast<double>(scanned_) / static_cast<double>(finds_);
+  const double walked = static_cast<double>(walked_) / static_cast<double>(finds_);
+  finds_ = walked_ = scanned_ = 0;
+  const double earliest = time_[top_];
+  if (scanned > 4.0) {
+    rebuild(width_ * 0.5, earliest);
+  } else if (walked > 8.0 && scanned < 1.0) {
+    rebuild(width_ * 2.0, earliest);
+  } else {
+    return;
+  }
+  top_valid_ = false;
+  find_top();
+}
+
+std::uint32_t CalendarQueue::top() const {
+  if (!top_valid_) find_top();
+  return static_cast<std::uint32_t>(top_);
+}
+
+double CalendarQueue::top_time() const {
+  if (!top_valid_) find_top();
+  return top_ == kNone ? kInf : time_[top_];
+}
+
+std::size_t CalendarQueue::memory_bytes() const {
+  return time_.capacity() * sizeof(double) +
+         (next_.capacity() + prev_.capacity() + list_.capacity() + head_.capacity()) * sizeof(std::int32_t);
+}
+
+void CalendarQueue::save(ArchiveWriter& out) const {
+  out.put(time_);
+  out.put(next_);
+  out.put(prev_);
+  out.put(list_);
+  out.put(head_);
+  out.put(mask_);
+  out.put(width_);
+  out.put(day_);
+  out.put(overflow_min_day_);
+  out.put(top_);
+  out.put(top_valid_);
+  out.put(finds_);
+  out.put(walked_);
+  out.put(scanned_);
+  out.put(finite_);
+}
+
+void CalendarQueue::load(ArchiveReader& in) {
+  in.get(time_);
+  in.get(next_);
+  in.get(prev_);
+  in.get(list_);
+  in.get(head_);
+  in.get(mask_);
+  in.get(width_);
+  in.get(day_);
+  in.get(overflow_min_day_);
+  in.get(top_);
+  in.get(top_valid_);
+  in.get(finds_);
+  in.get(walked_);
+  in.get(scanned_);
+  in.get(finite_);
 }
 
 }  // namespace granmix

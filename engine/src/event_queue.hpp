@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -69,6 +70,51 @@ class HeapQueue final : public EventQueue {
   }
   std::vector<Entry> heap_;
   std::vector<std::uint32_t> position_;
+};
+
+// A calendar queue (R. Brown, Commun. ACM 31, 1220 (1988); for event-driven
+// MD, G. Paul, J. Comput. Phys. 221, 615 (2007)): time is cut into "days" of
+// a fixed width, a ring of buckets holds one day each, and events beyond the
+// ring's "year" wait in an overflow list. Insert and remove are O(1) (doubly
+// linked lists); the minimum is found by walking from the current day to the
+// first non-empty bucket and scanning it. The day width adapts to keep about
+// two events per bucket: when scans get long the width halves, when many
+// empty days are walked it doubles (each a rebuild, O(N), rare).
+class CalendarQueue final : public EventQueue {
+ public:
+  void reset(std::size_t n) override;
+  void update(std::uint32_t id, double time) override;
+  std::uint32_t top() const override;
+  double top_time() const override;
+  double time_of(std::uint32_t id) const override { return time_[id]; }
+  std::size_t memory_bytes() const override;
+  void save(ArchiveWriter& out) const override;
+  void load(ArchiveReader& in) override;
+
+ private:
+  static constexpr std::int32_t kNone = -1;
+  std::int64_t day_of(double t) const { return static_cast<std::int64_t>(std::floor(t / width_)); }
+  void insert(std::uint32_t id);
+  void remove(std::uint32_t id);
+  void push(std::uint32_t id, std::int32_t list);
+  void find_top() const;
+  void pull_overflow() const;
+  void rebuild(double width, double earliest) const;
+  void adapt() const;
+
+  // Mutable: finding the minimum moves the current day and may re-spread
+  // events over the buckets, which changes no time and no answer.
+  mutable std::vector<double> time_;
+  mutable std::vector<std::int32_t> next_, prev_, list_;  // list_: bucket, overflow (= buckets), or kNone
+  mutable std::vector<std::int32_t> head_;                // buckets + 1 (the overflow list last)
+  mutable std::size_t mask_ = 0;
+  mutable double width_ = 1.0;
+  mutable std::int64_t day_ = 0;                 // the current day
+  mutable std::int64_t overflow_min_day_ = 0;    // no overflow event is earlier
+  mutable std::int32_t top_ = kNone;
+  mutable bool top_valid_ = false;
+  mutable std::uint64_t finds_ = 0, walked_ = 0, scanned_ = 0;  // for adapt()
+  std::size_t finite_ = 0;
 };
 
 }  // namespace granmix

@@ -35,7 +35,7 @@ struct Model {
   double plate_frequency = 0.0;
   double max_diameter = 0.0;
   double cell_target = 1.0;  // wished cell edge
-  std::string queue = "heap";
+  std::string queue = "calendar";  // measured faster than "heap" (docs/benchmarks.md)
 
   static Model from_spec(const Spec& spec);
   double volume() const { return box[0] * box[1] * box[2]; }

@@ -86,7 +86,7 @@ class Driver {
   Driver(const Spec& spec, ArchiveReader& in)
       : spec_(checked(spec)),
         model_(read_header_and_model(spec_, in)),
-        engine_(model_, in),
+        engine_(model_, in, model_.queue),
         sampler_(engine_.model(), spec_.run),
         t_relax_(spec_.run.relax_time),
         t_end_(spec_.run.relax_time + spec_.run.time) {
@@ -140,7 +140,7 @@ class Driver {
   explicit Driver(const Spec& spec)
       : spec_(checked(spec)),
         model_(Model::from_spec(spec_)),
-        engine_(model_, make_initial_state(model_, spec_.run)),
+        engine_(model_, make_initial_state(model_, spec_.run), model_.queue),
         sampler_(engine_.model(), spec_.run),
         t_relax_(spec_.run.relax_time),
         t_end_(spec_.run.relax_time + spec_.run.time) {
