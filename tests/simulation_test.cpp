@@ -234,3 +234,49 @@ TEST(Checkpoint, DamagedOrForeignCheckpointIsASpecError) {
 
 }  // namespace
 }  // namespace granmix
+
+namespace granmix {
+namespace {
+
+TEST(Vacf, StartsAtOneAndItsRawValueIsTheMeanSquareVelocity) {
+  Spec spec = test::vibrated_binary(3000, 0.9, 12);
+  spec.run.time = 30.0;
+  spec.run.vacf_waiting_times = {10.0, 20.0};
+  Simulation sim(spec);
+  sim.advance_to(1e9);
+  const VacfResult v = sim.vacf();
+  ASSERT_EQ(v.species, 2u);
+  for (std::size_t w = 0; w < 2; ++w) {
+    const Sample& at_wait = sim.samples()[static_cast<std::size_t>(v.waiting_times[w] + spec.run.relax_time)];
+    ASSERT_DOUBLE_EQ(at_wait.tau, v.waiting_times[w]);
+    for (std::size_t a = 0; a < 2; ++a) {
+      EXPECT_DOUBLE_EQ(v.at(v.normalized, w, 0, a), 1.0);
+      // float storage of the origin velocities: agreement to ~1e-7
+      EXPECT_NEAR(v.at(v.raw, w, 0, a) / (3.0 * at_wait.mean_square_velocity[a]), 1.0, 1e-6);
+    }
+  }
+  // lags beyond the run are not reached for the later waiting time
+  EXPECT_TRUE(std::isnan(v.at(v.raw, 1, v.lag.size() - 1, 0)));
+  // the light species forgets its velocity faster than the heavy one
+  EXPECT_LT(v.at(v.normalized, 0, 5, 1), v.at(v.normalized, 0, 5, 0));
+}
+
+TEST(HeightProfiles, DensityIntegratesToTheNumberDensityAndTheFitIsFinite) {
+  Spec spec = test::vibrated_binary(4000, 0.9, 13);
+  spec.run.time = 40.0;
+  spec.run.profile_bins = 16;
+  Simulation sim(spec);
+  sim.advance_to(1e9);
+  const HeightProfiles p = sim.height_profiles();
+  ASSERT_EQ(p.z.size(), 16u);
+  EXPECT_EQ(p.samples, 21u);  // tau = 20, 21, ..., 40
+  double total = 0.0;
+  for (double d : p.density) total += d * p.bin_width;
+  const auto box = sim.box();
+  EXPECT_NEAR(total / box[2], spec.system.number_density, 1e-12);
+  EXPECT_TRUE(std::isfinite(p.fit_lambda));
+  EXPECT_GT(p.fit_t0, 0.0);
+}
+
+}  // namespace
+}  // namespace granmix
