@@ -194,13 +194,15 @@ void CalendarQueue::find_top() const {
       if (first == kNone) continue;
       day_ = d;
       std::int32_t best = first;
+      std::uint64_t scanned = 0;
       for (std::int32_t j = next_[first]; j != kNone; j = next_[j]) {
-        ++scanned_;
+        ++scanned;
         if (time_[j] < time_[best]) best = j;
       }
+      scanned_ += scanned;
       top_ = best;
       top_valid_ = true;
-      adapt();
+      adapt(scanned);
       return;
     }
     // a whole year empty: jump to the earliest overflow event
@@ -210,21 +212,34 @@ void CalendarQueue::find_top() const {
 }
 
 // Keep about two events per scanned bucket and few empty days per search.
-void CalendarQueue::adapt() const {
-  if (finds_ < 4096) return;
+// Checked every max(4096, N/8) searches (so the O(N) rebuild costs at most a
+// few operations per search), or at once when one scan was very long (after
+// a reset the width is a guess).
+void CalendarQueue::adapt(std::uint64_t scanned_now) const {
+  const std::uint64_t period = std::max<std::uint64_t>(4096, time_.size() / 8);
+  const bool urgent = scanned_now > 256 && finds_ >= 16;
+  if (!urgent && finds_ < period) return;
   const double scanned = static_cast<double>(scanned_) / static_cast<double>(finds_);
   const double walked = static_cast<double>(walked_) / static_cast<double>(finds_);
   finds_ = walked_ = scanned_ = 0;
-  const double earliest = time_[top_];
-  if (scanned > 4.0) {
-    rebuild(width_ * 0.5, earliest);
-  } else if (walked > 8.0 && scanned < 1.0) {
-    rebuild(width_ * 2.0, earliest);
-  } else {
-    return;
-  }
-  top_valid_ = false;
+  if (!urgent && scanned <= 4.0 && walked <= 8.0) return;
+  rebuild(estimated_width(), time_[top_]);
   find_top();
+}
+
+// Twice the mean spacing of the earliest events (Brown 1988 samples the head
+// of the queue the same way).
+double CalendarQueue::estimated_width() const {
+  std::vector<double> finite;
+  finite.reserve(finite_);
+  for (double t : time_)
+    if (t != kInf) finite.push_back(t);
+  if (finite.size() < 2) return width_;
+  const std::size_t m = std::max<std::size_t>(1, std::min(finite.size() - 1, std::max<std::size_t>(16, finite.size() / 64)));
+  std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(m), finite.end());
+  const double earliest = *std::min_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(m));
+  const double spread = finite[m] - earliest;
+  return spread > 0.0 ? 2.0 * spread / static_cast<double>(m) : width_;
 }
 
 std::uint32_t CalendarQueue::top() const {

@@ -100,7 +100,8 @@ class CalendarQueue final : public EventQueue {
   void find_top() const;
   void pull_overflow() const;
   void rebuild(double width, double earliest) const;
-  void adapt() const;
+  void adapt(std::uint64_t scanned_now) const;
+  double estimated_width() const;
 
   // Mutable: finding the minimum moves the current day and may re-spread
   // events over the buckets, which changes no time and no answer.
