@@ -93,70 +93,50 @@ void Engine::sort_by_cell() {
 // ---------------------------------------------------------------------------
 // Checkpoints
 
-void save_counters(ArchiveWriter& out, const Counters& c) {
-  out.put(c.events);
-  out.put(c.pair_collisions);
-  out.put(c.pair_collisions_by_species);
-  out.put(c.cell_crossings);
-  out.put(c.plate_contacts);
-  out.put(c.lid_contacts);
-  out.put(c.tc_activations);
-  out.put(c.kick_reversals);
-  out.put(c.stale_events);
-  out.put(c.energy_injected);
-  out.put(c.energy_dissipated);
-  out.put(c.pair_energy_dissipated);
-  out.put(c.virial);
+template <class Archive>
+void transfer(Archive& a, Counters& c) {
+  a.field(c.events);
+  a.field(c.pair_collisions);
+  a.field(c.pair_collisions_by_species);
+  a.field(c.cell_crossings);
+  a.field(c.plate_contacts);
+  a.field(c.lid_contacts);
+  a.field(c.tc_activations);
+  a.field(c.kick_reversals);
+  a.field(c.stale_events);
+  a.field(c.energy_injected);
+  a.field(c.energy_dissipated);
+  a.field(c.pair_energy_dissipated);
+  a.field(c.virial);
 }
+template void transfer(ArchiveWriter&, Counters&);
+template void transfer(ArchiveReader&, Counters&);
 
-void load_counters(ArchiveReader& in, Counters& c) {
-  in.get(c.events);
-  in.get(c.pair_collisions);
-  in.get(c.pair_collisions_by_species);
-  in.get(c.cell_crossings);
-  in.get(c.plate_contacts);
-  in.get(c.lid_contacts);
-  in.get(c.tc_activations);
-  in.get(c.kick_reversals);
-  in.get(c.stale_events);
-  in.get(c.energy_injected);
-  in.get(c.energy_dissipated);
-  in.get(c.pair_energy_dissipated);
-  in.get(c.virial);
+template <class Archive>
+void Engine::transfer_state(Archive& a) {
+  a.field(kin_);
+  a.field(species_);
+  a.field(id_);
+  a.field(last_collision_);
+  a.field(candidate_);
+  a.field(kind_);
+  a.field(cross_axis_);
+  transfer(a, counters_);
+  a.field(plate_);
+  a.field(elastic_);
+  a.field(now_);
+  a.field(model_.restitution);
+  a.field(model_.wall_restitution);
 }
 
 void Engine::save(ArchiveWriter& out) const {
-  out.put(kin_);
-  out.put(species_);
-  out.put(id_);
-  out.put(last_collision_);
-  out.put(candidate_);
-  out.put(kind_);
-  out.put(cross_axis_);
-  save_counters(out, counters_);
-  out.put(plate_);
-  out.put(elastic_);
-  out.put(now_);
-  out.put(model_.restitution);
-  out.put(model_.wall_restitution);
+  const_cast<Engine*>(this)->transfer_state(out);
   grid_.save(out);
   queue_->save(out);
 }
 
 void Engine::load(ArchiveReader& in) {
-  in.get(kin_);
-  in.get(species_);
-  in.get(id_);
-  in.get(last_collision_);
-  in.get(candidate_);
-  in.get(kind_);
-  in.get(cross_axis_);
-  load_counters(in, counters_);
-  in.get(plate_);
-  in.get(elastic_);
-  in.get(now_);
-  in.get(model_.restitution);
-  in.get(model_.wall_restitution);
+  transfer_state(in);
   grid_.load(in);
   queue_->load(in);
   if (kin_.size() != model_.particles) throw std::runtime_error("checkpoint is for another number of particles");

@@ -54,8 +54,9 @@ struct InitialState {
   std::vector<std::uint8_t> species;
 };
 
-void save_counters(ArchiveWriter& out, const Counters& c);
-void load_counters(ArchiveReader& in, Counters& c);
+// Checkpoint transfer of the counters (ArchiveWriter or ArchiveReader).
+template <class Archive>
+void transfer(Archive& a, Counters& c);
 
 class Engine {
  public:
@@ -104,6 +105,8 @@ class Engine {
 
  private:
   void set_up(const std::string& queue_kind);  // grid, arrays and queue for model_
+  template <class Archive>
+  void transfer_state(Archive& a);  // the particle arrays, counters and clock
   // stages of one event
   bool is_stale(std::uint32_t i) const;
   void execute_pair(std::uint32_t i);

@@ -254,72 +254,40 @@ HeightProfiles Sampler::profiles() const {
   return p;
 }
 
-void save_sample(ArchiveWriter& out, const Sample& s) {
-  out.put(s.tau);
-  out.put(s.kinetic_energy);
-  out.put(s.temperature);
-  out.put(s.mean_square_velocity);
-  out.put(s.momentum);
-  out.put(s.potential_energy);
-  out.put(s.temperature_ratio);
-  out.put(s.cooling_rate);
-  out.put(s.enskog_cooling_rate);
-  save_counters(out, s.counters);
-  out.put(s.plate_height);
-  out.put(s.plate_velocity);
+template <class Archive>
+void transfer(Archive& a, Sample& s) {
+  a.field(s.tau);
+  a.field(s.kinetic_energy);
+  a.field(s.temperature);
+  a.field(s.mean_square_velocity);
+  a.field(s.momentum);
+  a.field(s.potential_energy);
+  a.field(s.temperature_ratio);
+  a.field(s.cooling_rate);
+  a.field(s.enskog_cooling_rate);
+  transfer(a, s.counters);
+  a.field(s.plate_height);
+  a.field(s.plate_velocity);
 }
 
-void load_sample(ArchiveReader& in, Sample& s) {
-  in.get(s.tau);
-  in.get(s.kinetic_energy);
-  in.get(s.temperature);
-  in.get(s.mean_square_velocity);
-  in.get(s.momentum);
-  in.get(s.potential_energy);
-  in.get(s.temperature_ratio);
-  in.get(s.cooling_rate);
-  in.get(s.enskog_cooling_rate);
-  load_counters(in, s.counters);
-  in.get(s.plate_height);
-  in.get(s.plate_velocity);
+template <class Archive>
+void Sampler::transfer_state(Archive& a) {
+  a.sequence(samples_, [&](Sample& s) { transfer(a, s); });
+  a.sequence(origins_, [&](Origin& o) {
+    a.field(o.waiting_time);
+    a.field(o.tau);
+    a.field(o.velocity);
+  });
+  a.field(vacf_sum_);
+  a.field(vacf_count_);
+  a.field(origins_used_);
+  a.field(profile_count_);
+  a.field(profile_mv2_);
+  a.field(profile_samples_);
 }
 
-void Sampler::save(ArchiveWriter& out) const {
-  out.put<std::uint64_t>(samples_.size());
-  for (const Sample& s : samples_) save_sample(out, s);
-  out.put<std::uint64_t>(origins_.size());
-  for (const Origin& o : origins_) {
-    out.put(o.waiting_time);
-    out.put(o.tau);
-    out.put(o.velocity);
-  }
-  out.put(vacf_sum_);
-  out.put(vacf_count_);
-  out.put(origins_used_);
-  out.put(profile_count_);
-  out.put(profile_mv2_);
-  out.put(profile_samples_);
-}
-
-void Sampler::load(ArchiveReader& in) {
-  std::uint64_t n = 0;
-  in.get(n);
-  samples_.resize(n);
-  for (Sample& s : samples_) load_sample(in, s);
-  in.get(n);
-  origins_.resize(n);
-  for (Origin& o : origins_) {
-    in.get(o.waiting_time);
-    in.get(o.tau);
-    in.get(o.velocity);
-  }
-  in.get(vacf_sum_);
-  in.get(vacf_count_);
-  in.get(origins_used_);
-  in.get(profile_count_);
-  in.get(profile_mv2_);
-  in.get(profile_samples_);
-}
+void Sampler::save(ArchiveWriter& out) const { const_cast<Sampler*>(this)->transfer_state(out); }
+void Sampler::load(ArchiveReader& in) { transfer_state(in); }
 
 std::size_t Sampler::memory_bytes() const {
   std::size_t bytes = (vacf_sum_.capacity() + profile_count_.capacity() + profile_mv2_.capacity()) * sizeof(double) +

@@ -30,6 +30,8 @@ class Sampler {
   double interval() const { return run_.sample_interval; }
 
  private:
+  template <class Archive>
+  void transfer_state(Archive& a);
   Sample measure(const Engine& engine, double tau) const;
   void update_vacf(const Engine& engine, double tau);
   void accumulate_profiles(const Engine& engine);
@@ -59,8 +61,6 @@ class Sampler {
   std::uint64_t profile_samples_ = 0;
 };
 
-void save_sample(ArchiveWriter& out, const Sample& s);
-void load_sample(ArchiveReader& in, Sample& s);
 
 // Enskog cooling rate of the mixture at per-species temperatures T_a.
 double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature, const std::vector<double>& restitution);

@@ -31,6 +31,17 @@ class ArchiveWriter {
   void put(const std::string& s) { put(std::vector<char>(s.begin(), s.end())); }
   std::vector<std::uint8_t>& bytes() { return bytes_; }
 
+  // The symmetric interface: one transfer() function per type serves both
+  // directions (a reader's field() reads into the same member a writer's
+  // field() writes from), so save and load can never drift apart.
+  template <class T>
+  void field(const T& value) { put(value); }
+  template <class T, class F>
+  void sequence(const std::vector<T>& values, F&& each) {
+    put<std::uint64_t>(values.size());
+    for (const T& v : values) each(const_cast<T&>(v));
+  }
+
  private:
   std::vector<std::uint8_t> bytes_;
 };
@@ -60,6 +71,17 @@ class ArchiveReader {
     s.assign(chars.begin(), chars.end());
   }
   bool done() const { return at_ == bytes_.size(); }
+
+  template <class T>
+  void field(T& value) { get(value); }
+  template <class T, class F>
+  void sequence(std::vector<T>& values, F&& each) {
+    std::uint64_t n = 0;
+    get(n);
+    if (n > bytes_.size()) throw std::runtime_error("checkpoint is damaged");
+    values.resize(n);
+    for (T& v : values) each(v);
+  }
 
  private:
   void need(std::uint64_t n) const {

@@ -91,23 +91,7 @@ class Driver {
         t_relax_(spec_.run.relax_time),
         t_end_(spec_.run.relax_time + spec_.run.time) {
     sampler_.load(in);
-    in.get(phase_);
-    in.get(next_sample_);
-    in.get(next_snapshot_);
-    std::uint64_t count = 0;
-    in.get(count);
-    snapshots_.resize(count);
-    for (Snapshot& s : snapshots_) load_snapshot(in, s);
-    in.get(count);
-    log_.resize(count);
-    for (auto& change : log_) {
-      in.get(change.tau);
-      in.get(change.what);
-    }
-    in.get(pending_plate_);
-    in.get(pending_amplitude_);
-    in.get(pending_frequency_);
-    in.get(plate_change_time_);
+    transfer_state(in);
     if (!in.done()) throw std::runtime_error("checkpoint has trailing data");
   }
 
@@ -120,20 +104,7 @@ class Driver {
     out.put(model_.plate_frequency);
     engine_.save(out);
     sampler_.save(out);
-    out.put(phase_);
-    out.put(next_sample_);
-    out.put(next_snapshot_);
-    out.put<std::uint64_t>(snapshots_.size());
-    for (const Snapshot& s : snapshots_) save_snapshot(out, s);
-    out.put<std::uint64_t>(log_.size());
-    for (const auto& change : log_) {
-      out.put(change.tau);
-      out.put(change.what);
-    }
-    out.put(pending_plate_);
-    out.put(pending_amplitude_);
-    out.put(pending_frequency_);
-    out.put(plate_change_time_);
+    const_cast<Driver*>(this)->transfer_state(out);
     return std::move(out.bytes());
   }
 
@@ -306,25 +277,31 @@ class Driver {
     return Model::from_spec(spec);
   }
 
-  static void save_snapshot(ArchiveWriter& out, const Snapshot& s) {
-    out.put(s.tau);
-    out.put(s.phase);
-    out.put(s.box);
-    out.put(s.position);
-    out.put(s.velocity);
-    out.put(s.species);
-    out.put(s.plate_height);
-    out.put(s.plate_velocity);
-  }
-  static void load_snapshot(ArchiveReader& in, Snapshot& s) {
-    in.get(s.tau);
-    in.get(s.phase);
-    in.get(s.box);
-    in.get(s.position);
-    in.get(s.velocity);
-    in.get(s.species);
-    in.get(s.plate_height);
-    in.get(s.plate_velocity);
+  // The run protocol's own state: phase, next stops, stored snapshots,
+  // the steering log and any pending plate change.
+  template <class Archive>
+  void transfer_state(Archive& a) {
+    a.field(phase_);
+    a.field(next_sample_);
+    a.field(next_snapshot_);
+    a.sequence(snapshots_, [&](Snapshot& s) {
+      a.field(s.tau);
+      a.field(s.phase);
+      a.field(s.box);
+      a.field(s.position);
+      a.field(s.velocity);
+      a.field(s.species);
+      a.field(s.plate_height);
+      a.field(s.plate_velocity);
+    });
+    a.sequence(log_, [&](Simulation::ParameterChange& change) {
+      a.field(change.tau);
+      a.field(change.what);
+    });
+    a.field(pending_plate_);
+    a.field(pending_amplitude_);
+    a.field(pending_frequency_);
+    a.field(plate_change_time_);
   }
 
   void log(const std::string& what) { log_.push_back({tau(), what}); }
