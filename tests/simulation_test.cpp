@@ -171,6 +171,15 @@ TEST(Steering, PlateChangeWaitsForTheNextUpwardZeroCrossing) {
   EXPECT_GT(sim.min_plate_gap(), -1e-9);
 }
 
+TEST(Steering, VelocityKickPlateTakesAnyAmplitude) {
+  Spec spec = test::vibrated_binary(1000, 0.9, 2);
+  spec.system.base.model = PlateModel::velocity_kick;
+  Simulation sim(spec);
+  sim.advance_to(1.0);
+  EXPECT_NO_THROW(sim.set_plate(0.5, 2.0));
+  EXPECT_THROW(sim.set_plate(-0.1, 1.0), std::invalid_argument);
+}
+
 TEST(Memory, StaysUnderTwoHundredBytesPerParticle) {
   Spec spec = test::vibrated_binary(20000, 0.9, 1);
   spec.run.vacf_waiting_times.clear();

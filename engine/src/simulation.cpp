@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine.hpp"
@@ -56,8 +57,10 @@ Model Model::from_spec(const Spec& spec) {
   m.plate_amplitude = sys.base.amplitude;
   m.plate_frequency = sys.base.frequency;
   // Room below z = 0 for the plate, also for amplitudes raised while running.
-  m.max_amplitude = m.plate_model == PlateModel::moving ? std::max(2.0 * sys.base.amplitude, 0.5) : 0.0;
-  m.grid_bottom = -m.max_amplitude;
+  // (the velocity-kick plane stays at z = 0 whatever the amplitude)
+  const bool moving = m.plate_model == PlateModel::moving;
+  m.max_amplitude = moving ? std::max(2.0 * sys.base.amplitude, 0.5) : std::numeric_limits<double>::infinity();
+  m.grid_bottom = moving ? -m.max_amplitude : 0.0;
   const double density_for_cells = sys.number_density;
   m.cell_target = sys.cell_size > 0.0 ? sys.cell_size * m.max_diameter
                                       : default_cell_edge(density_for_cells, m.max_diameter);
@@ -183,7 +186,7 @@ class Driver {
   void set_plate(double amplitude, double frequency) {
     if (!(amplitude >= 0.0) || amplitude > model_.max_amplitude || !(frequency > 0.0)) {
       throw std::invalid_argument("plate amplitude must be in [0, " + std::to_string(model_.max_amplitude) +
-                                  "] and frequency positive");
+                                  "] (the room left below the plate) and frequency positive");
     }
     pending_amplitude_ = amplitude;
     pending_frequency_ = frequency;
