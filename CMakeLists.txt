@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GRANMIX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANMIX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GRANMIX_WITH_VIEWER "Build viewer/ (VTK 9.1, OSMesa): granmix render, figures and export" ON)
 
 if(GRANMIX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -26,6 +27,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
+if(GRANMIX_WITH_VIEWER)
+  add_subdirectory(viewer)
+endif()
 add_subdirectory(src)
 
 if(GRANMIX_BUILD_TESTS)

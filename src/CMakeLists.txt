@@ -10,6 +10,7 @@ add_library(granmix_io
   io/config.cpp
   io/h5_writer.cpp
   io/atomic_file.cpp
+  io/ensemble_writer.cpp
 )
 target_include_directories(granmix_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granmix_io PUBLIC ${HDF5_DEFINITIONS} PRIVATE GRANMIX_VERSION="${PROJECT_VERSION}")
@@ -17,10 +18,59 @@ target_link_libraries(granmix_io
   PUBLIC granmix_engine ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES}
   PRIVATE tomlplusplus::tomlplusplus granmix_warnings)
 
+# `granmix validate`: the engine on reference cases against kinetic theory.
+add_library(granmix_validate
+  validate/cases.cpp
+  validate/statistics.cpp
+  validate/report.cpp
+)
+target_include_directories(granmix_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(granmix_validate PUBLIC granmix_engine PRIVATE Threads::Threads granmix_warnings)
+
+# `granmix campaign` (and the run/progress pieces it shares with `granmix run`):
+# ensembles on all cores, or over MPI ranks when built with MPI.
+add_library(granmix_campaign
+  run_one.cpp
+  progress.cpp
+  campaign/plan.cpp
+  campaign/checkpoint.cpp
+  campaign/job.cpp
+  campaign/resume.cpp
+  campaign/aggregate.cpp
+  campaign/dispatcher.cpp
+  campaign/campaign.cpp
+)
+target_include_directories(granmix_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(granmix_campaign
+  PUBLIC granmix_io granmix_engine Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus granmix_warnings)
+find_package(MPI COMPONENTS C QUIET)
+option(GRANMIX_WITH_MPI "granmix campaign over MPI ranks under mpirun (needs libopenmpi-dev)" ${MPI_C_FOUND})
+if(GRANMIX_WITH_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "GRANMIX_WITH_MPI is ON but no MPI was found: install libopenmpi-dev or pass -DGRANMIX_WITH_MPI=OFF")
+  endif()
+  target_sources(granmix_campaign PRIVATE campaign/mpi_runner.cpp)
+  target_link_libraries(granmix_campaign PRIVATE MPI::MPI_C)
+  target_compile_definitions(granmix_campaign PRIVATE GRANMIX_WITH_MPI=1)
+endif()
+message(STATUS "granmix campaign over MPI: ${GRANMIX_WITH_MPI}")
+
 add_executable(granmix
   main.cpp
   cmd_run.cpp
   cmd_bench.cpp
-  progress.cpp
+  cmd_validate.cpp
+  cmd_campaign.cpp
 )
 target_link_libraries(granmix PRIVATE granmix_io granmix_engine CLI11::CLI11 granmix_warnings)
+target_link_libraries(granmix PRIVATE granmix_campaign)
+target_link_libraries(granmix PRIVATE granmix_validate)
+
+# `granmix render`, `figures`, `export`: headless drawing with viewer/ (VTK, OSMesa).
+if(GRANMIX_WITH_VIEWER)
+  target_sources(granmix PRIVATE
+    cmd_render.cpp cmd_figures.cpp cmd_export.cpp snapshot_file.cpp figure_input.cpp)
+  target_link_libraries(granmix PRIVATE granmix_offscreen)
+  target_compile_definitions(granmix PRIVATE GRANMIX_WITH_VIEWER=1)
+endif()

@@ -15,6 +15,7 @@
 #include "io/config.hpp"
 #include "io/h5_writer.hpp"
 #include "progress.hpp"
+#include "run_one.hpp"
 
 namespace granmix::cli {
 namespace {
@@ -36,17 +37,11 @@ const char* phase_name(Phase p) {
 bool simulate(Simulation& sim, bool quiet) {
   const RunSpec& run = sim.spec().run;
   Progress progress(quiet, -run.relax_time, run.time);
-  constexpr std::uint64_t kBatch = 200000;
-  while (!sim.finished()) {
-    if (g_interrupted) {
-      progress.finish();
-      return false;
-    }
-    sim.advance_events(kBatch);
-    progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
-  }
+  const bool done = run_to_end(
+      sim, [] { return !g_interrupted; },
+      [&] { progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions); });
   progress.finish();
-  return true;
+  return done;
 }
 
 double mean_over_last_half(const std::vector<Sample>& samples, double time, double (*get)(const Sample&)) {
@@ -148,18 +143,9 @@ int run(const RunOptions& options) {
       print_error("interrupted at tau = " + std::to_string(sim.tau()) + "; no output written");
       return kExitInterrupted;
     }
-    io::RunOutput out;
-    out.config_text = config.resolved_toml;
-    out.spec = sim.spec();
-    out.samples = sim.samples();
-    out.vacf = sim.vacf();
-    out.profiles = sim.height_profiles();
-    out.snapshots = sim.stored_snapshots();
-    out.parameter_log = sim.parameter_log();
-    out.box = sim.box();
-    out.counters = sim.counters();
-    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    out.collisions_per_second = static_cast<double>(out.counters.pair_collisions) / out.wall_seconds;
+    const io::RunOutput out = make_run_output(
+        sim, config.resolved_toml,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     io::write_run(options.output, out);
     print_summary(sim, out, options.output);
   } catch (const SpecError& e) {

@@ -34,10 +34,52 @@ struct BenchOptions {
 };
 int bench(const BenchOptions& options);
 
+// `granmix render`, `figures`, `export` (viewer/, only with GRANMIX_WITH_VIEWER).
+struct RenderOptions {
+  std::string input;  // RUN.h5 or CONFIG.toml
+  std::string out_dir;
+  std::size_t every = 1;
+  std::string size = "1280x720";
+  std::string color = "species";  // species | speed | height | energy
+  std::string camera = "front";   // front | side | top | perspective | orbit
+  std::string slab;               // "" or AXIS:CENTER:WIDTH, e.g. "y:0.5:0.1"
+  std::string mp4;
+  double fps = 25.0;
+  std::vector<std::string> overrides;  // CONFIG.toml only
+  double interval = 0.0;               // CONFIG.toml only; 0: run.snapshot_interval
+  int msaa = 4;                        // multisampling (anti-aliasing) samples, 0 = off
+  bool quiet = false;
+};
+int render(const RenderOptions& options);
+
+struct FiguresOptions {
+  std::vector<std::string> inputs;  // run files and/or ensemble files
+  std::string out_dir;
+  std::string formats = "png,pdf,svg";
+  double dpi = 200.0;
+  bool no_titles = false;
+  bool quiet = false;
+};
+int figures(const FiguresOptions& options);
+
+struct ExportOptions {
+  std::string input;
+  std::string out_dir;
+  std::string format = "vtp";  // vtp | xyz
+  std::size_t every = 1;
+  bool quiet = false;
+};
+int export_snapshots(const ExportOptions& options);
+
 // Each subcommand registers itself on the app; when it is the one given, its
 // callback runs it and stores the exit status.
 void add_run_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
+void add_validate_command(CLI::App& app, int& exit_status);
+void add_campaign_command(CLI::App& app, int& exit_status);
+void add_render_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEWER
+void add_figures_command(CLI::App& app, int& exit_status);  // GRANMIX_WITH_VIEWER
+void add_export_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEWER
 
 // Prints "granmix: error: <message>" to stderr.
 void print_error(const std::string& message);

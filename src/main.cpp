@@ -12,6 +12,13 @@ int main(int argc, char** argv) {
   int exit_status = granmix::cli::kExitOk;
   granmix::cli::add_run_command(app, exit_status);
   granmix::cli::add_bench_command(app, exit_status);
+  granmix::cli::add_validate_command(app, exit_status);
+  granmix::cli::add_campaign_command(app, exit_status);
+#ifdef GRANMIX_WITH_VIEWER
+  granmix::cli::add_render_command(app, exit_status);
+  granmix::cli::add_figures_command(app, exit_status);
+  granmix::cli::add_export_command(app, exit_status);
+#endif
   try {
     app.parse(argc, argv);  // runs the chosen subcommand's callback
   } catch (const CLI::CallForHelp& e) {

@@ -22,6 +22,13 @@ granmix_test(io_tests config_test.cpp h5_writer_test.cpp)
 target_link_libraries(io_tests PRIVATE granmix_io)
 target_compile_definitions(io_tests PRIVATE GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
+# `granmix validate`: its statistics (unit tests), and the quick validation
+# itself, the engine against kinetic theory (about half a minute on 2 cores).
+granmix_test(validate_tests validate_test.cpp)
+target_link_libraries(validate_tests PRIVATE granmix_validate)
+add_test(NAME validate_quick COMMAND $<TARGET_FILE:granmix> validate --quick --quiet)
+set_tests_properties(validate_quick PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
 # Micro-benchmarks (Google Benchmark), built but not run by ctest.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
@@ -35,3 +42,41 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -DASSETS=${PROJECT_SOURCE_DIR}/assets
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
+
+# `granmix campaign`: seeds, [ensemble], aggregation, resume after kill -9
+# (forks the real binary), checkpoints.
+granmix_test(campaign_tests campaign_test.cpp)
+target_link_libraries(campaign_tests PRIVATE granmix_campaign)
+add_dependencies(campaign_tests granmix)
+target_compile_definitions(campaign_tests PRIVATE
+  GRANMIX_BINARY="$<TARGET_FILE:granmix>"
+  GRANMIX_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/campaign_work"
+  GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# The same campaign over 2 MPI ranks and over threads: the same ensemble.h5.
+find_program(GRANMIX_H5DIFF h5diff)
+if(GRANMIX_WITH_MPI AND MPIEXEC_EXECUTABLE AND GRANMIX_H5DIFF)
+  add_test(NAME campaign_mpi COMMAND ${CMAKE_COMMAND}
+    -DGRANMIX=$<TARGET_FILE:granmix> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DH5DIFF=${GRANMIX_H5DIFF}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_mpi_work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_mpi.cmake)
+  set_tests_properties(campaign_mpi PROPERTIES TIMEOUT 300)
+endif()
+
+# viewer/ without a display (OSMesa): the context, scene and plots
+# (render_tests), and `granmix render`, `figures`, `export` as a user runs
+# them (render_cli_tests). DISPLAY is unset: nothing may need an X server.
+if(GRANMIX_WITH_VIEWER)
+  add_executable(render_tests render_test.cpp)
+  target_link_libraries(render_tests PRIVATE granmix_offscreen GTest::gtest GTest::gtest_main granmix_warnings)
+  add_executable(render_cli_tests render_cli_test.cpp)
+  target_link_libraries(render_cli_tests PRIVATE
+    granmix_offscreen granmix_campaign granmix_io GTest::gtest GTest::gtest_main granmix_warnings)
+  add_dependencies(render_cli_tests granmix)
+  target_compile_definitions(render_cli_tests PRIVATE
+    GRANMIX_BINARY="$<TARGET_FILE:granmix>"
+    GRANMIX_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_work")
+  foreach(t render_tests render_cli_tests)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT 600 ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+  endforeach()
+endif()

@@ -564,10 +564,10 @@ TEST(Config, ResolvedConfigRoundTrips) {
 TEST(Config, AssetsParse) {
   const std::filesystem::path dir = GRANMIX_ASSETS_DIR;
   const Config quick = load_config(dir / "quick.toml");
-  EXPECT_EQ(quick.spec.system.particles, 2000u);
+  EXPECT_EQ(quick.spec.system.particles, 50000u);
   EXPECT_EQ(quick.spec.system.boundary, Boundary::vibrated);
   EXPECT_EQ(quick.spec.run.sample_interval, 0.5);
-  EXPECT_EQ(quick.spec.run.vacf_waiting_times, (std::vector<double>{10, 50}));
+  EXPECT_EQ(quick.spec.run.vacf_waiting_times, (std::vector<double>{10, 50, 100, 200}));
 
   const Config paper = load_config(dir / "paper.toml");
   EXPECT_EQ(paper.spec.system.particles, 500000u);

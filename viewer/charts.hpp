@@ -3,12 +3,18 @@
 // normalised VACF per species for each waiting time, the height profiles
 // n(z) and T(z). VTK charts (vtkChartXY) in a vtkContextScene, so either
 // render context draws them and GL2PS exports them as vector files.
+//
+// Each chart is a vtkChartXY owned by Charts; add it to a vtkContextScene
+// (or a vtkContextActor's scene) of your own. update() refills all of them
+// from the data. The figures command builds its multi-run panels from the
+// same pieces (plot.hpp: Panel, fill_chart) and the builders below.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "granmix/observables.hpp"
+#include "plot.hpp"
 
 class vtkContextScene;
 class vtkChartXY;
@@ -29,16 +35,38 @@ class Charts {
  public:
   Charts();
   ~Charts();
+  Charts(const Charts&) = delete;
+  Charts& operator=(const Charts&) = delete;
   void update(const ChartData& data);
   void set_energy_scale(AxisScale scale);
+  // Fonts and line widths (1: charts about 450 pixels high). Applied at the
+  // next update().
+  void set_font_scale(double scale);
   vtkChartXY* energy() const;
   vtkChartXY* temperature_ratio() const;
+  // One chart per species; two exist before the first update(), more are
+  // made by update() when the data has more species. nullptr past the end.
   vtkChartXY* vacf(std::size_t species) const;
+  std::size_t vacf_count() const;
+  // T_a(z) per species and the number-weighted mean.
   vtkChartXY* profiles() const;
+  // n_a(z) per species.
+  vtkChartXY* density() const;
 
  private:
   struct Impl;
   Impl* impl_;
 };
+
+// The panels behind the charts, from one run's data (also used by the tests).
+Panel energy_panel(const ChartData& data, AxisScale scale);
+Panel temperature_ratio_panel(const ChartData& data);
+Panel vacf_panel(const ChartData& data, std::size_t species);
+Panel temperature_profile_panel(const ChartData& data);
+Panel density_profile_panel(const ChartData& data);
+
+// Index of the first sample at tau >= 0 (the start of the inelastic phase),
+// or 0 when there is none.
+std::size_t inelastic_start(const std::vector<Sample>& samples);
 
 }  // namespace granmix::viewer

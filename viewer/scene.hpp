@@ -3,8 +3,16 @@
 // height or kinetic energy, with a colour bar), the plate at its current
 // height, the box outline, a legend and a caption. Knows nothing of windows
 // or contexts: it fills a vtkRenderer that either render context draws.
+//
+// Spheres are drawn by vtkOpenGLSphereMapper (one screen-aligned impostor per
+// particle, ray-cast in the fragment shader with the true depth), never a
+// mesh per particle: 5 x 10^5 particles are one vertex buffer. Text sizes
+// follow the renderer's height at each render, so the same scene reads well
+// in a 640 x 480 preview and in a 3840 x 2160 frame.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,25 +35,49 @@ struct SceneOptions {
   double slab_center = 0.5;            // fraction of the box edge
   double slab_width = 0.1;             // fraction of the box edge
   double sphere_scale = 1.0;           // drawn radius / true radius
+  // Range of the colour map for speed, height and kinetic energy. When
+  // color_max <= color_min the range comes from each snapshot (speed and
+  // energy: 0 to the 99th percentile; height: the box). A movie should fix
+  // it (from its first frame) so that colours mean the same in every frame.
+  double color_min = 0.0;
+  double color_max = 0.0;
 };
 
 struct SceneInfo {
   std::vector<std::string> species_names;
   std::vector<double> masses;
   std::vector<double> diameters;
+  double plate_amplitude = 0.0;  // the camera presets frame the plate's whole travel
 };
+
+// The colour of species `a` (Okabe-Ito, colour-blind safe: blue, orange,
+// bluish green, reddish purple, ...), RGB 0-255. The legend, the figures and
+// the tests use the same values.
+std::array<unsigned char, 3> species_color(std::size_t a);
+
+// The colour-map range update() would choose for `snapshot` (see
+// SceneOptions::color_min), as {min, max}.
+std::array<double, 2> auto_color_range(const Snapshot& snapshot, const SceneInfo& info, ColorMode mode);
 
 class Scene {
  public:
   Scene();
   ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
   vtkRenderer* renderer() const;
   // Show a snapshot (positions, velocities, species, plate height).
   void update(const Snapshot& snapshot, const SceneInfo& info, const SceneOptions& options);
   void set_caption(const std::string& text);
+  // Camera presets frame the box (the last snapshot's, or a unit cube):
+  // front looks along +y, side along -x, top down -z (all three with a
+  // parallel projection, so heights can be compared across the image);
+  // reset is a perspective three-quarter view.
   void set_camera(CameraPreset preset);
   // Orbit the camera about the box centre (degrees about the vertical axis).
   void orbit(double degrees);
+  // Particles drawn by the last update() (after hiding and slab).
+  std::size_t drawn_particles() const;
 
  private:
   struct Impl;

@@ -1,0 +1,208 @@
+#include "campaign/aggregate.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "io/config.hpp"
+#include "io/h5_writer.hpp"
+
+namespace granmix::campaign {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct MeanErr {
+  std::vector<double> mean, err;
+};
+
+// Element-wise mean and standard error of the mean over the replicas, summed
+// in replica order (ensemble_writer.hpp gives the formulas).
+MeanErr mean_err(const std::vector<const std::vector<double>*>& x) {
+  MeanErr m;
+  const std::size_t R = x.size();
+  if (R == 0) return m;
+  const std::size_t n = x[0]->size();
+  m.mean.assign(n, 0.0);
+  m.err.assign(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t j = 0; j < n; ++j) {
+    double sum = 0.0;
+    for (std::size_t r = 0; r < R; ++r) sum += (*x[r])[j];
+    const double mean = sum / static_cast<double>(R);
+    m.mean[j] = mean;
+    if (R > 1) {
+      double ss = 0.0;
+      for (std::size_t r = 0; r < R; ++r) {
+        const double d = (*x[r])[j] - mean;
+        ss += d * d;
+      }
+      m.err[j] = std::sqrt(ss / static_cast<double>(R - 1)) / std::sqrt(static_cast<double>(R));
+    }
+  }
+  return m;
+}
+
+MeanErr mean_err_scalar(const std::vector<double>& x) {
+  std::vector<std::vector<double>> boxed;
+  for (double v : x) boxed.push_back({v});
+  std::vector<const std::vector<double>*> p;
+  for (const auto& b : boxed) p.push_back(&b);
+  return mean_err(p);
+}
+
+[[noreturn]] void disagree(const fs::path& a, const fs::path& b, const std::string& what) {
+  throw io::OutputError("cannot aggregate '" + b.string() + "' with '" + a.string() + "': " + what);
+}
+
+}  // namespace
+
+io::EnsemblePoint aggregate_runs(const std::vector<fs::path>& files) {
+  io::EnsemblePoint p;
+  if (files.empty()) return p;
+  p.replicas = files.size();
+  for (const fs::path& f : files)
+    if (!io::is_complete(f)) throw io::OutputError("cannot aggregate '" + f.string() + "': the run is not complete");
+
+  // Species, from the first run's config.
+  {
+    const std::string text = io::read_config_text(files[0]);
+    try {
+      const Spec spec = io::load_config_string(text, {}, files[0].string() + ":/parameters/config").spec;
+      for (const SpeciesSpec& s : spec.system.species) {
+        p.species_names.push_back(s.name);
+        p.masses.push_back(s.mass);
+      }
+    } catch (const io::ConfigError& e) {
+      throw io::OutputError("cannot read '" + files[0].string() + "': its config does not load: " + e.what());
+    }
+  }
+
+  // Observables.
+  for (const std::string& name : io::list_series(files[0])) {
+    std::vector<io::Series> s;
+    for (const fs::path& f : files) {
+      s.push_back(io::read_series(f, name));
+      const io::Series& a = s.front();
+      const io::Series& b = s.back();
+      if (b.time != a.time || b.step != a.step) disagree(files[0], f, "the sample times of " + name + " differ");
+      if (b.shape != a.shape) disagree(files[0], f, "the shape of " + name + " differs");
+    }
+    std::vector<const std::vector<double>*> v;
+    for (const io::Series& x : s) v.push_back(&x.value);
+    MeanErr m = mean_err(v);
+    io::EnsembleSeries e;
+    e.step = s[0].step;
+    e.time = s[0].time;
+    e.shape = s[0].shape;
+    e.value = std::move(m.mean);
+    e.std_error = std::move(m.err);
+    p.observables.emplace_back(name, std::move(e));
+  }
+
+  // VACF.
+  {
+    std::vector<VacfResult> v;
+    for (const fs::path& f : files) {
+      v.push_back(io::read_vacf(f));
+      const VacfResult& a = v.front();
+      const VacfResult& b = v.back();
+      if (b.waiting_times != a.waiting_times || b.lag != a.lag || b.species != a.species ||
+          b.raw.size() != a.raw.size() || b.normalized.size() != a.normalized.size())
+        disagree(files[0], f, "the VACF waiting times, lags or shapes differ");
+    }
+    bool paper = true;
+    for (const VacfResult& x : v) paper = paper && !x.paper_form.empty() && x.paper_form.size() == v[0].raw.size();
+    auto field = [&](std::vector<double> VacfResult::*member) {
+      std::vector<const std::vector<double>*> x;
+      for (const VacfResult& r : v) x.push_back(&(r.*member));
+      return mean_err(x);
+    };
+    p.vacf.mean.waiting_times = v[0].waiting_times;
+    p.vacf.mean.lag = v[0].lag;
+    p.vacf.mean.species = v[0].species;
+    p.vacf.mean.origins_used = v[0].origins_used;
+    MeanErr raw = field(&VacfResult::raw);
+    MeanErr norm = field(&VacfResult::normalized);
+    p.vacf.mean.raw = std::move(raw.mean);
+    p.vacf.raw_stderr = std::move(raw.err);
+    p.vacf.mean.normalized = std::move(norm.mean);
+    p.vacf.normalized_stderr = std::move(norm.err);
+    if (paper) {
+      MeanErr pf = field(&VacfResult::paper_form);
+      p.vacf.mean.paper_form = std::move(pf.mean);
+      p.vacf.paper_form_stderr = std::move(pf.err);
+    }
+  }
+
+  // Height profiles.
+  {
+    std::vector<HeightProfiles> h;
+    for (const fs::path& f : files) {
+      h.push_back(io::read_profiles(f));
+      const HeightProfiles& a = h.front();
+      const HeightProfiles& b = h.back();
+      if (b.z != a.z || b.density.size() != a.density.size() || b.temperature.size() != a.temperature.size() ||
+          b.temperature_total.size() != a.temperature_total.size())
+        disagree(files[0], f, "the height profiles' bins differ");
+    }
+    auto field = [&](std::vector<double> HeightProfiles::*member) {
+      std::vector<const std::vector<double>*> x;
+      for (const HeightProfiles& r : h) x.push_back(&(r.*member));
+      return mean_err(x);
+    };
+    HeightProfiles& m = p.profiles.mean;
+    m.z = h[0].z;
+    m.bin_width = h[0].bin_width;
+    m.samples = h[0].samples;
+    MeanErr d = field(&HeightProfiles::density);
+    MeanErr t = field(&HeightProfiles::temperature);
+    MeanErr tt = field(&HeightProfiles::temperature_total);
+    m.density = std::move(d.mean);
+    p.profiles.density_stderr = std::move(d.err);
+    m.temperature = std::move(t.mean);
+    p.profiles.temperature_stderr = std::move(t.err);
+    m.temperature_total = std::move(tt.mean);
+    p.profiles.temperature_total_stderr = std::move(tt.err);
+    std::vector<double> t0, lambda;
+    for (const HeightProfiles& r : h) {
+      t0.push_back(r.fit_t0);
+      lambda.push_back(r.fit_lambda);
+    }
+    const MeanErr a = mean_err_scalar(t0);
+    const MeanErr b = mean_err_scalar(lambda);
+    m.fit_t0 = a.mean[0];
+    p.profiles.fit_t0_stderr = a.err[0];
+    m.fit_lambda = b.mean[0];
+    m.fit_lambda_stderr = b.err[0];
+  }
+  return p;
+}
+
+io::EnsembleOutput aggregate_plan(const Plan& plan) {
+  io::EnsembleOutput out;
+  out.campaign_text = plan.campaign_toml();
+  for (const SweepAxis& a : plan.ensemble.sweep) out.keys.push_back(a.key);
+  out.replicas = plan.ensemble.replicas;
+  out.seeds = plan.seeds;
+  for (const GridPoint& gp : plan.points) {
+    std::vector<fs::path> files;
+    for (std::size_t r = 0; r < plan.ensemble.replicas; ++r) files.push_back(plan.run(gp.index, r).file);
+    io::EnsemblePoint p = aggregate_runs(files);
+    p.label = gp.label;
+    p.value_text = gp.values;
+    for (const std::string& v : gp.values) p.values.push_back(numeric_value(v).value_or(std::nan("")));
+    p.seeds = plan.seeds;
+    for (const fs::path& f : files) p.files.push_back(fs::relative(f, plan.dir).generic_string());
+    p.config_text = gp.config.resolved_toml;
+    out.points.push_back(std::move(p));
+  }
+  return out;
+}
+
+fs::path write_plan_ensemble(const Plan& plan) {
+  const fs::path out = plan.dir / "ensemble.h5";
+  io::write_ensemble(out, aggregate_plan(plan));
+  return out;
+}
+
+}  // namespace granmix::campaign

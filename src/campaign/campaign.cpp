@@ -1,0 +1,235 @@
+// `granmix campaign` on one machine, and the pieces the MPI driver shares.
+#include "campaign/campaign.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "campaign/aggregate.hpp"
+#include "campaign/mpi.hpp"
+#include "commands.hpp"
+#include "io/atomic_file.hpp"
+#include "progress.hpp"
+
+namespace granmix::campaign {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop.load()) {  // the second one: stop now
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop.store(true);
+}
+
+int env_int(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return 0;
+  char* end = nullptr;
+  const long x = std::strtol(v, &end, 10);
+  return end && *end == '\0' && x > 0 ? static_cast<int>(x) : 0;
+}
+
+std::string plural(std::size_t n, const char* word) {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+}  // namespace
+
+#ifndef GRANMIX_WITH_MPI
+bool mpi_available() { return false; }
+int run_campaign_mpi(const CampaignOptions&) {
+  print_error("this granmix was built without MPI");
+  return cli::kExitBadInput;
+}
+#endif
+
+void print_error(const std::string& message) {
+  std::fflush(stdout);
+  std::fprintf(stderr, "granmix: error: %s\n", message.c_str());
+  std::fflush(stderr);
+}
+
+std::atomic<bool>& stop_requested() { return g_stop; }
+
+void install_stop_handlers() {
+  static_assert(std::atomic<bool>::is_always_lock_free);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+int launcher_world_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    if (const int n = env_int(name)) return n;
+  }
+  if (std::getenv("PMIX_RANK")) {
+    if (const int n = env_int("SLURM_NTASKS")) return n;
+  }
+  return 1;
+}
+
+int load_plan(const CampaignOptions& o, std::optional<Plan>& plan, bool report) {
+  try {
+    if (o.output.empty()) throw CampaignError({"no output directory given (-o DIR)"});
+    std::error_code ec;
+    if (fs::exists(o.output, ec) && !fs::is_directory(o.output, ec))
+      throw CampaignError({"the output " + o.output + " exists and is not a directory"});
+    if (!(o.checkpoint_every >= 0)) throw CampaignError({"--checkpoint-every must be zero or positive"});
+    if (o.jobs < 0) throw CampaignError({"--jobs must be positive"});
+    plan.emplace(make_plan(o.config, o.overrides, o.output));
+  } catch (const io::ConfigError& e) {
+    if (report) print_error(e.what());
+    return cli::kExitBadInput;
+  } catch (const CampaignError& e) {
+    if (report) print_error(e.what());
+    return cli::kExitBadInput;
+  }
+  return cli::kExitOk;
+}
+
+int prepare_campaign(const Plan& plan, std::optional<DirectoryLock>& lock, std::vector<RunState>& state) {
+  try {
+    lock.emplace(plan.dir);
+    state = scan_runs(plan);
+    prepare_directory(plan);
+  } catch (const CampaignError& e) {
+    print_error(e.what());
+    return cli::kExitBadInput;
+  }
+  return cli::kExitOk;
+}
+
+void print_start(const Plan& plan, const std::vector<RunState>& state, const std::string& workers) {
+  std::size_t done = 0, ckpt = 0;
+  for (RunState s : state) {
+    done += s == RunState::done;
+    ckpt += s == RunState::checkpointed;
+  }
+  const std::size_t todo = state.size() - done;
+  std::string line = "granmix campaign: " + plural(plan.points.size(), "grid point") + " x " +
+                     plural(plan.ensemble.replicas, "replica") + " = " + plural(plan.runs.size(), "run") + " in " +
+                     plan.dir.string() + "; ";
+  if (done) line += std::to_string(done) + " already done, ";
+  line += std::to_string(todo) + " to run";
+  if (ckpt) line += " (" + std::to_string(ckpt) + " from " + (ckpt == 1 ? "its checkpoint" : "their checkpoints") + ")";
+  if (todo) line += " on " + workers;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+int finish_campaign(const Plan& plan, Dispatcher& dispatcher, bool interrupted) {
+  dispatcher.close_display();
+  const Dispatcher::Summary s = dispatcher.summary();
+  const std::string counts = std::to_string(s.done) + "/" + std::to_string(s.total) + " runs done";
+  const std::string again = "run the same command again to ";
+  if (interrupted) {
+    print_error("interrupted; " + counts + " (" + again + "resume: finished runs are kept)");
+    return cli::kExitInterrupted;
+  }
+  if (s.failed) {
+    print_error(plural(s.failed, "run") + " failed (see above); " + counts + "; " + again +
+                     "retry them (" + (plan.dir / "ensemble.h5").string() + " is written when every run is done)");
+    return cli::kExitFailure;
+  }
+  if (s.done != s.total) {
+    print_error(counts + "; " + again + "finish the campaign");
+    return cli::kExitFailure;
+  }
+  fs::path out;
+  try {
+    out = write_plan_ensemble(plan);
+  } catch (const io::OutputError& e) {
+    print_error(std::string("cannot aggregate the campaign: ") + e.what());
+    return cli::kExitFailure;
+  }
+  std::printf("granmix campaign: %s (%zu now, %zu before) in %s wall, %s of run time\n", counts.c_str(),
+              s.done - s.done_before, s.done_before, cli::format_duration(s.wall_seconds).c_str(),
+              cli::format_duration(s.run_seconds).c_str());
+  std::printf("  ensemble    %s\n", out.string().c_str());
+  std::fflush(stdout);
+  return cli::kExitOk;
+}
+
+int print_dry_run(const Plan& plan) {
+  std::vector<RunState> state(plan.runs.size(), RunState::todo);
+  std::error_code ec;
+  if (fs::is_directory(plan.dir, ec)) {
+    try {
+      state = scan_runs(plan);
+    } catch (const CampaignError& e) {
+      print_error(e.what());
+      return cli::kExitBadInput;
+    }
+  }
+  std::printf("granmix campaign (dry run): %s x %s = %s in %s\n", plural(plan.points.size(), "grid point").c_str(),
+              plural(plan.ensemble.replicas, "replica").c_str(), plural(plan.runs.size(), "run").c_str(),
+              plan.dir.string().c_str());
+  std::size_t width = 5;
+  for (const GridPoint& p : plan.points) width = std::max(width, p.label.size());
+  std::printf("  %-5s %-*s %-8s %-20s %s\n", "run", static_cast<int>(width), "point", "replica", "seed", "state");
+  for (const RunPlan& r : plan.runs) {
+    const char* s = state[r.index] == RunState::done ? "done"
+                    : state[r.index] == RunState::checkpointed ? "checkpointed"
+                                                                : "to do";
+    std::printf("  %-5zu %-*s %-8zu %-20llu %s\n", r.index, static_cast<int>(width), r.label.c_str(), r.replica,
+                static_cast<unsigned long long>(r.seed), s);
+  }
+  return cli::kExitOk;
+}
+
+int run_campaign_threads(const CampaignOptions& o) {
+  std::optional<Plan> plan;
+  if (const int rc = load_plan(o, plan, true)) return rc;
+  if (o.dry_run) return print_dry_run(*plan);
+  std::optional<DirectoryLock> lock;
+  std::vector<RunState> state;
+  if (const int rc = prepare_campaign(*plan, lock, state)) return rc;
+
+  Dispatcher dispatcher(*plan, state, !o.quiet);
+  const std::size_t todo = dispatcher.queued();
+  std::size_t threads = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : std::thread::hardware_concurrency();
+  threads = std::max<std::size_t>(1, std::min(threads, todo));
+  print_start(*plan, state, plural(threads, "thread"));
+
+  install_stop_handlers();
+  JobOptions job;
+  job.checkpoint_every = o.checkpoint_every;
+  job.stop = &stop_requested();
+  bool stopped = false;
+  {
+    WorkerPool pool(*plan, dispatcher, todo ? threads : 0, job);
+    while (pool.running()) {
+      if (stop_requested().load() && !stopped) {
+        dispatcher.stop();
+        stopped = true;
+      }
+      dispatcher.tick();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  return finish_campaign(*plan, dispatcher, stopped || stop_requested().load());
+}
+
+int run_campaign(const CampaignOptions& o) {
+  const int world = launcher_world_size();
+  if (world > 1) {
+    if (!mpi_available()) {
+      print_error("started by an MPI launcher with " + std::to_string(world) +
+                       " processes, but this granmix was built without MPI (configure with "
+                       "-DGRANMIX_WITH_MPI=ON and libopenmpi-dev installed); run it without mpirun to use threads");
+      return cli::kExitBadInput;
+    }
+    return run_campaign_mpi(o);
+  }
+  return run_campaign_threads(o);
+}
+
+}  // namespace granmix::campaign

@@ -1,0 +1,47 @@
+// One run of a campaign: simulate its config to its run file, with
+// checkpoints every so often, continuing from a checkpoint when one is there.
+// Single-threaded; several runs may execute at once in different threads
+// (they share nothing).
+#pragma once
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "campaign/plan.hpp"
+#include "granmix/simulation.hpp"
+
+namespace granmix::campaign {
+
+struct RunResult {
+  enum class Status { done, failed, interrupted };
+  Status status = Status::failed;
+  double wall_seconds = 0.0;  // all the time spent on the run, before a checkpoint included
+  double collisions_per_second = 0.0;
+  bool resumed = false;  // continued from a checkpoint
+  double resumed_at_tau = NAN;
+  double stopped_at_tau = NAN;      // interrupted runs
+  bool checkpoint_saved = false;    // interrupted runs: a checkpoint holds their progress
+  std::string message;              // why it failed; warnings (a checkpoint ignored, ...)
+};
+
+struct JobOptions {
+  // Seconds of wall time between checkpoints; 0 or less: none (but one is
+  // still written when the run is interrupted).
+  double checkpoint_every = 600.0;
+  // Set (by a signal handler) to stop: the run writes a checkpoint and
+  // returns Status::interrupted.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+// Runs `run` to its file (io::write_run, atomic) and removes its checkpoint.
+// `progress` (may be empty) gets the fraction done, 0..1, after every batch
+// of events. Never throws: failures come back as Status::failed.
+RunResult execute_run(const RunPlan& run, const JobOptions& options,
+                      const std::function<void(double fraction)>& progress);
+
+// The fraction of a run's simulated time (relaxation + inelastic phase) done.
+double run_fraction(const Simulation& sim);
+
+}  // namespace granmix::campaign

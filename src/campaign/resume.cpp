@@ -1,0 +1,145 @@
+#include "campaign/resume.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/h5_writer.hpp"
+
+namespace granmix::campaign {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool complete(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  try {
+    return io::is_complete(file);
+  } catch (const io::OutputError&) {
+    return false;  // not HDF5, truncated: redo
+  }
+}
+
+bool is_temporary(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.find(".partial-") != std::string::npos || name.rfind(".granmix-write-test-", 0) == 0;
+}
+
+void remove_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file(ec) && is_temporary(it->path())) fs::remove(it->path(), ec);
+  }
+}
+
+}  // namespace
+
+std::vector<RunState> scan_runs(const Plan& plan) {
+  std::vector<RunState> state(plan.runs.size(), RunState::todo);
+  std::vector<std::string> problems;
+  std::error_code ec;
+  for (const RunPlan& run : plan.runs) {
+    if (complete(run.file)) {
+      std::string found;
+      try {
+        const std::string text = io::read_config_text(run.file);
+        found = canonical_config(io::load_config_string(text, {}, run.file.string()).spec);
+      } catch (const std::exception& e) {
+        problems.push_back(run.file.string() + ": a complete run file whose config cannot be read (" + e.what() + ")");
+        continue;
+      }
+      if (found != canonical_config(run.config.spec)) {
+        // Name the first line that differs.
+        std::istringstream a(found), b(canonical_config(run.config.spec));
+        std::string la, lb;
+        while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+        }
+        problems.push_back(run.file.string() + ": made with a different config (it has '" + la + "', this campaign '" +
+                           lb + "')");
+        continue;
+      }
+      state[run.index] = RunState::done;
+    } else if (fs::exists(run.checkpoint, ec)) {
+      state[run.index] = RunState::checkpointed;
+    }
+  }
+  if (!problems.empty()) {
+    problems.push_back("the directory " + plan.dir.string() +
+                       " holds runs of a different campaign: choose another -o directory, or remove those files");
+    throw CampaignError(problems);
+  }
+  return state;
+}
+
+void prepare_directory(const Plan& plan) {
+  std::error_code ec;
+  fs::create_directories(plan.dir / "runs", ec);
+  if (ec) throw CampaignError({"cannot create " + (plan.dir / "runs").string() + ": " + ec.message()});
+  for (const GridPoint& p : plan.points) {
+    const fs::path d = plan.dir / "runs" / p.label;
+    fs::create_directories(d, ec);
+    if (ec) throw CampaignError({"cannot create " + d.string() + ": " + ec.message()});
+    remove_temporaries(d);
+  }
+  remove_temporaries(plan.dir);
+  const fs::path toml = plan.dir / "campaign.toml";
+  try {
+    io::check_output_writable(toml);
+    io::AtomicFile atomic(toml);
+    {
+      std::ofstream out(atomic.temp_path(), std::ios::binary | std::ios::trunc);
+      out << plan.campaign_toml();
+      out.close();
+      if (!out) throw io::OutputError("cannot write " + toml.string());
+    }
+    atomic.commit();
+  } catch (const io::OutputError& e) {
+    throw CampaignError({e.what()});
+  }
+}
+
+DirectoryLock::DirectoryLock(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw CampaignError({"cannot create the output directory " + dir.string() + ": " + ec.message()});
+  if (!fs::is_directory(dir, ec)) throw CampaignError({"the output " + dir.string() + " is not a directory"});
+  const fs::path lock = dir / ".campaign.lock";
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw CampaignError({"cannot write in the output directory " + dir.string() + ": " + std::strerror(errno)});
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[256] = {};
+    if (::pread(fd_, buf, sizeof buf - 1, 0) > 0) holder = buf;
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw CampaignError({"another campaign is running in " + dir.string() +
+                           (holder.empty() ? "" : " (" + holder + ")") + "; wait for it or use another -o directory"});
+    throw CampaignError({"cannot lock " + lock.string() + ": " + std::strerror(err)});
+  }
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::string who = "pid " + std::to_string(::getpid()) + " on " + host + "\n";
+  if (::ftruncate(fd_, 0) == 0) {
+    [[maybe_unused]] const ssize_t n = ::pwrite(fd_, who.data(), who.size(), 0);
+  }
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
+}
+
+}  // namespace granmix::campaign

@@ -1,0 +1,244 @@
+// `granmix export`: a run's particle snapshots for ParaView (VTK XML
+// PolyData, one .vtp per snapshot, and a .pvd time series) or for OVITO
+// (extended XYZ, every frame in one .xyz file).
+#include <CLI/CLI.hpp>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "io/atomic_file.hpp"
+#include "render_common.hpp"
+#include "snapshot_file.hpp"
+
+namespace granmix::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfValues(1);
+  a->SetValue(0, value);
+  return a;
+}
+
+// One snapshot as PolyData: points with a vertex each (so that ParaView's
+// Surface and Points representations show them; Point Gaussian with the
+// `radius` array draws them as spheres).
+void write_vtp(const Snapshot& s, const Spec& spec, const fs::path& out) {
+  const std::size_t n = s.species.size();
+  const auto N = static_cast<vtkIdType>(n);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(N);
+  vtkNew<vtkUnsignedCharArray> species;
+  species->SetName("species");
+  species->SetNumberOfValues(N);
+  vtkNew<vtkDoubleArray> mass, diameter, radius, velocity;
+  mass->SetName("mass");
+  diameter->SetName("diameter");
+  radius->SetName("radius");
+  velocity->SetName("velocity");
+  velocity->SetNumberOfComponents(3);
+  mass->SetNumberOfValues(N);
+  diameter->SetNumberOfValues(N);
+  radius->SetNumberOfValues(N);
+  velocity->SetNumberOfTuples(N);
+  const auto& sp = spec.system.species;
+  for (vtkIdType i = 0; i < N; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    points->SetPoint(i, s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]);
+    velocity->SetTuple3(i, s.velocity[3 * k], s.velocity[3 * k + 1], s.velocity[3 * k + 2]);
+    const std::uint8_t a = s.species[k];
+    species->SetValue(i, a);
+    const double m = a < sp.size() ? sp[a].mass : 1.0, d = a < sp.size() ? sp[a].diameter : 1.0;
+    mass->SetValue(i, m);
+    diameter->SetValue(i, d);
+    radius->SetValue(i, 0.5 * d);
+  }
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(N + 1);
+  connectivity->SetNumberOfValues(N);
+  for (vtkIdType i = 0; i <= N; ++i) offsets->SetValue(i, i);
+  for (vtkIdType i = 0; i < N; ++i) connectivity->SetValue(i, i);
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(offsets, connectivity);
+
+  vtkNew<vtkPolyData> pd;
+  pd->SetPoints(points);
+  pd->SetVerts(verts);
+  pd->GetPointData()->AddArray(species);
+  pd->GetPointData()->AddArray(mass);
+  pd->GetPointData()->AddArray(diameter);
+  pd->GetPointData()->AddArray(radius);
+  pd->GetPointData()->AddArray(velocity);
+  pd->GetPointData()->SetActiveScalars("species");
+  pd->GetPointData()->SetActiveVectors("velocity");
+  // ParaView reads TimeValue as the time of the data set.
+  pd->GetFieldData()->AddArray(scalar_field("TimeValue", s.tau));
+  pd->GetFieldData()->AddArray(scalar_field("plate_height", s.plate_height));
+  pd->GetFieldData()->AddArray(scalar_field("plate_velocity", s.plate_velocity));
+  vtkNew<vtkDoubleArray> box;
+  box->SetName("box");
+  box->SetNumberOfValues(3);
+  for (int d = 0; d < 3; ++d) box->SetValue(d, s.box[static_cast<std::size_t>(d)]);
+  pd->GetFieldData()->AddArray(box);
+
+  io::AtomicFile file(out);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(pd);
+  writer->SetFileName(file.temp_path().string().c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();  // raw binary
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+    throw io::OutputError("cannot write '" + out.string() + "'");
+  file.commit();
+}
+
+void write_text_atomically(const fs::path& out, const std::string& text) {
+  io::AtomicFile file(out);
+  {
+    std::ofstream f(file.temp_path(), std::ios::binary);
+    f << text;
+    if (!f) throw io::OutputError("cannot write '" + out.string() + "'");
+  }
+  file.commit();
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The comment line of an extended-XYZ frame (OVITO, ASE): the cell, its
+// periodicity, the columns, and the frame's time and plate.
+std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"0 0 0\" "
+                "Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1 Time=%.17g pbc=\"%c %c %c\" "
+                "plate_height=%.17g plate_velocity=%.17g",
+                s.box[0], s.box[1], s.box[2], s.tau, periodic[0] ? 'T' : 'F', periodic[1] ? 'T' : 'F',
+                periodic[2] ? 'T' : 'F', s.plate_height, s.plate_velocity);
+  return buf;
+}
+
+}  // namespace
+
+int export_snapshots(const ExportOptions& o) {
+  if (o.format != "vtp" && o.format != "xyz") {
+    print_error("--format must be vtp (ParaView) or xyz (OVITO), got '" + o.format + "'");
+    return kExitBadInput;
+  }
+  if (o.every < 1) {
+    print_error("--every must be at least 1");
+    return kExitBadInput;
+  }
+  std::unique_ptr<SnapshotFile> file;
+  try {
+    file = std::make_unique<SnapshotFile>(o.input);
+    make_output_dir(o.out_dir);
+  } catch (const io::OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+  const Spec& spec = file->spec();
+  const std::string stem = fs::path(o.input).stem().string();
+  const fs::path dir = o.out_dir;
+  std::size_t frames = 0;
+  try {
+    if (o.format == "vtp") {
+      std::string pvd =
+          "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+          "  <Collection>\n";
+      for (std::size_t k = 0; k < file->frames(); k += o.every) {
+        const Snapshot s = file->read(k);
+        char name[64];
+        std::snprintf(name, sizeof name, "_%05zu.vtp", k);
+        const std::string leaf = stem + name;
+        write_vtp(s, spec, dir / leaf);
+        pvd += "    <DataSet timestep=\"" + num(s.tau, "%.17g") + "\" group=\"\" part=\"0\" file=\"" +
+               xml_escape(leaf) + "\"/>\n";
+        ++frames;
+      }
+      pvd += "  </Collection>\n</VTKFile>\n";
+      write_text_atomically(dir / (stem + ".pvd"), pvd);
+      if (!o.quiet)
+        std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView\n", frames,
+                    grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),
+                    (dir / (stem + ".pvd")).string().c_str());
+    } else {
+      const fs::path out = dir / (stem + ".xyz");
+      io::AtomicFile af(out);
+      {
+        std::FILE* f = std::fopen(af.temp_path().c_str(), "wb");
+        if (!f) throw io::OutputError("cannot write '" + out.string() + "'");
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, std::fclose);
+        std::vector<char> buffer(1 << 20);
+        std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
+        const auto& sp = spec.system.species;
+        for (std::size_t k = 0; k < file->frames(); k += o.every) {
+          const Snapshot s = file->read(k);
+          std::fprintf(f, "%zu\n%s\n", s.species.size(), xyz_header(s, file->periodic()).c_str());
+          for (std::size_t i = 0; i < s.species.size(); ++i) {
+            const std::uint8_t a = s.species[i];
+            const std::string& name = a < sp.size() ? sp[a].name : std::string("X");
+            const double m = a < sp.size() ? sp[a].mass : 1.0, d = a < sp.size() ? sp[a].diameter : 1.0;
+            std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", name.c_str(), s.position[3 * i],
+                         s.position[3 * i + 1], s.position[3 * i + 2], s.velocity[3 * i], s.velocity[3 * i + 1],
+                         s.velocity[3 * i + 2], m, 0.5 * d);
+          }
+          ++frames;
+        }
+        if (std::fflush(f) != 0 || std::ferror(f)) throw io::OutputError("cannot write '" + out.string() + "'");
+      }
+      af.commit();
+      if (!o.quiet)
+        std::printf("granmix export: %zu frames of %s particles to %s (extended XYZ, for OVITO)\n", frames,
+                    grouped(file->particles()).c_str(), out.string().c_str());
+    }
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+void add_export_command(CLI::App& app, int& exit_status) {
+  auto o = std::make_shared<ExportOptions>();
+  auto* cmd = app.add_subcommand("export", "Write a run's particle snapshots for ParaView (.vtp + .pvd) or OVITO (.xyz)");
+  cmd->add_option("input", o->input, "RUN.h5 with particle snapshots")->required();
+  cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();
+  cmd->add_option("--format", o->format, "vtp (VTK XML PolyData + .pvd, ParaView) or xyz (extended XYZ, OVITO); default vtp");
+  cmd->add_option("--every", o->every, "Export every K-th snapshot (default 1)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No summary");
+  cmd->callback([o, &exit_status] { exit_status = export_snapshots(*o); });
+}
+
+}  // namespace granmix::cli

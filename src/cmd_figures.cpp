@@ -1,0 +1,459 @@
+// `granmix figures`: the paper's figures (and the ones it lacks) from runs
+// or a campaign's ensemble, as PNG and as vector PDF and SVG, drawn headless
+// with the charts of the live viewer.
+//
+//   fig1_energy_semilog   E(tau)/E(0), semi-log, one curve per e (paper Fig. 1)
+//   fig2_energy_loglog    the same on log-log axes (paper Fig. 2)
+//   fig3_vacf             A(tau_w, tau) for each waiting time, a panel per e
+//                         and species, e < 0.875 (paper Fig. 3: e = 0.80, 0.85)
+//   fig4_vacf             the same for e >= 0.875 (paper Fig. 4: 0.90, 0.95)
+//   fig5_temperature_ratio  T_A/T_B against tau, and its steady value against e
+//                         beside the Garzo-Dufty HCS prediction
+//   fig6_height_profiles  T(z) with the fit T0 exp(-lambda z), and n(z)
+// A figure with no data (fig3 when every e is >= 0.875, ...) is not written.
+// With one input point the energy and profile figures also show each species.
+// Ensemble inputs get shaded bands (lines) or error bars (points) of one
+// standard error over the replicas.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "charts.hpp"
+#include "commands.hpp"
+#include "figure_input.hpp"
+#include "granmix/theory.hpp"
+#include "io/atomic_file.hpp"
+#include "offscreen_window.hpp"
+#include "plot.hpp"
+#include "render_common.hpp"
+#include "style.hpp"
+
+namespace granmix::cli {
+namespace fs = std::filesystem;
+using viewer::Curve;
+using viewer::Figure;
+using viewer::LegendCorner;
+using viewer::LineStyle;
+using viewer::Panel;
+using viewer::style::greek;
+
+namespace {
+
+const std::string kTau = greek("tau");
+
+std::size_t first_inelastic(const FigurePoint& p) {
+  for (std::size_t i = 0; i < p.time.size(); ++i)
+    if (p.time[i] >= 0.0) return i;
+  return 0;
+}
+
+double end_time(const std::vector<FigurePoint>& points) {
+  double t = 0.0;
+  for (const FigurePoint& p : points)
+    if (!p.time.empty()) t = std::max(t, p.time.back());
+  return t;
+}
+
+std::string species_label(const FigurePoint& p, std::size_t a) {
+  std::string s = "species " + (a < p.species.size() ? p.species[a] : std::to_string(a));
+  if (a < p.masses.size()) s += " (m = " + num(p.masses[a]) + ")";
+  return s;
+}
+
+// ---- Figs. 1 and 2: E(tau)/E(0) --------------------------------------------
+
+Panel energy_panel(const std::vector<FigurePoint>& points, bool loglog) {
+  Panel panel;
+  panel.x_label = kTau;
+  panel.y_label = "E(" + kTau + ") / E(0)";
+  panel.log_y = true;
+  panel.log_x = loglog;
+  panel.legend = loglog ? LegendCorner::bottom_left : LegendCorner::top_right;
+  const bool one = points.size() == 1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    if (p.time.empty()) continue;
+    const std::size_t i0 = first_inelastic(p), S = p.species_count();
+    const double e0 = p.kinetic_energy_total[i0];
+    Curve total{one ? "total, " + p.label : p.label, {}, {}, {}, one ? viewer::style::kBlack : viewer::style::series(i)};
+    for (std::size_t k = i0; k < p.time.size(); ++k) {
+      total.x.push_back(p.time[k]);
+      total.y.push_back(p.kinetic_energy_total[k] / e0);
+      if (!p.kinetic_energy_total_err.empty()) total.error.push_back(p.kinetic_energy_total_err[k] / e0);
+    }
+    panel.curves.push_back(std::move(total));
+    if (one && S > 1) {
+      for (std::size_t a = 0; a < S; ++a) {
+        const double ea0 = p.kinetic_energy[i0 * S + a];
+        if (!(ea0 > 0.0)) continue;
+        Curve c{"species " + p.species[a], {}, {}, {}, viewer::style::species(a), LineStyle::dashed};
+        for (std::size_t k = i0; k < p.time.size(); ++k) {
+          c.x.push_back(p.time[k]);
+          c.y.push_back(p.kinetic_energy[k * S + a] / ea0);
+          if (!p.kinetic_energy_err.empty()) c.error.push_back(p.kinetic_energy_err[k * S + a] / ea0);
+        }
+        panel.curves.push_back(std::move(c));
+      }
+    }
+  }
+  return panel;
+}
+
+// ---- Figs. 3 and 4: the VACF -------------------------------------------------
+
+Panel vacf_panel(const FigurePoint& p, std::size_t a, double x_max) {
+  Panel panel;
+  panel.title = p.label + ", " + species_label(p, a);
+  panel.x_label = kTau;
+  panel.y_label = "A(" + kTau + "_w, " + kTau + ")";
+  panel.x_min = 0.0;
+  panel.x_max = x_max;
+  const VacfResult& v = p.vacf;
+  double y_lo = 0.0;
+  for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
+    Curve c{kTau + "_w = " + num(v.waiting_times[w], "%g"), {}, {}, {}, viewer::style::series(w)};
+    for (std::size_t k = 0; k < v.lag.size(); ++k) {
+      const double y = v.at(v.normalized, w, k, a);
+      if (!std::isfinite(y)) continue;
+      c.x.push_back(v.waiting_times[w] + v.lag[k]);
+      c.y.push_back(y);
+      y_lo = std::min(y_lo, y);
+      if (!p.vacf_normalized_err.empty()) c.error.push_back(v.at(p.vacf_normalized_err, w, k, a));
+    }
+    if (!c.x.empty()) panel.curves.push_back(std::move(c));
+  }
+  panel.y_min = std::min(-0.1, std::floor(y_lo * 10.0) / 10.0);
+  panel.y_max = 1.05;
+  return panel;
+}
+
+// ---- Fig. 5: non-equipartition ---------------------------------------------
+
+struct MeanError {
+  double mean = NAN, error = NAN;
+};
+
+// Mean of T_A/T_B over the second half of the inelastic phase, with the
+// standard error from 10 blocks (the samples are correlated in time).
+MeanError steady_ratio(const FigurePoint& p) {
+  if (p.time.empty()) return {};
+  const double t_end = p.time.back();
+  std::vector<double> v;
+  for (std::size_t k = 0; k < p.time.size(); ++k)
+    if (p.time[k] >= 0.5 * t_end && std::isfinite(p.temperature_ratio[k])) v.push_back(p.temperature_ratio[k]);
+  if (v.empty()) return {};
+  MeanError r;
+  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  const std::size_t blocks = std::min<std::size_t>(10, v.size());
+  if (blocks < 2) return r;
+  std::vector<double> means(blocks, 0.0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t lo = b * v.size() / blocks, hi = (b + 1) * v.size() / blocks;
+    for (std::size_t k = lo; k < hi; ++k) means[b] += v[k];
+    means[b] /= static_cast<double>(hi - lo);
+  }
+  double ss = 0.0;
+  for (double m : means) ss += (m - r.mean) * (m - r.mean);
+  r.error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
+  return r;
+}
+
+std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& points, std::string* note) {
+  const FigurePoint& p0 = points.front();
+  const std::string ylab = "T_" + p0.species[0] + " / T_" + p0.species[1];
+  Panel in_time;
+  in_time.title = "(a) in time";
+  in_time.x_label = kTau;
+  in_time.y_label = ylab;
+  in_time.x_min = 0.0;
+  in_time.x_max = end_time(points);
+  in_time.legend = points.size() > 1 ? LegendCorner::bottom_right : LegendCorner::none;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    Curve c{p.label, {}, {}, {}, viewer::style::series(i)};
+    for (std::size_t k = first_inelastic(p); k < p.time.size(); ++k) {
+      c.x.push_back(p.time[k]);
+      c.y.push_back(p.temperature_ratio[k]);
+      if (!p.temperature_ratio_err.empty()) c.error.push_back(p.temperature_ratio_err[k]);
+    }
+    in_time.curves.push_back(std::move(c));
+  }
+
+  Panel against_e;
+  against_e.title = "(b) steady state against e";
+  against_e.x_label = "coefficient of restitution e";
+  against_e.y_label = ylab;
+  against_e.legend = LegendCorner::top_right;
+  double e_min = 1.0;
+  Curve sim{"simulation, " + kTau + " > " + kTau + "_end / 2", {}, {}, {}, viewer::style::kBlack};
+  sim.markers = true;
+  for (const FigurePoint& p : points) {
+    const MeanError r = steady_ratio(p);
+    if (!std::isfinite(r.mean)) continue;
+    sim.x.push_back(p.e);
+    sim.y.push_back(r.mean);
+    sim.error.push_back(std::isfinite(r.error) ? r.error : 0.0);
+    e_min = std::min(e_min, p.e);
+  }
+  // Garzo & Dufty (1999): the homogeneous cooling state of the same mixture
+  // (composition, masses, sizes, mean density) with e_ij = e for every pair.
+  const SystemSpec& sys = p0.spec.system;
+  const double lo = std::clamp(std::min(0.7, e_min - 0.05), 0.3, 0.95);
+  Curve gd{"Garz\xc3\xb3-Dufty HCS (Enskog)", {}, {}, {}, viewer::style::series(1)};
+  try {
+    for (int k = 0; k <= 80; ++k) {
+      const double e = lo + (1.0 - lo) * k / 80.0;
+      const auto mix = theory::binary_mixture(sys.number_density, sys.species[0].fraction, sys.species[0].diameter,
+                                              sys.species[1].diameter, sys.species[0].mass, sys.species[1].mass, e,
+                                              e, e);
+      gd.x.push_back(e);
+      gd.y.push_back(theory::hcs_temperature_ratio(mix));
+    }
+  } catch (const std::exception& ex) {
+    *note = std::string("fig5: no Garzo-Dufty curve (") + ex.what() + ")";
+    gd.x.clear();
+    gd.y.clear();
+  }
+  against_e.x_min = lo;
+  against_e.x_max = 1.0;
+  if (!gd.x.empty()) against_e.curves.push_back(std::move(gd));
+  against_e.curves.push_back(std::move(sim));
+  return {in_time, against_e};
+}
+
+// ---- Fig. 6: height profiles ---------------------------------------------------
+
+std::vector<Panel> profile_panels(const std::vector<FigurePoint>& points) {
+  const std::string z = "z / " + greek("sigma");
+  Panel temp;
+  temp.title = "(a) granular temperature";
+  temp.x_label = z;
+  temp.y_label = "T(z)";
+  temp.log_y = true;
+  Panel dens;
+  dens.title = "(b) number density";
+  dens.x_label = z;
+  dens.y_label = "n(z) " + greek("sigma") + "\xc2\xb3";
+  dens.legend = LegendCorner::top_left;
+  const bool one = points.size() == 1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    const HeightProfiles& h = p.profiles;
+    const std::size_t B = h.z.size(), S = p.species_count();
+    if (B == 0 || h.temperature_total.size() != B) continue;
+    const auto color = one ? viewer::style::kBlack : viewer::style::series(i);
+    Curve t{one ? "mixture" : p.label, h.z, h.temperature_total, {}, color};
+    if (p.temperature_total_err.size() == B) t.error = p.temperature_total_err;
+    temp.curves.push_back(std::move(t));
+    if (h.fit_t0 > 0.0) {
+      Curve fit{one ? "T_0 exp(" + greek("minus") + greek("lambda") + "z), " + greek("lambda") + " = " +
+                          num(h.fit_lambda, "%.3g")
+                    : "",
+                {}, {}, {}, color, LineStyle::dashed};
+      for (std::size_t k = 0; k < B; ++k) {
+        fit.x.push_back(h.z[k]);
+        fit.y.push_back(h.fit_t0 * std::exp(-h.fit_lambda * h.z[k]));
+      }
+      fit.width = 0.8;
+      temp.curves.push_back(std::move(fit));
+    }
+    Curve n{one ? "mixture" : p.label, {}, {}, {}, color};
+    std::vector<double> nerr;
+    for (std::size_t k = 0; k < B; ++k) {
+      double sum = 0.0, var = 0.0;
+      for (std::size_t a = 0; a < S && k * S + a < h.density.size(); ++a) {
+        sum += h.density[k * S + a];
+        if (p.density_err.size() == B * S) var += p.density_err[k * S + a] * p.density_err[k * S + a];
+      }
+      n.x.push_back(h.z[k]);
+      n.y.push_back(sum);
+      nerr.push_back(std::sqrt(var));
+    }
+    if (p.density_err.size() == B * S) n.error = nerr;
+    dens.curves.push_back(std::move(n));
+    if (one && S > 1) {
+      for (std::size_t a = 0; a < S; ++a) {
+        Curve ta{"species " + p.species[a], {}, {}, {}, viewer::style::species(a)};
+        Curve na{"species " + p.species[a], {}, {}, {}, viewer::style::species(a)};
+        for (std::size_t k = 0; k < B; ++k) {
+          ta.x.push_back(h.z[k]);
+          ta.y.push_back(h.temperature[k * S + a]);
+          na.x.push_back(h.z[k]);
+          na.y.push_back(h.density[k * S + a]);
+        }
+        temp.curves.push_back(std::move(ta));
+        dens.curves.push_back(std::move(na));
+      }
+    }
+  }
+  return {temp, dens};
+}
+
+// ---- Assembly ------------------------------------------------------------------
+
+struct Built {
+  std::vector<Figure> figures;
+  std::vector<std::string> notes;
+};
+
+std::string letter(std::size_t k) { return "(" + std::string(1, static_cast<char>('a' + k % 26)) + ") "; }
+
+Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
+  Built b;
+  const double t_end = end_time(points);
+  {
+    Figure f{"fig1_energy_semilog", 1, {energy_panel(points, false)}};
+    if (titles) f.panels[0].title = "Kinetic energy, semi-logarithmic";
+    b.figures.push_back(std::move(f));
+    Figure g{"fig2_energy_loglog", 1, {energy_panel(points, true)}};
+    if (titles) g.panels[0].title = "Kinetic energy, logarithmic";
+    b.figures.push_back(std::move(g));
+  }
+  // VACF: e < 0.875 in Fig. 3 and the rest in Fig. 4, as in the paper;
+  // panel letters run on from Fig. 3 into Fig. 4.
+  std::size_t panel_letter = 0;
+  for (const auto& [name, strong] : {std::pair<const char*, bool>{"fig3_vacf", true}, {"fig4_vacf", false}}) {
+    Figure f{name, 2, {}};
+    for (const FigurePoint& p : points) {
+      if ((p.e < 0.875) != strong) continue;
+      if (p.vacf.waiting_times.empty() || p.vacf.lag.empty()) continue;
+      for (std::size_t a = 0; a < p.vacf.species; ++a) {
+        Panel panel = vacf_panel(p, a, t_end);
+        panel.title = letter(panel_letter++) + panel.title;
+        f.panels.push_back(std::move(panel));
+      }
+    }
+    if (f.panels.empty()) {
+      b.notes.push_back(std::string(name) + ": no run with e " + (strong ? "< 0.875" : ">= 0.875") + " and a VACF; not written");
+      continue;
+    }
+    if (f.panels.size() == 1) f.columns = 1;
+    b.figures.push_back(std::move(f));
+  }
+  if (points.front().species_count() >= 2) {
+    std::string note;
+    Figure f{"fig5_temperature_ratio", 2, temperature_ratio_panels(points, &note)};
+    if (!note.empty()) b.notes.push_back(note);
+    b.figures.push_back(std::move(f));
+  } else {
+    b.notes.push_back("fig5_temperature_ratio: one species only; not written");
+  }
+  {
+    bool any = false;
+    for (const FigurePoint& p : points) any = any || !p.profiles.z.empty();
+    if (any) {
+      b.figures.push_back(Figure{"fig6_height_profiles", 2, profile_panels(points)});
+    } else {
+      b.notes.push_back("fig6_height_profiles: no height profiles (periodic box?); not written");
+    }
+  }
+  if (!titles)
+    for (Figure& f : b.figures)
+      for (Panel& p : f.panels) {
+        // Keep the panel letters, drop the words.
+        if (p.title.size() > 4 && p.title[0] == '(' && p.title[2] == ')') p.title = p.title.substr(0, 3);
+        else p.title.clear();
+      }
+  return b;
+}
+
+std::vector<std::string> split_formats(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    if (item != "png" && item != "pdf" && item != "svg" && item != "eps")
+      throw std::invalid_argument("--format takes png, pdf, svg and eps, comma-separated (got '" + item + "')");
+    out.push_back(item);
+  }
+  if (out.empty()) throw std::invalid_argument("--format is empty");
+  return out;
+}
+
+}  // namespace
+
+int figures(const FiguresOptions& o) {
+  std::vector<std::string> formats;
+  try {
+    formats = split_formats(o.formats);
+    if (!(o.dpi >= 36.0 && o.dpi <= 1200.0)) throw std::invalid_argument("--dpi must be 36 ... 1200");
+  } catch (const std::invalid_argument& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+  std::vector<FigurePoint> points;
+  try {
+    std::vector<fs::path> files(o.inputs.begin(), o.inputs.end());
+    points = load_figure_points(files);
+    if (points.empty()) throw io::OutputError("no data in the input files");
+    make_output_dir(o.out_dir);
+  } catch (const io::OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+  const Built built = build_figures(points, !o.no_titles);
+  std::vector<std::string> written;
+  try {
+    const auto first = viewer::print_size_pt(built.figures.front());
+    viewer::OffscreenWindow window(first[0], first[1]);
+    for (const Figure& fig : built.figures) {
+      viewer::FigureView view;
+      const auto pt = viewer::print_size_pt(fig);
+      for (const std::string& format : formats) {
+        const fs::path out = fs::path(o.out_dir) / (fig.name + "." + format);
+        if (format == "png") {
+          const double k = o.dpi / 72.0;
+          window.set_size(static_cast<int>(std::lround(pt[0] * k)), static_cast<int>(std::lround(pt[1] * k)));
+          view.show(window.window(), fig, viewer::figure_scale(k));
+          // Write under a temporary name, then rename (no half-written PNGs).
+          io::AtomicFile af(out);
+          window.write_png(af.temp_path());
+          af.commit();
+        } else {
+          window.set_size(pt[0], pt[1]);
+          view.show(window.window(), fig, viewer::figure_scale(1.0));
+          window.write_vector(out);
+        }
+        written.push_back(out.filename().string());
+      }
+    }
+  } catch (const std::exception& e) {
+    print_error(std::string("figures: ") + e.what());
+    return kExitFailure;
+  }
+  if (!o.quiet) {
+    std::size_t ens = 0;
+    for (const FigurePoint& p : points) ens += p.ensemble ? 1 : 0;
+    std::printf("granmix figures: %zu figures from %zu point%s (%s) into %s\n", built.figures.size(), points.size(),
+                points.size() == 1 ? "" : "s", ens ? "ensemble means +- one standard error" : "single runs",
+                o.out_dir.c_str());
+    for (const Figure& f : built.figures) std::printf("  %s\n", f.name.c_str());
+    std::printf("  formats     %s (PNG at %g dpi)\n", o.formats.c_str(), o.dpi);
+    for (const std::string& n : built.notes) std::printf("  note        %s\n", n.c_str());
+  }
+  return kExitOk;
+}
+
+void add_figures_command(CLI::App& app, int& exit_status) {
+  auto o = std::make_shared<FiguresOptions>();
+  auto* cmd = app.add_subcommand(
+      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) from run files or an ensemble, "
+                 "as PNG, PDF and SVG");
+  cmd->add_option("inputs", o->inputs, "RUN.h5 files and/or a campaign's ensemble.h5")->required();
+  cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();
+  cmd->add_option("--format", o->formats, "Comma-separated png, pdf, svg, eps (default png,pdf,svg)");
+  cmd->add_option("--dpi", o->dpi, "Resolution of the PNGs (default 200)");
+  cmd->add_flag("--no-titles", o->no_titles, "Panel letters only, no titles (for a journal's own captions)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No summary");
+  cmd->callback([o, &exit_status] { exit_status = figures(*o); });
+}
+
+}  // namespace granmix::cli

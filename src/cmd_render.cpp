@@ -1,0 +1,345 @@
+// `granmix render`: one PNG per particle snapshot, drawn headless (OSMesa)
+// with the same scene as the live viewer, and optionally an MP4 through
+// ffmpeg. The input is a run's file (its stored snapshots) or a config,
+// which is simulated and drawn as it goes, storing nothing.
+#include <CLI/CLI.hpp>
+
+#include <vtkRenderWindow.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "commands.hpp"
+#include "granmix/simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/h5_writer.hpp"
+#include "offscreen_window.hpp"
+#include "render_common.hpp"
+#include "scene.hpp"
+#include "snapshot_file.hpp"
+#include "style.hpp"
+
+extern char** environ;
+
+namespace granmix::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t g_render_interrupted = 0;
+extern "C" void on_render_signal(int) { g_render_interrupted = 1; }
+
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::pair<int, int> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+      h < 16 || w > 16384 || h > 16384)
+    throw BadInput("--size must be WIDTHxHEIGHT in pixels, each 16 ... 16384 (got '" + text + "')");
+  return {w, h};
+}
+
+viewer::ColorMode parse_color(const std::string& s) {
+  if (s == "species") return viewer::ColorMode::species;
+  if (s == "speed") return viewer::ColorMode::speed;
+  if (s == "height") return viewer::ColorMode::height;
+  if (s == "energy" || s == "kinetic-energy" || s == "kinetic_energy") return viewer::ColorMode::kinetic_energy;
+  throw BadInput("--color must be species, speed, height or energy (got '" + s + "')");
+}
+
+struct Slab {
+  bool on = false;
+  int axis = 1;
+  double center = 0.5, width = 0.1;
+};
+
+Slab parse_slab(const std::string& s) {
+  Slab slab;
+  if (s.empty()) return slab;
+  char axis = 0, extra = 0;
+  double c = 0, w = 0;
+  if (std::sscanf(s.c_str(), "%c:%lf:%lf%c", &axis, &c, &w, &extra) != 3 || (axis != 'x' && axis != 'y' && axis != 'z') ||
+      !(c >= 0.0 && c <= 1.0) || !(w > 0.0 && w <= 1.0))
+    throw BadInput("--slab must be AXIS:CENTER:WIDTH with AXIS x, y or z and CENTER, WIDTH fractions of the box "
+                   "edge, e.g. y:0.5:0.1 (got '" + s + "')");
+  slab.on = true;
+  slab.axis = axis - 'x';
+  slab.center = c;
+  slab.width = w;
+  return slab;
+}
+
+viewer::SceneInfo scene_info(const Spec& spec) {
+  viewer::SceneInfo info;
+  for (const SpeciesSpec& s : spec.system.species) {
+    info.species_names.push_back(s.name);
+    info.masses.push_back(s.mass);
+    info.diameters.push_back(s.diameter);
+  }
+  if (spec.system.boundary == Boundary::vibrated && spec.system.base.model == PlateModel::moving)
+    info.plate_amplitude = spec.system.base.amplitude;
+  return info;
+}
+
+std::string caption(const Snapshot& s, const Spec& spec) {
+  using viewer::style::greek;
+  std::string text = greek("tau") + " = " + num(s.tau, "%.2f") + "     " + restitution_label(spec) + "     N = " +
+                     grouped(s.species.size());
+  if (s.tau < 0.0) text += "     (elastic relaxation)";
+  if (spec.system.boundary == Boundary::vibrated) {
+    const double h = std::abs(s.plate_height) < 5e-4 ? 0.0 : s.plate_height;
+    text += "\nplate z_b = " + std::string(h < 0 ? greek("minus") : h > 0 ? "+" : "") + num(std::abs(h), "%.3f") + " " +
+            greek("sigma") + "     (A = " + num(spec.system.base.amplitude) + " " + greek("sigma") +
+            ", f = " + num(spec.system.base.frequency) + ")";
+  }
+  return text;
+}
+
+// The directory of PATH entries holding an executable `name`, or empty.
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (!path) return "";
+  std::string p = path;
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = p.find(':', start);
+    const std::string dir = p.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!dir.empty()) {
+      const fs::path candidate = fs::path(dir) / name;
+      if (access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate.string();
+    }
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return "";
+}
+
+// Joins DIR/frame_%05d.png (count frames) into an H.264 MP4. Returns the
+// exit status.
+int make_mp4(const fs::path& dir, std::size_t count, double fps, const std::string& out, bool quiet) {
+  const std::string ffmpeg = find_on_path("ffmpeg");
+  if (ffmpeg.empty()) {
+    print_error("--mp4: ffmpeg is not installed (not found on PATH), so no " + out +
+                " was made; the frames are in " + dir.string() +
+                ". Install it (Debian: apt-get install ffmpeg) and run: ffmpeg -framerate " + num(fps) + " -i " +
+                (dir / "frame_%05d.png").string() + " -pix_fmt yuv420p " + out);
+    return kExitFailure;
+  }
+  std::vector<std::string> args = {ffmpeg, "-y", "-loglevel", "error", "-framerate", num(fps, "%g"),
+                                   "-i", (dir / "frame_%05d.png").string(), "-frames:v", std::to_string(count),
+                                   // yuv420p (what players expect) needs even sides.
+                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white", "-c:v", "libx264",
+                                   "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart", out};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    print_error("--mp4: cannot start " + ffmpeg);
+    return kExitFailure;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(out)) {
+    print_error("--mp4: ffmpeg failed to make " + out + " (exit status " +
+                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "); the frames are in " +
+                dir.string());
+    return kExitFailure;
+  }
+  if (!quiet) std::printf("  movie       %s (%zu frames at %g frames/s)\n", out.c_str(), count, fps);
+  return kExitOk;
+}
+
+class FrameProgress {
+ public:
+  FrameProgress(bool quiet, std::size_t total) : enabled_(!quiet && isatty(2)), total_(total) {}
+  void update(std::size_t done, double tau) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "\rrender: frame %zu/%zu  tau = %.2f   ", done, total_, tau);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  bool enabled_;
+  std::size_t total_;
+};
+
+}  // namespace
+
+int render(const RenderOptions& o) {
+  int width = 0, height = 0;
+  viewer::SceneOptions scene_options;
+  viewer::CameraPreset preset = viewer::CameraPreset::front;
+  bool orbit = false;
+  try {
+    std::tie(width, height) = parse_size(o.size);
+    scene_options.color = parse_color(o.color);
+    const Slab slab = parse_slab(o.slab);
+    scene_options.slab = slab.on;
+    scene_options.slab_axis = slab.axis;
+    scene_options.slab_center = slab.center;
+    scene_options.slab_width = slab.width;
+    if (o.camera == "front") preset = viewer::CameraPreset::front;
+    else if (o.camera == "side") preset = viewer::CameraPreset::side;
+    else if (o.camera == "top") preset = viewer::CameraPreset::top;
+    else if (o.camera == "perspective") preset = viewer::CameraPreset::reset;
+    else if (o.camera == "orbit") {
+      preset = viewer::CameraPreset::reset;
+      orbit = true;
+    } else {
+      throw BadInput("--camera must be front, side, top, perspective or orbit (got '" + o.camera + "')");
+    }
+    if (o.every < 1) throw BadInput("--every must be at least 1");
+    if (!(o.fps > 0.0 && o.fps <= 240.0)) throw BadInput("--fps must be in (0, 240]");
+    if (!o.mp4.empty() && !ends_with(o.mp4, ".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
+    if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
+    if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
+  } catch (const BadInput& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+
+  const bool from_config = ends_with(o.input, ".toml");
+  std::unique_ptr<SnapshotFile> file;
+  Spec spec;
+  std::vector<double> frame_times;  // the tau of every frame drawn
+  std::vector<std::size_t> file_frames;
+  try {
+    if (from_config) {
+      spec = io::load_config(o.input, o.overrides).spec;
+      const double dt = o.interval > 0.0 ? o.interval : spec.run.snapshot_interval;
+      if (!(dt > 0.0))
+        throw BadInput("rendering " + o.input + " needs a frame interval: set run.snapshot_interval in the config "
+                       "(or --set run.snapshot_interval=0.5) or give --interval");
+      const auto K = static_cast<std::size_t>(std::floor(spec.run.time / dt + 1e-9));
+      for (std::size_t k = 0; k <= K; k += o.every) frame_times.push_back(static_cast<double>(k) * dt);
+      spec.run.snapshot_interval = 0.0;  // the engine stores nothing; frames are drawn as they come
+    } else {
+      if (!o.overrides.empty()) throw BadInput("--set applies to a config (.toml), not to a run's file");
+      file = std::make_unique<SnapshotFile>(o.input);
+      spec = file->spec();
+      for (std::size_t k = 0; k < file->frames(); k += o.every) {
+        file_frames.push_back(k);
+        frame_times.push_back(file->times()[k]);
+      }
+    }
+    make_output_dir(o.out_dir);
+  } catch (const BadInput& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const io::ConfigError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const io::OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  }
+
+  std::signal(SIGINT, on_render_signal);
+  std::signal(SIGTERM, on_render_signal);
+  const auto started = std::chrono::steady_clock::now();
+  double draw_seconds = 0.0;
+  std::size_t written = 0;
+  try {
+    viewer::OffscreenWindow window(width, height);
+    window.set_multisamples(o.msaa);
+    viewer::Scene scene;
+    window.window()->AddRenderer(scene.renderer());
+    scene.set_camera(preset);
+    const viewer::SceneInfo info = scene_info(spec);
+    std::optional<Simulation> sim;
+    if (from_config) sim.emplace(spec);
+    FrameProgress progress(o.quiet, frame_times.size());
+    const double orbit_step = orbit && frame_times.size() > 1 ? 360.0 / static_cast<double>(frame_times.size()) : 0.0;
+    for (std::size_t f = 0; f < frame_times.size(); ++f) {
+      if (g_render_interrupted) break;
+      Snapshot snap;
+      if (sim) {
+        sim->advance_to(frame_times[f]);
+        snap = sim->snapshot();
+      } else {
+        snap = file->read(file_frames[f]);
+      }
+      if (f == 0 && scene_options.color != viewer::ColorMode::species && !(scene_options.color_max > scene_options.color_min)) {
+        // One colour scale for the whole sequence, from its first frame.
+        const auto r = viewer::auto_color_range(snap, info, scene_options.color);
+        scene_options.color_min = r[0];
+        scene_options.color_max = r[1];
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      scene.update(snap, info, scene_options);
+      scene.set_caption(caption(snap, spec));
+      if (f > 0 && orbit_step != 0.0) scene.orbit(orbit_step);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05zu.png", f);
+      window.write_png(fs::path(o.out_dir) / name);
+      draw_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++written;
+      progress.update(written, snap.tau);
+    }
+    progress.finish();
+    if (!o.quiet) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      std::printf("granmix render: %zu frames of %d x %d from %s into %s\n", written, width, height, o.input.c_str(),
+                  o.out_dir.c_str());
+      std::printf("  particles   %s (%s), colour by %s, camera %s\n",
+                  grouped(frame_times.empty() ? 0 : (file ? file->particles() : spec.system.particles)).c_str(),
+                  restitution_label(spec).c_str(), o.color.c_str(), o.camera.c_str());
+      std::printf("  time        %.2f s drawing (%.3f s a frame), %.2f s in all; %s\n", draw_seconds,
+                  written ? draw_seconds / static_cast<double>(written) : 0.0, wall, window.gl_info().c_str());
+    }
+  } catch (const std::exception& e) {
+    print_error(std::string("render: ") + e.what());
+    return kExitFailure;
+  }
+  if (g_render_interrupted) {
+    print_error("interrupted after " + std::to_string(written) + " frames (they are in " + o.out_dir + ")");
+    return kExitInterrupted;
+  }
+  if (!o.mp4.empty()) return make_mp4(o.out_dir, written, o.fps, o.mp4, o.quiet);
+  return kExitOk;
+}
+
+void add_render_command(CLI::App& app, int& exit_status) {
+  auto o = std::make_shared<RenderOptions>();
+  auto* cmd = app.add_subcommand(
+      "render", "Draw particle snapshots to PNG frames (and an MP4) without a display: from a run's file, or "
+                "simulating a config as it draws");
+  cmd->add_option("input", o->input, "RUN.h5 (with snapshots) or CONFIG.toml")->required();
+  cmd->add_option("-o,--out", o->out_dir, "Directory for frame_00000.png, ...")->required();
+  cmd->add_option("--every", o->every, "Draw every K-th snapshot (default 1)");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default 1280x720)");
+  cmd->add_option("--color", o->color, "Colour by species, speed, height or energy (default species)");
+  cmd->add_option("--camera", o->camera, "front, side, top (parallel views), perspective, or orbit (a full turn over the frames); default front");
+  cmd->add_option("--slab", o->slab, "Only a slab of the box, AXIS:CENTER:WIDTH as fractions of the edge, e.g. y:0.5:0.1");
+  cmd->add_option("--mp4", o->mp4, "Also join the frames into FILE.mp4 with ffmpeg");
+  cmd->add_option("--fps", o->fps, "Frames per second of the MP4 (default 25)");
+  cmd->add_option("--set", o->overrides, "CONFIG.toml only: override a config value, section.key=value");
+  cmd->add_option("--interval", o->interval, "CONFIG.toml only: simulated time between frames (default run.snapshot_interval)");
+  cmd->add_option("--msaa", o->msaa, "Anti-aliasing samples: 0 (off, fastest), 2, 4 (default) or 8");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary");
+  cmd->callback([o, &exit_status] { exit_status = render(*o); });
+}
+
+}  // namespace granmix::cli

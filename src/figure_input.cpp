@@ -1,0 +1,141 @@
+#include "figure_input.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <map>
+
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/ensemble_writer.hpp"
+#include "io/h5_writer.hpp"
+#include "render_common.hpp"
+
+namespace granmix::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+Spec spec_from_text(const std::string& text, const std::string& where) {
+  try {
+    return io::load_config_string(text, {}, where).spec;
+  } catch (const io::ConfigError& e) {
+    throw io::OutputError("cannot read '" + where + "': its config text does not load: " + e.what());
+  }
+}
+
+void fill_species(FigurePoint& p) {
+  for (const SpeciesSpec& s : p.spec.system.species) {
+    p.species.push_back(s.name);
+    p.masses.push_back(s.mass);
+  }
+  p.e = main_restitution(p.spec);
+  p.label = restitution_label(p.spec);
+}
+
+FigurePoint load_run(const fs::path& file) {
+  FigurePoint p;
+  p.source = file.string();
+  p.spec = spec_from_text(io::read_config_text(file), file.string() + ":/parameters/config");
+  fill_species(p);
+  const io::Series ke = io::read_series(file, "kinetic_energy");
+  p.time = ke.time;
+  p.kinetic_energy = ke.value;
+  p.kinetic_energy_total = io::read_series(file, "kinetic_energy_total").value;
+  p.temperature_ratio = io::read_series(file, "temperature_ratio").value;
+  p.vacf = io::read_vacf(file);
+  p.profiles = io::read_profiles(file);
+  return p;
+}
+
+std::vector<FigurePoint> load_ensemble(const fs::path& file) {
+  const io::EnsembleOutput index = io::read_ensemble_index(file);
+  std::vector<FigurePoint> out;
+  for (const io::EnsemblePoint& ep : index.points) {
+    FigurePoint p;
+    p.source = file.string() + ":/points/" + ep.label;
+    p.spec = spec_from_text(ep.config_text, p.source);
+    fill_species(p);
+    p.ensemble = true;
+    p.replicas = ep.replicas;
+    const io::EnsembleSeries ke = io::read_ensemble_series(file, ep.label, "kinetic_energy");
+    p.time = ke.time;
+    p.kinetic_energy = ke.value;
+    p.kinetic_energy_err = ke.std_error;
+    const io::EnsembleSeries tot = io::read_ensemble_series(file, ep.label, "kinetic_energy_total");
+    p.kinetic_energy_total = tot.value;
+    p.kinetic_energy_total_err = tot.std_error;
+    const io::EnsembleSeries ratio = io::read_ensemble_series(file, ep.label, "temperature_ratio");
+    p.temperature_ratio = ratio.value;
+    p.temperature_ratio_err = ratio.std_error;
+    const io::EnsembleVacf vacf = io::read_ensemble_vacf(file, ep.label);
+    p.vacf = vacf.mean;
+    p.vacf_normalized_err = vacf.normalized_stderr;
+    const io::EnsembleProfiles prof = io::read_ensemble_profiles(file, ep.label);
+    p.profiles = prof.mean;
+    p.temperature_total_err = prof.temperature_total_stderr;
+    p.density_err = prof.density_stderr;
+    // An ensemble sweeping something other than e: label by its point.
+    if (index.keys.size() != 1 || index.keys[0] != "collisions.restitution") p.label = ep.label;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void check_shapes(const FigurePoint& p) {
+  const std::size_t n = p.time.size(), S = p.species.size();
+  auto bad = [&](const std::string& what) {
+    throw io::OutputError("cannot read '" + p.source + "': " + what + " has an unexpected shape");
+  };
+  if (p.kinetic_energy.size() != n * S) bad("kinetic_energy");
+  if (p.kinetic_energy_total.size() != n) bad("kinetic_energy_total");
+  if (p.temperature_ratio.size() != n) bad("temperature_ratio");
+  if (!p.kinetic_energy_err.empty() && p.kinetic_energy_err.size() != n * S) bad("kinetic_energy stderr");
+  if (!p.kinetic_energy_total_err.empty() && p.kinetic_energy_total_err.size() != n) bad("kinetic_energy_total stderr");
+  if (!p.temperature_ratio_err.empty() && p.temperature_ratio_err.size() != n) bad("temperature_ratio stderr");
+  if (!p.vacf_normalized_err.empty() && p.vacf_normalized_err.size() != p.vacf.normalized.size()) bad("VACF stderr");
+}
+
+}  // namespace
+
+bool is_ensemble_file(const fs::path& file) {
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  bool yes = false;
+  const hid_t f = H5Fopen(file.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f >= 0) {
+    yes = H5Lexists(f, "/ensemble", H5P_DEFAULT) > 0 && H5Lexists(f, "/points", H5P_DEFAULT) > 0;
+    H5Fclose(f);
+  }
+  H5Eset_auto2(H5E_DEFAULT, func, data);
+  return yes;
+}
+
+std::vector<FigurePoint> load_figure_points(const std::vector<fs::path>& files) {
+  std::vector<FigurePoint> points;
+  for (const fs::path& file : files) {
+    if (!fs::exists(file)) throw io::OutputError("cannot read '" + file.string() + "': no such file");
+    if (is_ensemble_file(file)) {
+      for (FigurePoint& p : load_ensemble(file)) points.push_back(std::move(p));
+    } else {
+      points.push_back(load_run(file));
+    }
+  }
+  for (const FigurePoint& p : points) check_shapes(p);
+  std::stable_sort(points.begin(), points.end(), [](const FigurePoint& a, const FigurePoint& b) {
+    return a.e != b.e ? a.e < b.e : a.label < b.label;
+  });
+  // Unique legend entries: the same e from two files gets the file's name.
+  std::map<std::string, int> seen;
+  for (const FigurePoint& p : points) ++seen[p.label];
+  for (FigurePoint& p : points)
+    if (seen[p.label] > 1) {
+      const std::string src = p.ensemble ? p.source.substr(p.source.rfind('/') + 1) : fs::path(p.source).stem().string();
+      p.label += " (" + src + ")";
+    }
+  return points;
+}
+
+}  // namespace granmix::cli

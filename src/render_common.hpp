@@ -1,0 +1,67 @@
+// Small pieces shared by `granmix render`, `figures` and `export`: labels of
+// a run's parameters, and output directories.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "granmix/spec.hpp"
+#include "io/atomic_file.hpp"
+
+namespace granmix::cli {
+
+// "%.4g" without the noise: 0.9 -> "0.9", 1e-05 -> "1e-05".
+inline std::string num(double x, const char* format = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
+// "500 000" (a space every three digits).
+inline std::string grouped(std::size_t n) {
+  const std::string digits = std::to_string(n);
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ' ';
+    out += digits[i];
+  }
+  return out;
+}
+
+// The restitution of a spec as a label: "e = 0.9" when every pair has the
+// same value, else "e_AA = 0.9, e_BB = 0.8, e_AB = 0.85".
+inline std::string restitution_label(const Spec& spec) {
+  const auto& e = spec.system.restitution;
+  const std::size_t S = spec.system.species.size();
+  bool uniform = true;
+  for (double x : e) uniform = uniform && std::abs(x - e.front()) < 1e-12;
+  if (e.empty()) return "";
+  if (uniform) return "e = " + num(e.front(), "%.2f");
+  std::string out;
+  for (std::size_t a = 0; a < S; ++a)
+    for (std::size_t b = a; b < S; ++b) {
+      if (!out.empty()) out += ", ";
+      out += "e_" + spec.system.species[a].name + spec.system.species[b].name + " = " + num(e[a * S + b], "%.3g");
+    }
+  return out;
+}
+
+// The representative restitution of a run (e_AA), for sorting and grouping.
+inline double main_restitution(const Spec& spec) {
+  return spec.system.restitution.empty() ? 1.0 : spec.system.restitution.front();
+}
+
+// Creates `dir` (and parents). Throws io::OutputError naming it.
+inline void make_output_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw io::OutputError("cannot create the output directory '" + dir.string() + "'" +
+                          (ec ? ": " + ec.message() : std::string()));
+}
+
+}  // namespace granmix::cli

@@ -1,0 +1,50 @@
+// Particle snapshots of a run's file (/particles/all, see io/h5_writer.hpp),
+// read one frame at a time: io::read_run loads every frame at once, which
+// for 5 x 10^5 particles is 28 MB a frame. Used by `granmix render` and
+// `granmix export`. (A candidate for src/io once it settles.)
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granmix/simulation.hpp"
+#include "granmix/spec.hpp"
+
+namespace granmix::cli {
+
+class SnapshotFile {
+ public:
+  // Opens the file and reads the frame times, the box and the run's spec
+  // (from its config text). Throws io::OutputError when the file cannot be
+  // read or has no snapshots (the message says how to get them).
+  explicit SnapshotFile(const std::filesystem::path& file);
+  ~SnapshotFile();
+  SnapshotFile(const SnapshotFile&) = delete;
+  SnapshotFile& operator=(const SnapshotFile&) = delete;
+
+  std::size_t frames() const { return times_.size(); }
+  std::size_t particles() const { return particles_; }
+  const std::vector<double>& times() const { return times_; }
+  const std::array<double, 3>& box() const { return box_; }
+  // "periodic" or "none" per axis (the H5MD box boundary attribute).
+  const std::array<bool, 3>& periodic() const { return periodic_; }
+  const Spec& spec() const { return spec_; }
+
+  // Frame k (0 <= k < frames()). Throws io::OutputError.
+  Snapshot read(std::size_t k) const;
+
+ private:
+  void open_contents(const std::string& where);
+  std::filesystem::path path_;
+  long long file_ = -1;  // hid_t
+  std::vector<double> times_;
+  std::size_t particles_ = 0;
+  std::array<double, 3> box_{};
+  std::array<bool, 3> periodic_{true, true, false};
+  Spec spec_;
+};
+
+}  // namespace granmix::cli

@@ -1,0 +1,1212 @@
+// The reference cases. Conventions: lengths in sigma, masses in m_A, k_B = 1,
+// T_a = m_a <v^2>_a / 3; every simulation starts at T = 1 with a fixed seed
+// (case_seed). "collisions per particle" is 2 x pair collisions / N.
+//
+// Statistical errors are one standard error, from
+//   * "blocks": contiguous pieces of one run, each many collision times long
+//     (the block length is stated per case and chosen from the theoretical
+//     relaxation time of the measured quantity), or
+//   * "seeds": independent replicas with different seeds.
+//
+// Every theory comparison passes when |measured - theory| <= systematic
+// allowance + 3 standard errors. The systematic allowance is what the theory
+// is known to leave out at that state point; each is justified where it is set.
+#include "validate/cases.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "granmix/simulation.hpp"
+#include "granmix/theory.hpp"
+#include "validate/statistics.hpp"
+
+namespace granmix::validation {
+
+namespace th = granmix::theory;
+
+std::uint64_t case_seed(std::uint64_t base, int c, int k) {
+  return base * 100000ULL + static_cast<std::uint64_t>(c) * 1000ULL + static_cast<std::uint64_t>(k);
+}
+
+void run_parallel(std::vector<std::function<void()>>& tasks, int jobs) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= tasks.size()) return;
+      try {
+        tasks[i]();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kMassRatio = 0.1;  // m_B / m_A of the paper's mixture
+
+// ---------------------------------------------------------------------------
+// Sizes of the two modes
+// ---------------------------------------------------------------------------
+
+struct Params {
+  // case 1: elastic one-species gas
+  std::size_t c1_particles;
+  int c1_blocks;
+  double c1_block_collisions;  // collisions per particle in one block
+  // case 2: elastic binary relaxation
+  std::size_t c2_particles;
+  int c2_blocks;
+  // case 3: self-diffusion
+  std::size_t c3_particles;
+  int c3_blocks;
+  int c3_origins;  // VACF time origins per block
+  // case 4: one-species HCS
+  double c4_density;
+  std::size_t c4_max_particles;
+  int c4_replicas;
+  double c4_collisions;  // collisions per particle at the end of the run
+  // case 5: binary HCS
+  std::size_t c5_particles;
+  int c5_replicas;
+  int c5_blocks;  // blocks of 3 relaxation times after skipping 6
+  // vibrated runs (cases 5 and 6)
+  std::size_t vib_particles;
+  double vib_relax, vib_time;
+  int vib_blocks;
+};
+
+Params params_for(bool quick) {
+  if (quick) return Params{4000, 16, 10.0, 4000, 10, 4000, 12, 8, 0.05, 4000, 8, 40.0,
+                           8000, 3, 3, 2000, 20.0, 1000.0, 5};
+  return Params{8000, 24, 25.0, 10000, 24, 8000, 24, 10, 0.02, 20000, 8, 60.0,
+                20000, 4, 8, 10000, 100.0, 3000.0, 10};
+}
+
+// ---------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------
+
+struct Context {
+  Options options;
+  Params p;
+  std::mutex log_mutex;
+  std::atomic<int> done{0};
+  int total = 0;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+
+  void log(const std::string& what, double seconds) {
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    const int k = ++done;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::fprintf(stderr, "[validate %3d/%d, %6.1f s] %s (%.1f s)\n", k, total, wall, what.c_str(), seconds);
+  }
+};
+
+struct Timer {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
+
+std::string fmt(const char* f, double a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+std::string fmt(const char* f, double a, double b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+double density_of(double phi) { return 6.0 * phi / kPi; }  // unit spheres
+
+std::vector<SpeciesSpec> one_species() { return {SpeciesSpec{"A", 1.0, 1.0, 1.0}}; }
+std::vector<SpeciesSpec> binary_species() {
+  return {SpeciesSpec{"A", 1.0, 1.0, 0.5}, SpeciesSpec{"B", kMassRatio, 1.0, 0.5}};
+}
+
+// A fully periodic box of unit spheres, every pair with restitution e.
+Spec periodic_spec(std::size_t particles, double n, const std::vector<SpeciesSpec>& species, double e,
+                   std::uint64_t seed) {
+  Spec s = default_binary_spec();
+  s.system.particles = particles;
+  s.system.number_density = n;
+  s.system.boundary = Boundary::periodic;
+  s.system.gravity = 0.0;
+  s.system.species = species;
+  s.system.restitution.assign(species.size() * species.size(), e);
+  s.system.base.restitution.clear();
+  s.run.seed = seed;
+  s.run.initial_temperature = 1.0;
+  s.run.relax_time = 0.0;
+  s.run.time = 1.0;
+  s.run.sample_interval = 1.0;
+  s.run.snapshot_interval = 0.0;
+  s.run.vacf_waiting_times.clear();
+  return s;
+}
+
+// Per-species temperatures m_a <v^2>_a / 3 of a snapshot.
+std::vector<double> species_temperatures(const Snapshot& s, const std::vector<SpeciesSpec>& species) {
+  std::vector<double> sum(species.size(), 0.0), count(species.size(), 0.0);
+  for (std::size_t i = 0; i < s.species.size(); ++i) {
+    const std::size_t a = s.species[i];
+    const double* v = &s.velocity[3 * i];
+    sum[a] += species[a].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    count[a] += 1.0;
+  }
+  for (std::size_t a = 0; a < sum.size(); ++a) sum[a] /= 3.0 * count[a];
+  return sum;
+}
+
+void append_components(const Snapshot& s, std::size_t species, std::vector<double>& out) {
+  for (std::size_t i = 0; i < s.species.size(); ++i)
+    if (s.species[i] == species)
+      for (int d = 0; d < 3; ++d) out.push_back(s.velocity[3 * i + static_cast<std::size_t>(d)]);
+}
+
+// Index of dispersion of cell counts, Var(N_c) / <N_c> / (1 - 1/M) on an m^3
+// grid (the factor removes the multinomial constraint sum N_c = N). For a
+// homogeneous fluid it tends to the structure factor S(k -> 0); a clustering
+// gas gives values well above it.
+double density_dispersion(const Snapshot& s, int m) {
+  const std::size_t cells = static_cast<std::size_t>(m) * m * m;
+  std::vector<double> count(cells, 0.0);
+  const std::size_t n = s.species.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t idx = 0;
+    for (int d = 0; d < 3; ++d) {
+      double x = s.position[3 * i + static_cast<std::size_t>(d)] / s.box[static_cast<std::size_t>(d)];
+      x -= std::floor(x);
+      const int c = std::min(m - 1, static_cast<int>(x * m));
+      idx = idx * static_cast<std::size_t>(m) + static_cast<std::size_t>(c);
+    }
+    count[idx] += 1.0;
+  }
+  const double mean = static_cast<double>(n) / static_cast<double>(cells);
+  double var = 0.0;
+  for (double c : count) var += (c - mean) * (c - mean);
+  var /= static_cast<double>(cells);
+  return var / mean / (1.0 - 1.0 / static_cast<double>(cells));
+}
+
+// Carnahan-Starling structure factor at k -> 0, S(0) = n T kappa_T =
+// (1 - phi)^4 / (1 + 4 phi + 4 phi^2 - 4 phi^3 + phi^4) (from d(phi Z)/d phi).
+double cs_structure_factor_zero(double phi) {
+  const double den = 1.0 + 4.0 * phi + 4.0 * phi * phi - 4.0 * phi * phi * phi + phi * phi * phi * phi;
+  return std::pow(1.0 - phi, 4) / den;
+}
+
+// Grid size for density_dispersion: at least ~50 particles a cell, 3..6 cells a side.
+int dispersion_grid(std::size_t particles) {
+  int m = 6;
+  while (m > 3 && static_cast<double>(particles) / (m * m * m) < 50.0) --m;
+  return m;
+}
+int grid_cells(std::size_t particles) {
+  const int m = dispersion_grid(particles);
+  return m * m * m;
+}
+
+std::string blocks_text(std::size_t n) { return std::to_string(n) + " blocks"; }
+std::string seeds_text(std::size_t n) { return std::to_string(n) + " seeds"; }
+
+// A case: independent simulations (tasks) and what turns their results into rows.
+struct Plan {
+  std::vector<std::function<void()>> tasks;
+  std::vector<double> cost;  // rough relative cost, to start the longest first
+  std::function<std::vector<Row>()> finish;
+};
+
+// ===========================================================================
+// Case 1: elastic one-species gas at phi = 0.01, 0.2, 0.4
+// ===========================================================================
+//
+// Theory. For elastic hard spheres in equilibrium the collision frequency is
+// exactly nu = 4 sqrt(pi) n sigma^2 g(sigma) sqrt(T/m) and the pressure
+// exactly Z = p/(nT) = 1 + 4 phi g(sigma) (both follow from the contact
+// theorem; Chapman & Cowling ch. 16, Hansen & McDonald). The only
+// approximation is the contact value: Carnahan-Starling (J. Chem. Phys. 51,
+// 635 (1969)). Against accurate MD (Kolafa's fit, quoted by Boublik &
+// Nezbeda, Collect. Czech. Chem. Commun. 51, 2301 (1986); the MD data of
+// Kolafa, Labik & Malijevsky, PCCP 6, 2335 (2004) agree with it to 1e-4 here)
+// CS is low by < 0.01% at phi = 0.01, 0.13% in Z (0.22% in g) at 0.2 and
+// 0.29% in Z (0.33% in g) at 0.4. Finite-N (N >= 2000, NVE) corrections are
+// O(1/N) ~ 0.05%. Allowances: 0.2%, 0.3%, 0.6%.
+//
+// Maxwell-Boltzmann: at phi = 0.4 random insertion fails and the engine
+// starts from an FCC lattice; it melts within a few collisions per particle
+// (phi = 0.4 is below freezing, 0.494). After 50 collisions per particle the
+// velocity components are tested against N(0, T/m), T the conserved
+// temperature, with a chi-square (40 equal-probability bins) and a KS test,
+// pooling snapshots one block (>= 10 collisions per particle, velocity
+// memory exp(-6.7)) apart so the values are independent.
+
+struct ElasticRun {
+  double phi = 0;
+  std::vector<double> nu, z;
+  double T = 0, drift = 0;
+  bool lattice = false;
+  std::vector<double> components;
+};
+
+bool looks_like_lattice(const Snapshot& s) {
+  std::set<long> xs;
+  for (std::size_t i = 0; i < s.species.size(); ++i) xs.insert(std::lround(s.position[3 * i] * 1e6));
+  return xs.size() < s.species.size() / 8;
+}
+
+Plan case1(Context& ctx) {
+  const Params& P = ctx.p;
+  const std::vector<double> phis{0.01, 0.2, 0.4};
+  auto runs = std::make_shared<std::vector<ElasticRun>>(phis.size());
+  Plan plan;
+  for (std::size_t k = 0; k < phis.size(); ++k) {
+    const double phi = phis[k];
+    plan.cost.push_back(phi < 0.1 ? 3.0 : 1.0);
+    plan.tasks.push_back([&ctx, &P, runs, k, phi] {
+      Timer timer;
+      const double n = density_of(phi);
+      const double g = th::cs_contact_value(phi);
+      const double nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+      const double block = P.c1_block_collisions / nu0;
+      Spec spec = periodic_spec(P.c1_particles, n, one_species(), 1.0, case_seed(ctx.options.seed, 1, static_cast<int>(k)));
+      spec.run.relax_time = (phi > 0.3 ? 50.0 : 20.0) / nu0;  // collisions per particle to relax
+      spec.run.time = P.c1_blocks * block;
+      spec.run.sample_interval = block;
+      Simulation sim(spec);
+      ElasticRun& r = (*runs)[k];
+      r.phi = phi;
+      r.lattice = looks_like_lattice(sim.snapshot());
+      const double e_start = sim.kinetic_energy();
+      sim.advance_to(0.0);
+      const double N = static_cast<double>(P.c1_particles);
+      r.T = 2.0 * sim.kinetic_energy() / (3.0 * N);
+      for (int b = 0; b < P.c1_blocks; ++b) {
+        const Counters c0 = sim.counters();
+        const double t0 = sim.tau();
+        sim.advance_to((b + 1) * block);
+        const Counters& c1 = sim.counters();
+        const double dt = sim.tau() - t0;
+        r.nu.push_back(2.0 * static_cast<double>(c1.pair_collisions - c0.pair_collisions) / (N * dt));
+        r.z.push_back(1.0 + (c1.virial - c0.virial) / (3.0 * N * r.T * dt));
+        if (phi > 0.3) append_components(sim.snapshot(), 0, r.components);
+      }
+      r.drift = std::abs(sim.kinetic_energy() / e_start - 1.0);
+      ctx.log("case 1: elastic gas phi = " + fmt("%g", phi), timer.seconds());
+    });
+  }
+  plan.finish = [runs, &P] {
+    std::vector<Row> rows;
+    double worst_drift = 0.0;
+    for (const ElasticRun& r : *runs) {
+      const double n = density_of(r.phi);
+      const double g = th::cs_contact_value(r.phi);
+      // CS error vs accurate MD (Kolafa et al. 2004) plus O(1/N): see above.
+      const double allowance = r.phi < 0.1 ? 0.002 : r.phi < 0.3 ? 0.003 : 0.006;
+      const std::string name = "1 elastic gas φ=" + fmt("%g", r.phi);
+      const stats::Estimate nu = stats::mean_and_error(r.nu);
+      Row a{name, "collision frequency ν (Enskog, CS g)"};
+      a.measured = nu.mean;
+      a.error = nu.error;
+      a.error_source = blocks_text(nu.pieces);
+      a.theory = th::enskog_collision_frequency(n, 1.0, g, r.T, 1.0);
+      a.check = band(allowance);
+      a.precision = 5;
+      if (r.lattice) a.note = "started from the engine's FCC lattice (random insertion impossible), melted over 50 collisions per particle";
+      rows.push_back(a);
+      const stats::Estimate z = stats::mean_and_error(r.z);
+      Row b{name, "Z = p/(nT), collision virial vs CS"};
+      b.measured = z.mean;
+      b.error = z.error;
+      b.error_source = blocks_text(z.pieces);
+      b.theory = th::cs_compressibility(r.phi);
+      b.check = band(allowance);
+      b.precision = 5;
+      if (r.phi > 0.1) {
+        // The more accurate MD-based formula of Kolafa (quoted by Boublik &
+        // Nezbeda, Collect. Czech. Chem. Commun. 51, 2301 (1986)), for context.
+        const double f = r.phi;
+        const double zk = (1 + f + f * f - 2.0 / 3.0 * f * f * f * (1 + f)) / std::pow(1 - f, 3);
+        b.note = "Kolafa's MD-fitted Z = " + fmt("%.5f", zk) + " (CS is low by " +
+                 fmt("%.2f%%", 100.0 * (zk / b.theory - 1.0)) + "); measured − Kolafa = " +
+                 fmt("%+.1fσ", (z.mean - zk) / z.error);
+      }
+      rows.push_back(b);
+      worst_drift = std::max(worst_drift, r.drift);
+      if (!r.components.empty()) {
+        const double sd = std::sqrt(r.T / 1.0);
+        const stats::GofResult chi = stats::chi_square_normal(r.components, 0.0, sd, 40);
+        Row c{name, "MB: v components, χ²/dof (40 bins)"};
+        c.measured = chi.statistic / chi.dof;
+        c.error = std::sqrt(2.0 / chi.dof);
+        c.error_source = std::to_string(chi.n) + " values";
+        c.theory = 1.0;
+        c.check = gof();
+        c.p_value = chi.p_value;
+        c.note = "variance fixed at T/m with T the conserved temperature (not fitted); snapshots " +
+                 fmt("%g", P.c1_block_collisions) + " collisions per particle apart";
+        rows.push_back(c);
+        const stats::GofResult ks = stats::ks_normal(r.components, 0.0, sd);
+        Row d{name, "MB: v components, KS √n·D"};
+        d.measured = ks.statistic;
+        d.error_source = std::to_string(ks.n) + " values";
+        d.theory = std::sqrt(kPi / 2.0) * std::log(2.0);  // mean of the Kolmogorov distribution
+        d.check = gof();
+        d.p_value = ks.p_value;
+        rows.push_back(d);
+      }
+    }
+    Row e{"1 elastic gas", "energy drift |E_end/E_0 - 1|, worst φ"};
+    e.measured = worst_drift;
+    e.error_source = "exact";
+    e.theory = 0.0;
+    // Round-off: ~1e-16 per collision, random signs, over <= 1e7 collisions.
+    e.check = upper_bound(1e-10);
+    rows.push_back(e);
+    return rows;
+  };
+  return plan;
+}
+
+// ===========================================================================
+// Case 2: elastic binary mixture m_B/m_A = 0.1, relaxing to equilibrium
+// ===========================================================================
+//
+// The engine's initial state is already Maxwellian at equipartition, which
+// would make this test trivial. So the mixture (phi = 0.1, x = 1/2, equal
+// sizes) is first cooled inelastically (e = 0.5 for 3 equipartition times),
+// which makes the heavy species hotter (T_A/T_B ~ 1.5) and both
+// distributions non-Maxwellian; then every restitution is set to 1 and the
+// elastic gas relaxes for 20 equipartition times (from then on the energy, so
+// T = 2E/3N, is conserved exactly). Theory (Boltzmann H-theorem): each species
+// becomes Maxwellian with the common T: T_A/T_B = 1, v components ~ N(0, T/m_a).
+// The equipartition time 1/lambda_eq is the linearised Enskog relaxation rate of
+// ln(T_A/T_B) (from theory::partial_cooling_rates at e = 1). Blocks are
+// max(3/lambda_eq, 5/nu_A) long (nu_A: velocity persistence rate of the slow
+// heavy species), so block means and snapshot velocities are independent.
+// Finite N: the fixed total momentum lowers <T_a> by a factor (1 - m_a/M),
+// M = total mass; T_A/T_B = 1 - 4e-4 at N = 4000. Allowance 0.1%.
+
+struct BinaryRelaxRun {
+  double ratio_at_switch = 0, T = 0, drift = 0, t_eq = 0, block = 0;
+  std::vector<double> ratio_blocks;
+  std::vector<double> comp_a, comp_b;
+};
+
+Plan case2(Context& ctx) {
+  const Params& P = ctx.p;
+  auto run = std::make_shared<BinaryRelaxRun>();
+  Plan plan;
+  plan.cost.push_back(2.0);
+  plan.tasks.push_back([&ctx, &P, run] {
+    Timer timer;
+    const double phi = 0.1, n = density_of(phi);
+    const th::Mixture mix = th::binary_mixture(n, 0.5, 1.0, 1.0, 1.0, kMassRatio, 1.0, 1.0, 1.0);
+    const std::vector<double> g = th::contact_values(mix);
+    auto f = [&](double u) {
+      const auto z = th::partial_cooling_rates(mix, {std::exp(u), 1.0}, g);
+      return z[0] - z[1];
+    };
+    const double h = 1e-3;
+    const double lambda_eq = (f(h) - f(-h)) / (2.0 * h);  // at T = 1
+    const double nu_a = th::species_velocity_persistence_rates(mix, {1.0, 1.0}, g)[0];
+    Spec spec = periodic_spec(P.c2_particles, n, binary_species(), 0.5, case_seed(ctx.options.seed, 2, 0));
+    spec.run.relax_time = 2.0 / lambda_eq;  // structure from random insertion
+    spec.run.time = 1e7;                    // stopped by hand; samples are not used
+    spec.run.sample_interval = 1e6;
+    Simulation sim(spec);
+    const double t_prep = 3.0 / lambda_eq;
+    sim.advance_to(t_prep);
+    const Snapshot at_switch = sim.snapshot();
+    const auto temps = species_temperatures(at_switch, binary_species());
+    run->ratio_at_switch = temps[0] / temps[1];
+    sim.set_restitution({1.0, 1.0, 1.0, 1.0});
+    const double e_switch = sim.kinetic_energy();
+    const double N = static_cast<double>(P.c2_particles);
+    run->T = 2.0 * e_switch / (3.0 * N);
+    // rates scale as sqrt(T)
+    const double slow = 1.0 / std::sqrt(run->T);
+    run->t_eq = slow / lambda_eq;
+    run->block = std::max(3.0 * run->t_eq, 5.0 * slow / nu_a);
+    double t = t_prep + 20.0 * run->t_eq;
+    sim.advance_to(t);
+    constexpr int kPerBlock = 10;  // ratio samples per block
+    for (int b = 0; b < P.c2_blocks; ++b) {
+      double sum = 0.0;
+      for (int s = 0; s < kPerBlock; ++s) {
+        t += run->block / kPerBlock;
+        sim.advance_to(t);
+        const Snapshot snap = sim.snapshot();
+        const auto tt = species_temperatures(snap, binary_species());
+        sum += tt[0] / tt[1];
+        if (s == kPerBlock - 1) {
+          append_components(snap, 0, run->comp_a);
+          append_components(snap, 1, run->comp_b);
+        }
+      }
+      run->ratio_blocks.push_back(sum / kPerBlock);
+    }
+    run->drift = std::abs(sim.kinetic_energy() / e_switch - 1.0);
+    ctx.log("case 2: elastic binary relaxation", timer.seconds());
+  });
+  plan.finish = [run] {
+    std::vector<Row> rows;
+    const std::string name = "2 elastic binary";
+    Row a{name, "T_A/T_B when made elastic (prepared)"};
+    a.measured = run->ratio_at_switch;
+    a.error_source = "1 snapshot";
+    a.check = info();
+    a.note = "cooled at e = 0.5 first so that the relaxation to equipartition is tested; equipartition time " +
+             fmt("%.3g", run->t_eq) + ", relaxed 20 of them, blocks " + fmt("%.3g", run->block) + " long";
+    rows.push_back(a);
+    const stats::Estimate r = stats::mean_and_error(run->ratio_blocks);
+    Row b{name, "T_A/T_B after relaxation"};
+    b.measured = r.mean;
+    b.error = r.error;
+    b.error_source = blocks_text(r.pieces);
+    b.theory = 1.0;
+    b.check = band(0.001);  // finite-N momentum constraint, see above
+    b.precision = 5;
+    rows.push_back(b);
+    const double masses[2] = {1.0, kMassRatio};
+    const std::vector<double>* comps[2] = {&run->comp_a, &run->comp_b};
+    const char* label[2] = {"A", "B"};
+    for (int s = 0; s < 2; ++s) {
+      const double sd = std::sqrt(run->T / masses[s]);
+      const stats::GofResult chi = stats::chi_square_normal(*comps[s], 0.0, sd, 40);
+      Row c{name, std::string("MB ") + label[s] + ": v components, χ²/dof (40 bins)"};
+      c.measured = chi.statistic / chi.dof;
+      c.error = std::sqrt(2.0 / chi.dof);
+      c.error_source = std::to_string(chi.n) + " values";
+      c.theory = 1.0;
+      c.check = gof();
+      c.p_value = chi.p_value;
+      if (s == 0) c.note = "variance T/m_a with T = 2E/3N, conserved after the switch (not fitted)";
+      rows.push_back(c);
+      const stats::GofResult ks = stats::ks_normal(*comps[s], 0.0, sd);
+      Row d{name, std::string("MB ") + label[s] + ": v components, KS √n·D"};
+      d.measured = ks.statistic;
+      d.error_source = std::to_string(ks.n) + " values";
+      d.theory = std::sqrt(kPi / 2.0) * std::log(2.0);
+      d.check = gof();
+      d.p_value = ks.p_value;
+      rows.push_back(d);
+    }
+    Row e{name, "energy drift after the switch"};
+    e.measured = run->drift;
+    e.error_source = "exact";
+    e.theory = 0.0;
+    e.check = upper_bound(1e-10);
+    rows.push_back(e);
+    return rows;
+  };
+  return plan;
+}
+
+// ===========================================================================
+// Case 3: self-diffusion in the dilute elastic gas (phi = 0.01)
+// ===========================================================================
+//
+// Theory. Chapman-Enskog, first Sonine approximation (Chapman & Cowling,
+// The Mathematical Theory of Non-Uniform Gases, 3rd ed. 1970, ch. 10 and 16):
+//   [D]_1 = 3 / (8 n sigma^2 g) sqrt(T / (pi m)),
+// and the VACF of this approximation is (3T/m) exp(-t/tau_v), tau_v = m D/T.
+// Two statements are exact for hard spheres in equilibrium, given g:
+//   * the initial decay rate, -d ln C/dt at 0+, equals 1/tau_v (the collision
+//     integral of v over a Maxwellian, Enskog);
+//   * the converged Sonine series raises D: [D]_inf = 1.019 [D]_1 for rigid
+//     spheres (Chapman & Cowling ch. 10). So the Green-Kubo integral
+//     D = (1/3) int_0^inf C dt is expected ~1.9% above [D]_1.
+// Beyond Enskog: correlated (ring) collisions and the t^(-3/2) long-time tail
+// raise D above Enskog at liquid densities (10-25% near phi ~ 0.2-0.35, Alder,
+// Gass & Wainwright, J. Chem. Phys. 53, 3813 (1970)); at phi = 0.01 they are
+// O(phi) ~ < 1%. The periodic box lowers D by ~2.84 T/(6 pi eta L) (Dunweg &
+// Kremer 1993; Yeh & Hummer 2004), ~0.2% here; the trapezoid rule with
+// dt = tau_v/10 adds +0.08%. Allowance 1% for D and 1% for the initial rate
+// (quadratic fit of ln C over [0, 0.6 tau_v]).
+//
+// Measurement: K blocks, each with O time origins tau_v apart, lags to
+// 8 tau_v (the remaining e^-8 of the integral added as C(8 tau_v) tau_v).
+
+struct DiffusionRun {
+  std::vector<double> D, rate, c_at_tau;
+  double tau_v = 0, D1 = 0;
+};
+
+Plan case3(Context& ctx) {
+  const Params& P = ctx.p;
+  auto run = std::make_shared<DiffusionRun>();
+  Plan plan;
+  plan.cost.push_back(6.0);
+  plan.tasks.push_back([&ctx, &P, run] {
+    Timer timer;
+    const double phi = 0.01, n = density_of(phi), g = th::cs_contact_value(phi);
+    run->D1 = th::enskog_self_diffusion(n, 1.0, g, 1.0, 1.0);
+    run->tau_v = th::velocity_relaxation_time(run->D1, 1.0, 1.0);
+    const double dt = run->tau_v / 10.0;
+    constexpr int kLagSteps = 80, kOriginSteps = 10, kFitSteps = 6;
+    const int block_steps = kLagSteps + P.c3_origins * kOriginSteps;
+    Spec spec = periodic_spec(P.c3_particles, n, one_species(), 1.0, case_seed(ctx.options.seed, 3, 0));
+    const double nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+    spec.run.relax_time = 20.0 / nu0;
+    spec.run.sample_interval = dt;
+    spec.run.time = P.c3_blocks * block_steps * dt;
+    for (int b = 0; b < P.c3_blocks; ++b) spec.run.vacf_waiting_times.push_back(b * block_steps * dt);
+    spec.run.vacf_origins = P.c3_origins;
+    spec.run.vacf_origin_spacing = kOriginSteps * dt;
+    Simulation sim(spec);
+    sim.advance_to(spec.run.time);
+    const VacfResult v = sim.vacf();
+    for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
+      std::vector<double> c;
+      for (int k = 0; k <= kLagSteps; ++k) c.push_back(v.at(v.raw, w, static_cast<std::size_t>(k), 0));
+      run->D.push_back((stats::trapezoid(c, dt) + c.back() * run->tau_v) / 3.0);
+      std::vector<double> x, y;
+      for (int k = 0; k <= kFitSteps; ++k) {
+        x.push_back(k * dt);
+        y.push_back(std::log(c[static_cast<std::size_t>(k)] / c[0]));
+      }
+      run->rate.push_back(-stats::fit_polynomial(x, y, 2)[1]);
+      run->c_at_tau.push_back(c[kOriginSteps] / c[0]);
+    }
+    ctx.log("case 3: self-diffusion", timer.seconds());
+  });
+  plan.finish = [run] {
+    std::vector<Row> rows;
+    const std::string name = "3 diffusion φ=0.01";
+    const stats::Estimate d = stats::mean_and_error(run->D);
+    Row a{name, "D, Green-Kubo ∫VACF/3 vs 1.019·[D]_1"};
+    a.measured = d.mean;
+    a.error = d.error;
+    a.error_source = blocks_text(d.pieces);
+    a.theory = th::kSelfDiffusionSonineCorrection * run->D1;
+    a.check = band(0.01);
+    a.note = "[D]_1 (first Sonine) = " + fmt("%.4g", run->D1) + "; measured D/[D]_1 = " +
+             fmt("%.4f ± %.4f", d.mean / run->D1, d.error / run->D1) + " (expected 1.019)";
+    rows.push_back(a);
+    const stats::Estimate r = stats::mean_and_error(run->rate);
+    Row b{name, "VACF initial decay rate vs 1/τ_v (Enskog)"};
+    b.measured = r.mean;
+    b.error = r.error;
+    b.error_source = blocks_text(r.pieces);
+    b.theory = 1.0 / run->tau_v;
+    b.check = band(0.01);
+    rows.push_back(b);
+    const stats::Estimate c = stats::mean_and_error(run->c_at_tau);
+    Row e{name, "VACF C(τ_v)/C(0) vs exp(-1)"};
+    e.measured = c.mean;
+    e.error = c.error;
+    e.error_source = blocks_text(c.pieces);
+    e.theory = std::exp(-1.0);
+    e.check = info();
+    e.note = "the exact Boltzmann VACF decays more slowly than the first-Sonine exponential after t ~ tau_v";
+    rows.push_back(e);
+    return rows;
+  };
+  return plan;
+}
+
+// ===========================================================================
+// Case 4: homogeneous cooling state, one species, e = 0.9 and 0.8
+// ===========================================================================
+//
+// Theory. Enskog cooling rate in the Maxwellian approximation
+//   zeta_M(T) = (4 sqrt(pi)/3)(1 - e^2) n sigma^2 g sqrt(T/m)
+// (Brilliantov & Poeschel, Kinetic Theory of Granular Gases, OUP 2004;
+// Garzo & Dufty, PRE 59, 5895 (1999)), with the first Sonine correction
+// zeta = zeta_M (1 + 3 a2/16), a2 = 16(1-e)(1-2e^2)/(81-17e+30e^2(1-e))
+// (van Noije & Ernst, Granular Matter 1, 57 (1998)): -0.27% at e = 0.9 and
+// -0.24% at e = 0.8. Haff's law (J. Fluid Mech. 134, 401 (1983)):
+// T(t) = T0 / (1 + zeta(T0) t/2)^2.
+// Clustering. The HCS is linearly unstable to shear modes of wavelength
+// > L_c = 2 pi / k_perp (Brey, Ruiz-Montero & Cubero, PRE 60, 3150 (1999);
+// theory::shear_mode_critical_length). The box side is L <= 0.6 L_c, so every
+// mode that fits decays relative to the thermal speed: in linear theory the
+// box never clusters; the clustering time is infinite. That is checked, not
+// assumed: the density dispersion over cells at the end must equal the
+// homogeneous-fluid value S(0), and the ratio measured/theory must stay flat
+// (late half minus early half of the window).
+// Allowances: 1% on the local cooling rate (velocity correlations beyond
+// molecular chaos at phi ~ 0.01-0.03 reduce zeta by well under 1%; higher
+// Sonine orders ~0.1%), 1% on the Haff fit, 2% on T(t_end)/T_Haff (the
+// integrated law accumulates up to twice the rate error, plus the Maxwellian
+// start, a2 = 0, during the first collisions), 0.005 absolute on the drift of
+// the ratio between the two halves of the window. The density dispersion is
+// compared with the same measurement on the elastic gas at tau <= 0 (which
+// absorbs the finite-cell corrections to S(0)); it must stay below 1.5 times
+// that: the HCS builds up mild long-range correlations even in a stable box
+// (van Noije, Ernst, Brito & Orza, PRL 79, 411 (1997)), while a clustered
+// state gives several times the homogeneous value.
+
+struct HcsRun {
+  double e = 0, L = 0, Lc = 0;
+  std::size_t N = 0;
+  double local_ratio = 0, early = 0, late = 0, zeta_fit = 0, haff_ratio = 0, dispersion = 0, dispersion_start = 0;
+  double collisions_end = 0;
+};
+
+Plan case4(Context& ctx) {
+  const Params& P = ctx.p;
+  const std::vector<double> es{0.9, 0.8};
+  const int R = P.c4_replicas;
+  auto runs = std::make_shared<std::vector<HcsRun>>(es.size() * static_cast<std::size_t>(R));
+  Plan plan;
+  for (std::size_t ie = 0; ie < es.size(); ++ie)
+    for (int rep = 0; rep < R; ++rep) {
+      const double e = es[ie];
+      const std::size_t slot = ie * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep);
+      plan.cost.push_back(2.0);
+      plan.tasks.push_back([&ctx, &P, runs, slot, e, ie, rep] {
+        Timer timer;
+        const double n = P.c4_density;
+        const double phi = th::packing_fraction(n, 1.0);
+        const double g = th::cs_contact_value(phi);
+        HcsRun& r = (*runs)[slot];
+        r.e = e;
+        r.Lc = th::shear_mode_critical_length(n, 1.0, e, g);
+        r.N = std::min<std::size_t>(P.c4_max_particles,
+                                    static_cast<std::size_t>(n * std::pow(0.6 * r.Lc, 3)));
+        r.L = std::cbrt(static_cast<double>(r.N) / n);
+        const double nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+        const double zeta0 = th::hcs_cooling_rate(n, 1.0, g, 1.0, 1.0, e);
+        const double t_end = 2.0 / zeta0 * std::expm1(P.c4_collisions * zeta0 / (2.0 * nu0));
+        Spec spec = periodic_spec(r.N, n, one_species(), e,
+                                  case_seed(ctx.options.seed, 4, static_cast<int>(ie) * 100 + rep));
+        spec.run.relax_time = 10.0 / nu0;
+        spec.run.time = t_end;
+        spec.run.sample_interval = t_end / 400.0;
+        Simulation sim(spec);
+        const int grid = dispersion_grid(r.N);
+        for (double tau : {-spec.run.relax_time, -0.5 * spec.run.relax_time, 0.0}) {
+          sim.advance_to(tau);
+          r.dispersion_start += density_dispersion(sim.snapshot(), grid) / 3.0;
+        }
+        double disp = 0.0;
+        const double fractions[5] = {0.8, 0.85, 0.9, 0.95, 1.0};
+        for (double fr : fractions) {
+          sim.advance_to(fr * t_end);
+          disp += density_dispersion(sim.snapshot(), grid);
+        }
+        r.dispersion = disp / 5.0;
+        const double N = static_cast<double>(r.N);
+        std::vector<const Sample*> s;
+        for (const Sample& x : sim.samples())
+          if (x.tau >= -1e-12) s.push_back(&x);
+        auto temp = [&](const Sample* x) { return 2.0 * x->kinetic_energy[0] / (3.0 * N); };
+        auto coll = [&](const Sample* x) { return 2.0 * static_cast<double>(x->counters.pair_collisions) / N; };
+        const double c_start = coll(s.front());
+        const double T0 = temp(s.front());
+        r.collisions_end = coll(s.back()) - c_start;
+        // local ratio: energy dissipated / integral of zeta_M(T) E dt over the
+        // window after 5 collisions per particle (the a2 transient)
+        std::size_t first = 0;
+        while (first < s.size() && coll(s[first]) - c_start < 5.0) ++first;
+        auto window_ratio = [&](std::size_t i0, std::size_t i1) {
+          double lost = s[i1]->counters.pair_energy_dissipated - s[i0]->counters.pair_energy_dissipated;
+          double expected = 0.0;
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double ea = zeta0 * std::sqrt(temp(s[i])) * s[i]->kinetic_energy[0];
+            const double eb = zeta0 * std::sqrt(temp(s[i + 1])) * s[i + 1]->kinetic_energy[0];
+            expected += 0.5 * (ea + eb) * (s[i + 1]->tau - s[i]->tau);
+          }
+          return lost / expected;
+        };
+        const std::size_t last = s.size() - 1;
+        r.local_ratio = window_ratio(first, last);
+        const double c_mid = 0.5 * (coll(s[first]) + coll(s[last]));
+        std::size_t mid = first;
+        while (mid < last && coll(s[mid]) < c_mid) ++mid;
+        r.early = window_ratio(first, mid);
+        r.late = window_ratio(mid, last);
+        // Haff: 1/sqrt(T) = (1 + zeta t/2)/sqrt(T0) is linear in t; the line
+        // goes through the known start (0, 1/sqrt(T0)) and is fitted with
+        // weights 1/y^2 (T fluctuates by a constant relative amount, so the
+        // error of y grows as y). A free intercept would be pulled around by
+        // the slow, correlated late-time fluctuations of T.
+        std::vector<double> x, y, w;
+        for (const Sample* q : s) {
+          x.push_back(q->tau);
+          y.push_back(1.0 / std::sqrt(temp(q)));
+          w.push_back(1.0 / (y.back() * y.back()));
+        }
+        const double y0 = 1.0 / std::sqrt(T0);
+        r.zeta_fit = 2.0 * stats::fit_slope_through(0.0, y0, x, y, w) / y0;
+        const double zeta_s = th::hcs_cooling_rate_sonine(n, 1.0, g, T0, 1.0, e);
+        r.haff_ratio = temp(s.back()) / th::haff_temperature(s.back()->tau, T0, zeta_s);
+        ctx.log("case 4: HCS e = " + fmt("%g", e) + " seed " + std::to_string(rep), timer.seconds());
+      });
+    }
+  plan.finish = [runs, &P, es, R] {
+    std::vector<Row> rows;
+    for (std::size_t ie = 0; ie < es.size(); ++ie) {
+      const double e = es[ie];
+      std::vector<double> local, early_late, fit, haff, disp, disp0, colls;
+      const HcsRun& r0 = (*runs)[ie * static_cast<std::size_t>(R)];
+      for (int rep = 0; rep < R; ++rep) {
+        const HcsRun& r = (*runs)[ie * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
+        local.push_back(r.local_ratio);
+        early_late.push_back(r.late - r.early);
+        fit.push_back(r.zeta_fit);
+        haff.push_back(r.haff_ratio);
+        disp.push_back(r.dispersion);
+        disp0.push_back(r.dispersion_start);
+        colls.push_back(r.collisions_end);
+      }
+      const double n = P.c4_density, phi = th::packing_fraction(n, 1.0), g = th::cs_contact_value(phi);
+      const std::string name = "4 HCS e=" + fmt("%g", e);
+      const double sonine = 1.0 + 3.0 * th::sonine_a2(e) / 16.0;
+      auto add = [&](const std::string& q, const std::vector<double>& v, double theory, Check check, int prec) {
+        const stats::Estimate est = stats::mean_and_error(v);
+        Row row{name, q};
+        row.measured = est.mean;
+        row.error = est.error;
+        row.error_source = seeds_text(est.pieces);
+        row.theory = theory;
+        row.check = check;
+        row.precision = prec;
+        rows.push_back(row);
+        return rows.size() - 1;
+      };
+      const std::size_t i0 = add("ζ/ζ_M(T) local, vs 1+3a2/16", local, sonine, band(0.01), 5);
+      rows[i0].note = "N = " + std::to_string(r0.N) + ", n = " + fmt("%g", n) + ", " +
+                      fmt("%.0f", stats::mean_and_error(colls).mean) +
+                      " collisions per particle; window after the first 5";
+      add("ζ0 from Haff fit of T^-1/2(t)", fit, th::hcs_cooling_rate_sonine(n, 1.0, g, 1.0, 1.0, e), band(0.01), 5);
+      add("T(t_end)/T_Haff(t_end)", haff, 1.0, band(0.02), 5);
+      add("homogeneity: ζ ratio late − early half", early_late, 0.0, band(0.0, 3.0, 0.005), 3);
+      const double ref = stats::mean_and_error(disp0).mean;
+      const std::size_t i4 = add("homogeneity: cell density Var/mean, end", disp, ref, upper_bound(1.5 * ref), 4);
+      rows[i4].note = "5 snapshots in the last 20% of the run, " + std::to_string(grid_cells(r0.N)) +
+                      " cells; theory column: the same on 3 snapshots at tau <= 0 (elastic; CS S(0) = " +
+                      fmt("%.3f", cs_structure_factor_zero(phi)) + "); bound 1.5 times it";
+      Row lc{name, "box L / L_c (shear-mode threshold)"};
+      lc.theory = r0.L / r0.Lc;
+      lc.error_source = "theory";
+      lc.check = info();
+      lc.note = "L_c = " + fmt("%.1f", r0.Lc) + " (theory::shear_mode_critical_length); L < L_c: no mode grows, clustering time infinite in linear theory";
+      rows.push_back(lc);
+    }
+    return rows;
+  };
+  return plan;
+}
+
+// ===========================================================================
+// Case 5: HCS of the binary mixture m_B/m_A = 0.1, e = 0.8, 0.85, 0.9, 0.95
+// ===========================================================================
+//
+// Theory. Garzo & Dufty, PRE 60, 5706 (1999): in the HCS all partial
+// temperatures decay at one rate, zeta_A(T_A, T_B) = zeta_B(T_A, T_B), which
+// fixes T_A/T_B (theory::hcs_temperature_ratio solves it, Maxwellian
+// approximation, BMCSL contact values). The Maxwellian approximation
+// neglects the Sonine coefficients c_i of each species; Garzo & Dufty (1999)
+// and the DSMC of Montanero & Garzo (Granular Matter 4, 17 (2002)) find their
+// effect on the temperature ratio to be of order 1% for moderate
+// dissipation, growing with the mass ratio and with 1 - e; MD at low density
+// (Dahl, Hrenya, Garzo & Dufty, PRE 66, 041301 (2002)) agrees with the
+// theory at e = 0.95 and departs at e = 0.8 at higher density. Allowance 3%.
+// Density n = 0.02 (the paper's), box L <= 0.5 L_c of the one-species
+// estimate (the mass ratio shifts L_c by a factor of order one). The ratio
+// starts at 1 and relaxes at the rate lambda = d(zeta_A - zeta_B)/d ln(T_A/T_B)
+// (1/lambda ~ 4 collisions per particle, from the theory); the first 8/lambda
+// are skipped and the rest averaged in blocks of 3/lambda (equal collision
+// counts, since the HCS clock runs at the collision rate).
+//
+// Beside it (information, no verdict): the time-averaged T_A/T_B of the
+// paper's vibrated system (small N, moving plate A = 0.1, f = 1, n = 0.02,
+// second half of the run, time blocks). It is a driven, inhomogeneous state:
+// no reason to equal the HCS value.
+
+struct BinaryHcsRun {
+  std::vector<double> blocks;
+  double dispersion = 0, dispersion_start = 0, collisions_end = 0, relax_c = 0;
+};
+
+struct VibratedRun {
+  double e = 0;
+  stats::Estimate ratio;
+  double balance = 0;  // worst |energy residual| / energy scale
+  std::vector<double> lambda_blocks;
+  double engine_lambda = 0, engine_lambda_err = 0;
+  double T_bottom = 0;
+  std::size_t bins_used = 0;
+  double ke_early = 0, ke_late = 0;  // mean kinetic energy, 1st and 2nd half of the window
+};
+
+void run_vibrated(Context& ctx, VibratedRun& r, double e, int k, bool profiles) {
+  Timer timer;
+  const Params& P = ctx.p;
+  Spec spec = default_binary_spec();
+  spec.system.particles = P.vib_particles;
+  spec.system.number_density = 0.02;
+  spec.system.restitution = restitution_from_like({e, e});
+  spec.system.base.restitution.clear();
+  spec.system.base.amplitude = 0.1;
+  spec.system.base.frequency = 1.0;
+  spec.system.base.model = PlateModel::moving;
+  spec.run.seed = case_seed(ctx.options.seed, 6, k);
+  spec.run.relax_time = P.vib_relax;
+  spec.run.time = P.vib_time;
+  spec.run.sample_interval = 1.0;
+  spec.run.vacf_waiting_times.clear();
+  spec.run.profile_bins = 32;
+  Simulation sim(spec);
+  r.e = e;
+  // T(z) from snapshots every 2 time units in the second half, in blocks.
+  const double half = 0.5 * P.vib_time;
+  sim.advance_to(half);
+  const int bins = spec.run.profile_bins;
+  const double snap_dt = 2.0;
+  const int snaps = static_cast<int>(std::floor(half / snap_dt + 1e-9));
+  const int per_block = std::max(1, snaps / P.vib_blocks);
+  const double lz = sim.box()[2];
+  const double bin_w = lz / bins;
+  std::vector<double> count(static_cast<std::size_t>(bins)), mv2(static_cast<std::size_t>(bins));
+  auto flush_block = [&] {
+    std::vector<double> x, y, w;
+    double total = 0;
+    for (double c : count) total += c;
+    for (int b = 0; b < bins; ++b) {
+      const double c = count[static_cast<std::size_t>(b)];
+      if (c < 0.002 * total || c < 20) continue;  // empty or nearly empty bins
+      x.push_back((b + 0.5) * bin_w);
+      y.push_back(std::log(mv2[static_cast<std::size_t>(b)] / (3.0 * c)));
+      w.push_back(c);
+    }
+    if (x.size() >= 3) r.lambda_blocks.push_back(-stats::fit_line(x, y, w).slope);
+    r.bins_used = x.size();
+    std::fill(count.begin(), count.end(), 0.0);
+    std::fill(mv2.begin(), mv2.end(), 0.0);
+  };
+  if (profiles) {
+    for (int s = 1; s <= snaps; ++s) {
+      sim.advance_to(half + s * snap_dt);
+      const Snapshot snap = sim.snapshot();
+      const std::vector<SpeciesSpec>& sp = spec.system.species;
+      for (std::size_t i = 0; i < snap.species.size(); ++i) {
+        const int b = std::clamp(static_cast<int>(std::floor(snap.position[3 * i + 2] / bin_w)), 0, bins - 1);
+        const double* v = &snap.velocity[3 * i];
+        count[static_cast<std::size_t>(b)] += 1.0;
+        mv2[static_cast<std::size_t>(b)] += sp[snap.species[i]].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      }
+      if (s % per_block == 0 && static_cast<int>(r.lambda_blocks.size()) < P.vib_blocks) flush_block();
+    }
+    const HeightProfiles hp = sim.height_profiles();
+    r.engine_lambda = hp.fit_lambda;
+    r.engine_lambda_err = hp.fit_lambda_stderr;
+    r.T_bottom = hp.fit_t0;
+  }
+  sim.advance_to(P.vib_time);
+  // energy balance at every sample: E(t) - E(0) = injected - dissipated
+  const auto& samples = sim.samples();
+  auto energy = [](const Sample& s) {
+    double x = s.potential_energy;
+    for (double k2 : s.kinetic_energy) x += k2;
+    return x;
+  };
+  const Sample& s0 = samples.front();
+  double worst = 0.0;
+  for (const Sample& s : samples) {
+    const double d_inj = s.counters.energy_injected - s0.counters.energy_injected;
+    const double d_diss = s.counters.energy_dissipated - s0.counters.energy_dissipated;
+    const double resid = (energy(s) - energy(s0)) - (d_inj - d_diss);
+    const double scale = energy(s0) + std::abs(d_inj) + std::abs(d_diss);
+    worst = std::max(worst, std::abs(resid) / scale);
+  }
+  r.balance = worst;
+  std::vector<double> ratio;
+  double n_early = 0, n_late = 0;
+  for (const Sample& s : samples) {
+    if (s.tau < half) continue;
+    ratio.push_back(s.temperature_ratio);
+    double ke = 0.0;
+    for (double k2 : s.kinetic_energy) ke += k2;
+    if (s.tau < 1.5 * half) {
+      r.ke_early += ke;
+      n_early += 1;
+    } else {
+      r.ke_late += ke;
+      n_late += 1;
+    }
+  }
+  r.ke_early /= n_early;
+  r.ke_late /= n_late;
+  r.ratio = stats::block_average(ratio, static_cast<std::size_t>(P.vib_blocks));
+  ctx.log("vibrated e = " + fmt("%g", e), timer.seconds());
+}
+
+struct VibratedSet {
+  std::vector<VibratedRun> runs;
+};
+
+Plan case5(Context& ctx, std::shared_ptr<VibratedSet> vib) {
+  const Params& P = ctx.p;
+  const std::vector<double> es{0.8, 0.85, 0.9, 0.95};
+  const int R = P.c5_replicas;
+  auto runs = std::make_shared<std::vector<BinaryHcsRun>>(es.size() * static_cast<std::size_t>(R));
+  Plan plan;
+  for (std::size_t ie = 0; ie < es.size(); ++ie)
+    for (int rep = 0; rep < R; ++rep) {
+      const double e = es[ie];
+      const std::size_t slot = ie * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep);
+      plan.cost.push_back(3.0);
+      plan.tasks.push_back([&ctx, &P, runs, slot, e, ie, rep] {
+        Timer timer;
+        const double n = 0.02;
+        const std::size_t N = P.c5_particles;
+        const th::Mixture mix = th::binary_mixture(n, 0.5, 1.0, 1.0, 1.0, kMassRatio, e, e, e);
+        const std::vector<double> g = th::contact_values(mix);
+        // Window from the theory's relaxation rate of ln(T_A/T_B) in the HCS,
+        // lambda = d(zeta_A - zeta_B)/d ln(T_A/T_B) at the fixed point, in
+        // collisions per particle (both scale as sqrt(T)): skip 8/lambda (the
+        // start at T_A = T_B decays to e^-8), then B blocks of 3/lambda each
+        // (consecutive block means of this Ornstein-Uhlenbeck-like quantity
+        // are then correlated by less than ~0.15).
+        const double gamma = th::hcs_temperature_ratio(mix, g);
+        const std::vector<double> theta{2.0 * gamma / (1.0 + gamma), 2.0 / (1.0 + gamma)};  // T = 1
+        const std::vector<double> nus = th::species_collision_frequencies(mix, theta, g);
+        const double nu_bar = 0.5 * (nus[0] + nus[1]);  // collisions per particle per time
+        auto dz = [&](double u) {
+          const auto z = th::partial_cooling_rates(mix, {theta[0] * std::exp(u), theta[1]}, g);
+          return z[0] - z[1];
+        };
+        const double relax_c = nu_bar / ((dz(1e-4) - dz(-1e-4)) / 2e-4);  // 1/lambda in collisions per particle
+        const double skip = 8.0 * relax_c, block_c = 3.0 * relax_c;
+        const int B = P.c5_blocks;
+        const double c_end = skip + B * block_c;
+        const double zeta = th::total_cooling_rate(mix, theta, g);
+        // Haff: collisions per particle (2 nu/zeta) ln(1 + zeta t/2); 10% extra
+        // time for the transient from equipartition
+        const double t_end = 1.1 * 2.0 / zeta * std::expm1(c_end * zeta / (2.0 * nu_bar));
+        Spec spec = periodic_spec(N, n, binary_species(), e,
+                                  case_seed(ctx.options.seed, 5, static_cast<int>(ie) * 100 + rep));
+        spec.run.relax_time = 5.0 / nu_bar;
+        spec.run.time = t_end;
+        spec.run.sample_interval = t_end / 1000.0;
+        Simulation sim(spec);
+        BinaryHcsRun& r = (*runs)[slot];
+        // density dispersion: 3 snapshots of the elastic start (tau = -relax,
+        // -relax/2, 0) and 3 at the end (0.9, 0.95, 1 t_end)
+        const int grid = dispersion_grid(N);
+        for (double tau : {-spec.run.relax_time, -0.5 * spec.run.relax_time, 0.0}) {
+          sim.advance_to(tau);
+          r.dispersion_start += density_dispersion(sim.snapshot(), grid) / 3.0;
+        }
+        for (double fr : {0.9, 0.95, 1.0}) {
+          sim.advance_to(fr * t_end);
+          r.dispersion += density_dispersion(sim.snapshot(), grid) / 3.0;
+        }
+        r.relax_c = relax_c;
+        const double Nd = static_cast<double>(N);
+        std::vector<const Sample*> s;
+        for (const Sample& x : sim.samples())
+          if (x.tau >= -1e-12) s.push_back(&x);
+        auto coll = [&](const Sample* x) { return 2.0 * static_cast<double>(x->counters.pair_collisions) / Nd; };
+        const double c0 = coll(s.front());
+        r.collisions_end = coll(s.back()) - c0;
+        std::vector<double> sum(static_cast<std::size_t>(B), 0.0), cnt(static_cast<std::size_t>(B), 0.0);
+        for (const Sample* q : s) {
+          const double c = coll(q) - c0;
+          if (c < skip) continue;
+          const int b = static_cast<int>((c - skip) / block_c);
+          if (b >= B) break;
+          sum[static_cast<std::size_t>(b)] += q->temperature_ratio;
+          cnt[static_cast<std::size_t>(b)] += 1.0;
+        }
+        for (int b = 0; b < B; ++b)
+          if (cnt[static_cast<std::size_t>(b)] > 0)
+            r.blocks.push_back(sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)]);
+        ctx.log("case 5: binary HCS e = " + fmt("%g", e) + " seed " + std::to_string(rep), timer.seconds());
+      });
+    }
+  if (vib) {
+    vib->runs.resize(es.size());
+    for (std::size_t ie = 0; ie < es.size(); ++ie) {
+      const double e = es[ie];
+      plan.cost.push_back(4.0);
+      plan.tasks.push_back([&ctx, vib, ie, e] { run_vibrated(ctx, vib->runs[ie], e, static_cast<int>(ie), e == 0.9); });
+    }
+  }
+  plan.finish = [runs, vib, es, R, &P] {
+    std::vector<Row> rows;
+    for (std::size_t ie = 0; ie < es.size(); ++ie) {
+      const double e = es[ie];
+      const th::Mixture mix = th::binary_mixture(0.02, 0.5, 1.0, 1.0, 1.0, kMassRatio, e, e, e);
+      const double theory = th::hcs_temperature_ratio(mix);
+      std::vector<double> all;
+      double disp = 0.0, disp0 = 0.0, colls = 0.0, relax_c = 0.0;
+      for (int rep = 0; rep < R; ++rep) {
+        const BinaryHcsRun& r = (*runs)[ie * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
+        all.insert(all.end(), r.blocks.begin(), r.blocks.end());
+        disp += r.dispersion / R;
+        disp0 += r.dispersion_start / R;
+        colls += r.collisions_end / R;
+        relax_c = r.relax_c;
+      }
+      const stats::Estimate est = stats::mean_and_error(all);
+      const std::string name = "5 binary HCS e=" + fmt("%g", e);
+      Row a{name, "T_A/T_B vs Garzó-Dufty (1999)"};
+      a.measured = est.mean;
+      a.error = est.error;
+      a.error_source = std::to_string(R) + " seeds × " + std::to_string(all.size() / static_cast<std::size_t>(R)) + " blocks";
+      a.theory = theory;
+      a.check = band(0.03);
+      a.precision = 5;
+      const double L = std::cbrt(static_cast<double>(P.c5_particles) / 0.02);
+      const double Lc = th::shear_mode_critical_length(0.02, 1.0, e, th::contact_values(mix)[0]);
+      a.note = "N = " + std::to_string(P.c5_particles) + ", L/L_c(one-species) = " + fmt("%.2f", L / Lc) + ", " +
+               fmt("%.0f", colls) + " collisions per particle; relaxation time of T_A/T_B " + fmt("%.2f", relax_c) +
+               " collisions per particle (theory): first 8 skipped, blocks of 3; cell density Var/mean " +
+               fmt("%.3f", disp0) + " at the start, " + fmt("%.3f", disp) + " at the end";
+      rows.push_back(a);
+      if (e == 0.8) {
+        Row d{name, "homogeneity: cell density Var/mean, end"};
+        d.measured = disp;
+        d.error_source = seeds_text(static_cast<std::size_t>(R));
+        d.theory = disp0;
+        d.check = upper_bound(1.5 * disp0);  // see case 4
+        d.note = "3 snapshots at the end; theory column: the same measurement on 3 snapshots at tau <= 0 (elastic); bound 1.5 times it";
+        rows.push_back(d);
+      }
+      if (vib && ie < vib->runs.size()) {
+        const stats::Estimate v = vib->runs[ie].ratio;
+        Row b{name, "T_A/T_B of the vibrated system (info)"};
+        b.measured = v.mean;
+        b.error = v.error;
+        b.error_source = blocks_text(v.pieces);
+        b.theory = theory;
+        b.check = info();
+        b.precision = 4;
+        b.note = "vibrated box, N = " + std::to_string(P.vib_particles) + ", n = 0.02, A = 0.1, f = 1, moving plate, second half of " +
+                 fmt("%g", P.vib_time) + " time units (kinetic energy changes by " +
+                 fmt("%+.1f%%", 100.0 * (vib->runs[ie].ke_late / vib->runs[ie].ke_early - 1.0)) +
+                 " between its halves); theory column: the HCS value, for comparison only";
+        rows.push_back(b);
+      }
+    }
+    return rows;
+  };
+  return plan;
+}
+
+// ===========================================================================
+// Case 6: the vibrated system: energy balance and T(z)
+// ===========================================================================
+//
+// Energy balance: the engine books the plate's work and every loss, so
+// E(t) - E(0) = injected - dissipated must hold to round-off at every sample
+// (relative to E(0) + |injected| + |dissipated|; bound 1e-10, ~1e-16 per event
+// over <= 1e7 events with random signs gives ~1e-13).
+// T(z): the paper's T(z) = T0 exp(-lambda z) fitted (least squares of ln T,
+// weights = particles per bin) to the granular temperature sum m v^2/(3 N_bin)
+// in 32 bins, in independent time blocks of the second half; lambda is
+// reported with its block error. No kinetic theory gives lambda for this box
+// (the exponential is the paper's ansatz), so the row is informational.
+
+std::vector<Row> case6_rows(const VibratedSet& vib, const Params& P) {
+  std::vector<Row> rows;
+  const VibratedRun* r09 = nullptr;
+  double worst = 0.0;
+  for (const VibratedRun& r : vib.runs) {
+    worst = std::max(worst, r.balance);
+    if (r.e == 0.9) r09 = &r;
+  }
+  Row a{"6 vibrated", "energy balance |ΔE − (inj − diss)|/scale"};
+  a.measured = worst;
+  a.error_source = "exact";
+  a.theory = 0.0;
+  a.check = upper_bound(1e-10);
+  a.note = "worst sample of the four vibrated runs (e = 0.8 ... 0.95)";
+  rows.push_back(a);
+  if (r09) {
+    const stats::Estimate l = stats::mean_and_error(r09->lambda_blocks);
+    Row b{"6 vibrated e=0.9", "T(z) = T0 exp(−λz): λ"};
+    b.measured = l.mean;
+    b.error = l.error;
+    b.error_source = blocks_text(l.pieces);
+    b.check = info();
+    b.note = "decay length 1/λ = " + fmt("%.3g", 1.0 / l.mean) + " σ (box height " +
+             fmt("%.3g", std::cbrt(static_cast<double>(P.vib_particles) / 0.02)) + "); engine's own fit λ = " +
+             fmt("%.4g ± %.2g", r09->engine_lambda, r09->engine_lambda_err) + " (regression error), T0 = " +
+             fmt("%.4g", r09->T_bottom) + "; " + std::to_string(r09->bins_used) + " bins fitted";
+    rows.push_back(b);
+  }
+  return rows;
+}
+
+}  // namespace
+
+Table run_validation(const Options& options) {
+  Context ctx;
+  ctx.options = options;
+  ctx.p = params_for(options.quick);
+  auto wanted = [&](int c) {
+    return options.cases.empty() || std::find(options.cases.begin(), options.cases.end(), c) != options.cases.end();
+  };
+  std::vector<Plan> plans;
+  std::shared_ptr<VibratedSet> vib;
+  if (wanted(5) || wanted(6)) vib = std::make_shared<VibratedSet>();
+  if (wanted(1)) plans.push_back(case1(ctx));
+  if (wanted(2)) plans.push_back(case2(ctx));
+  if (wanted(3)) plans.push_back(case3(ctx));
+  if (wanted(4)) plans.push_back(case4(ctx));
+  const bool want5 = wanted(5);
+  if (want5 || vib) {
+    Plan p5 = case5(ctx, vib);
+    if (!want5) {
+      // only the vibrated runs (case 6)
+      const std::size_t hcs_tasks = p5.tasks.size() - vib->runs.size();
+      p5.tasks.erase(p5.tasks.begin(), p5.tasks.begin() + static_cast<long>(hcs_tasks));
+      p5.cost.erase(p5.cost.begin(), p5.cost.begin() + static_cast<long>(hcs_tasks));
+      p5.finish = [] { return std::vector<Row>{}; };
+    }
+    plans.push_back(std::move(p5));
+  }
+  // all simulations of all cases in one pool, longest first
+  std::vector<std::pair<double, std::function<void()>*>> order;
+  for (Plan& p : plans)
+    for (std::size_t i = 0; i < p.tasks.size(); ++i) order.emplace_back(p.cost[i], &p.tasks[i]);
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::function<void()>> tasks;
+  for (auto& o : order) tasks.push_back(*o.second);
+  ctx.total = static_cast<int>(tasks.size());
+  run_parallel(tasks, options.jobs);
+  Table table;
+  for (Plan& p : plans) {
+    const std::vector<Row> rows = p.finish();
+    table.rows.insert(table.rows.end(), rows.begin(), rows.end());
+  }
+  if (wanted(6) && vib) {
+    const std::vector<Row> rows = case6_rows(*vib, ctx.p);
+    table.rows.insert(table.rows.end(), rows.begin(), rows.end());
+  }
+  return table;
+}
+
+}  // namespace granmix::validation

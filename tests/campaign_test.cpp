@@ -1,0 +1,708 @@
+// `granmix campaign`: replica seeds, the [ensemble] section and its errors,
+// the aggregate against means computed by hand from the run files, resuming
+// after kill -9 (the real binary, forked), checkpoints, the directory lock.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "campaign/aggregate.hpp"
+#include "campaign/campaign.hpp"
+#include "campaign/checkpoint.hpp"
+#include "campaign/job.hpp"
+#include "campaign/plan.hpp"
+#include "campaign/resume.hpp"
+#include "campaign/seeds.hpp"
+#include "io/config.hpp"
+#include "io/ensemble_writer.hpp"
+#include "io/h5_writer.hpp"
+
+namespace granmix::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// A vibrated binary mixture small enough that a run takes a few hundredths of
+// a second.
+const char* kTiny = R"(
+[system]
+particles = 400
+number_density = 0.02
+[collisions]
+restitution = 0.9
+[run]
+seed = 7
+relax_time = 2
+time = 20
+sample_interval = 1.0
+[vacf]
+waiting_times = [2, 5]
+[profiles]
+bins = 8
+)";
+
+fs::path work_dir(const std::string& name) {
+  const fs::path d = fs::path(GRANMIX_TEST_WORK_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write_file(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string message_of(const std::string& ensemble, const std::vector<std::string>& overrides = {}) {
+  const fs::path d = work_dir("errors");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + ensemble);
+  try {
+    make_plan(cfg, overrides, d / "out");
+  } catch (const CampaignError& e) {
+    return e.what();
+  } catch (const io::ConfigError& e) {
+    return std::string("ConfigError: ") + e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << ensemble;
+  return "";
+}
+
+// Two doubles equal bit for bit, or both NaN.
+bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+void expect_same_values(const std::vector<double>& a, const std::vector<double>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(same(a[i], b[i])) << what << "[" << i << "]: " << a[i] << " vs " << b[i];
+}
+
+void expect_same_ensemble(const fs::path& a, const fs::path& b) {
+  const io::EnsembleOutput x = io::read_ensemble(a), y = io::read_ensemble(b);
+  ASSERT_EQ(x.points.size(), y.points.size());
+  EXPECT_EQ(x.seeds, y.seeds);
+  for (std::size_t p = 0; p < x.points.size(); ++p) {
+    const io::EnsemblePoint &u = x.points[p], &v = y.points[p];
+    EXPECT_EQ(u.label, v.label);
+    ASSERT_EQ(u.observables.size(), v.observables.size());
+    for (std::size_t k = 0; k < u.observables.size(); ++k) {
+      EXPECT_EQ(u.observables[k].first, v.observables[k].first);
+      expect_same_values(u.observables[k].second.value, v.observables[k].second.value, u.observables[k].first);
+      expect_same_values(u.observables[k].second.std_error, v.observables[k].second.std_error,
+                         u.observables[k].first + " stderr");
+    }
+    expect_same_values(u.vacf.mean.raw, v.vacf.mean.raw, "vacf raw");
+    expect_same_values(u.vacf.raw_stderr, v.vacf.raw_stderr, "vacf raw stderr");
+    expect_same_values(u.profiles.mean.density, v.profiles.mean.density, "density profile");
+  }
+}
+
+// ---- Seeds ----------------------------------------------------------------------
+
+TEST(ReplicaSeeds, AreSplitMix64OfTheBaseSeed) {
+  // SplitMix64 seeded with 0 first returns 0xE220A8397B1DCDAF (the reference
+  // implementation's test vector); seeds keep its top 63 bits.
+  EXPECT_EQ(replica_seed(0, 0), 0xE220A8397B1DCDAFULL >> 1);
+  // Pinned: changing the scheme would silently change every campaign.
+  EXPECT_EQ(replica_seed(1, 0), 5225608189600411232ULL);
+  EXPECT_EQ(replica_seed(1, 1), 6878622605533214259ULL);
+}
+
+TEST(ReplicaSeeds, DifferPerReplicaAndBaseSeedAndFitATomlInteger) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t base : {0ULL, 1ULL, 2ULL, 12345ULL}) {
+    for (std::size_t i = 0; i < 1000; ++i) {
+      const std::uint64_t s = replica_seed(base, i);
+      EXPECT_LT(s, 1ULL << 63);
+      EXPECT_EQ(s, replica_seed(base, i));  // reproducible
+      seen.insert(s);
+    }
+  }
+  EXPECT_EQ(seen.size(), 4000u);
+}
+
+TEST(CampaignPlan, SeedsArePairedAcrossGridPointsAndRecordedInEachRunsConfig) {
+  const fs::path d = work_dir("plan_seeds");
+  const fs::path cfg = write_file(
+      d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 3\nsweep = { \"collisions.restitution\" = [0.8, 0.9] }\n");
+  const Plan plan = make_plan(cfg, {}, d / "out");
+  ASSERT_EQ(plan.points.size(), 2u);
+  ASSERT_EQ(plan.runs.size(), 6u);
+  std::set<std::uint64_t> seeds;
+  for (const RunPlan& r : plan.runs) {
+    EXPECT_EQ(r.seed, replica_seed(7, r.replica));
+    EXPECT_EQ(r.config.spec.run.seed, r.seed);
+    EXPECT_THAT(r.config.resolved_toml, HasSubstr("seed = " + std::to_string(r.seed) + "\n"));
+    EXPECT_EQ(r.config.spec.system.restitution.front(), r.point == 0 ? 0.8 : 0.9);
+    EXPECT_EQ(r.file, d / "out" / "runs" / plan.points[r.point].label / ("replica-" + std::to_string(r.replica) + ".h5"));
+    seeds.insert(r.seed);
+  }
+  EXPECT_EQ(seeds.size(), 3u);  // one per replica, shared by the points
+  EXPECT_EQ(plan.points[0].label, "restitution=0.8");
+  EXPECT_EQ(plan.points[1].label, "restitution=0.9");
+  // Replica-major order: every point's replica 0 first.
+  EXPECT_EQ(plan.runs[1].point, 1u);
+  EXPECT_EQ(plan.runs[1].replica, 0u);
+  // The same inputs give the same plan.
+  EXPECT_EQ(make_plan(cfg, {}, d / "out").fingerprint(), plan.fingerprint());
+  EXPECT_NE(make_plan(cfg, {"run.seed=8"}, d / "out").fingerprint(), plan.fingerprint());
+}
+
+// ---- The [ensemble] section ----------------------------------------------------------
+
+TEST(CampaignPlan, GridOfSeveralKeysAndAnyConfigKey) {
+  const fs::path d = work_dir("plan_grid");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + R"([ensemble]
+replicas = 2
+sweep = { "species[1].mass" = [0.1, 0.2, 0.5], base = { amplitude = [0.1, 0.2] } }
+)");
+  const Plan plan = make_plan(cfg, {}, d / "out");
+  ASSERT_EQ(plan.ensemble.sweep.size(), 2u);
+  EXPECT_EQ(plan.ensemble.sweep[0].key, "base.amplitude");  // nested tables flattened, keys sorted
+  EXPECT_EQ(plan.ensemble.sweep[1].key, "species[1].mass");
+  ASSERT_EQ(plan.points.size(), 6u);
+  EXPECT_EQ(plan.runs.size(), 12u);
+  EXPECT_EQ(plan.points[0].label, "amplitude=0.1,mass=0.1");
+  EXPECT_EQ(plan.points[5].label, "amplitude=0.2,mass=0.5");
+  EXPECT_EQ(plan.points[4].config.spec.system.base.amplitude, 0.2);
+  EXPECT_EQ(plan.points[4].config.spec.system.species[1].mass, 0.2);
+  EXPECT_EQ(plan.points[4].config.spec.system.species[0].mass, 1.0);
+  // campaign.toml loads back to the same plan.
+  const fs::path again = write_file(d / "campaign.toml", plan.campaign_toml());
+  EXPECT_EQ(make_plan(again, {}, d / "out").fingerprint(), plan.fingerprint());
+}
+
+TEST(CampaignPlan, ReplicasOnlyAndOverridesOfTheEnsemble) {
+  const fs::path d = work_dir("plan_overrides");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
+  const Plan plan = make_plan(cfg, {"ensemble.replicas=4", "system.particles=300"}, d / "out");
+  ASSERT_EQ(plan.points.size(), 1u);
+  EXPECT_EQ(plan.points[0].label, "base");
+  EXPECT_EQ(plan.runs.size(), 4u);
+  EXPECT_EQ(plan.runs[3].config.spec.system.particles, 300u);
+}
+
+TEST(CampaignPlan, ThePapersCampaignsInAssets) {
+  const fs::path assets = GRANMIX_ASSETS_DIR;
+  for (const auto& [file, particles, replicas] :
+       {std::tuple{"paper.toml", 500000u, 40u}, std::tuple{"paper-small.toml", 20000u, 8u}}) {
+    const Plan plan = make_plan(assets / file, {}, work_dir("assets") / "out");
+    EXPECT_EQ(plan.ensemble.replicas, replicas) << file;
+    ASSERT_EQ(plan.points.size(), 4u) << file;
+    EXPECT_EQ(plan.runs.size(), 4u * replicas) << file;
+    const double e[] = {0.80, 0.85, 0.90, 0.95};
+    for (std::size_t p = 0; p < 4; ++p) {
+      EXPECT_EQ(plan.points[p].config.spec.system.restitution, std::vector<double>(4, e[p])) << file;
+      EXPECT_EQ(plan.points[p].config.spec.system.particles, particles) << file;
+      EXPECT_EQ(plan.points[p].config.spec.run.relax_time, 100.0) << file;
+      EXPECT_EQ(plan.points[p].config.spec.run.time, 1000.0) << file;
+    }
+  }
+  // The sweep can be replaced from the command line.
+  const Plan other = make_plan(assets / "paper-small.toml", {"ensemble.sweep={\"base.amplitude\" = [0.05, 0.2]}"},
+                               work_dir("assets") / "out");
+  ASSERT_EQ(other.points.size(), 2u);
+  EXPECT_EQ(other.points[1].label, "amplitude=0.2");
+}
+
+TEST(CampaignPlan, BadEnsembleSectionsAreClearErrors) {
+  EXPECT_THAT(message_of("[ensemble]\nreplica = 3\n"),
+              AllOf(HasSubstr("c.toml:17"), HasSubstr("unknown key 'ensemble.replica'"),
+                    HasSubstr("did you mean 'ensemble.replicas'")));
+  EXPECT_THAT(message_of("[ensemble]\nreplicas = 0\n"), HasSubstr("ensemble.replicas must be at least 1 (got 0)"));
+  EXPECT_THAT(message_of("[ensemble]\nreplicas = 2.5\n"), HasSubstr("ensemble.replicas must be a whole number"));
+  EXPECT_THAT(message_of("[ensemble]\nreplicas = 2\nsweep = { \"collisions.restitution\" = [] }\n"),
+              HasSubstr("ensemble.sweep \"collisions.restitution\" is an empty list"));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"collisions.restitution\" = 0.8 }\n"),
+              HasSubstr("must be a list of values"));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"collisions.restitutoin\" = [0.8] }\n"),
+              AllOf(HasSubstr("ensemble.sweep \"collisions.restitutoin\" = 0.8"),
+                    HasSubstr("unknown key 'collisions.restitutoin'")));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"collisions.restitution\" = [0.8, 1.5] }\n"),
+              AllOf(HasSubstr("= 1.5"), HasSubstr("restitution")));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"run.seed\" = [1, 2] }\n"), HasSubstr("run.seed cannot be swept"));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"base.amplitude\" = [0.1, 0.1] }\n"), HasSubstr("lists 0.1 twice"));
+  EXPECT_THAT(message_of("[ensemble]\nreplicas = 2\n", {"ensemble.replicas=-1"}),
+              AllOf(HasSubstr("--set ensemble.replicas=-1"), HasSubstr("at least 1")));
+  EXPECT_THAT(message_of(""), HasSubstr("no [ensemble] section"));
+}
+
+TEST(CampaignCommand, BadInputExitsWithStatus2AndWritesNothing) {
+  const fs::path d = work_dir("cmd_bad");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 0\n");
+  CampaignOptions o;
+  o.config = cfg.string();
+  o.output = (d / "out").string();
+  o.quiet = true;
+  EXPECT_EQ(run_campaign_threads(o), 2);
+  EXPECT_FALSE(fs::exists(d / "out"));
+  o.config = (d / "missing.toml").string();
+  EXPECT_EQ(run_campaign_threads(o), 2);
+}
+
+// ---- Aggregation -------------------------------------------------------------------------
+
+class CampaignRun : public ::testing::Test {
+ protected:
+  // Runs a campaign in-process (threads); returns its exit status.
+  int campaign(const fs::path& cfg, const fs::path& out, const std::vector<std::string>& overrides = {},
+               int jobs = 2) {
+    CampaignOptions o;
+    o.config = cfg.string();
+    o.output = out.string();
+    o.overrides = overrides;
+    o.jobs = jobs;
+    o.quiet = true;
+    return run_campaign_threads(o);
+  }
+};
+
+TEST_F(CampaignRun, AggregateEqualsTheMeanComputedByHandFromTheRunFiles) {
+  const fs::path d = work_dir("aggregate");
+  const fs::path cfg = write_file(
+      d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 3\nsweep = { \"collisions.restitution\" = [0.8, 0.9] }\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  const fs::path ens = d / "out" / "ensemble.h5";
+  ASSERT_TRUE(fs::exists(ens));
+  ASSERT_TRUE(fs::exists(d / "out" / "campaign.toml"));
+
+  const io::EnsembleOutput index = io::read_ensemble_index(ens);
+  ASSERT_EQ(index.points.size(), 2u);
+  EXPECT_EQ(index.keys, std::vector<std::string>{"collisions.restitution"});
+  EXPECT_EQ(index.replicas, 3u);
+  EXPECT_EQ(index.points[1].label, "restitution=0.9");
+  EXPECT_EQ(index.points[1].values, std::vector<double>{0.9});
+  EXPECT_EQ(index.points[1].files[2], "runs/restitution=0.9/replica-2.h5");
+  EXPECT_EQ(index.points[1].species_names, (std::vector<std::string>{"A", "B"}));
+
+  for (const io::EnsemblePoint& p : index.points) {
+    std::vector<fs::path> files;
+    for (const std::string& f : p.files) files.push_back(d / "out" / f);
+    // Each run records its own seed.
+    for (std::size_t r = 0; r < 3; ++r)
+      EXPECT_THAT(io::read_config_text(files[r]), HasSubstr("seed = " + std::to_string(replica_seed(7, r)) + "\n"));
+
+    auto mean_and_error = [](double a, double b, double c, double& mean, double& err) {
+      mean = (a + b + c) / 3.0;
+      err = std::sqrt(((a - mean) * (a - mean) + (b - mean) * (b - mean) + (c - mean) * (c - mean)) / 2.0) /
+            std::sqrt(3.0);
+    };
+    const std::vector<std::string> names = io::list_series(files[0]);
+    EXPECT_EQ(io::list_ensemble_series(ens, p.label).size(), names.size());
+    for (const std::string name : {"temperature", "temperature_ratio", "kinetic_energy", "collisions"}) {
+      const io::Series a = io::read_series(files[0], name), b = io::read_series(files[1], name),
+                       c = io::read_series(files[2], name);
+      const io::EnsembleSeries e = io::read_ensemble_series(ens, p.label, name);
+      ASSERT_EQ(e.shape, a.shape) << name;
+      EXPECT_EQ(e.time, a.time);
+      EXPECT_EQ(e.step, a.step);
+      for (std::size_t i = 0; i < a.value.size(); ++i) {
+        double mean, err;
+        mean_and_error(a.value[i], b.value[i], c.value[i], mean, err);
+        EXPECT_DOUBLE_EQ(e.value[i], mean) << name << "[" << i << "]";
+        EXPECT_NEAR(e.std_error[i], err, 1e-12 * std::max(1.0, std::abs(err))) << name << "[" << i << "]";
+      }
+    }
+    // The three replicas differ (different seeds), so the error is not zero.
+    const io::EnsembleSeries t = io::read_ensemble_series(ens, p.label, "temperature");
+    EXPECT_GT(t.error_at(t.time.size() - 1, 0), 0.0);
+
+    const VacfResult va = io::read_vacf(files[0]), vb = io::read_vacf(files[1]), vc = io::read_vacf(files[2]);
+    const io::EnsembleVacf ev = io::read_ensemble_vacf(ens, p.label);
+    EXPECT_EQ(ev.mean.waiting_times, va.waiting_times);
+    EXPECT_EQ(ev.mean.lag, va.lag);
+    ASSERT_EQ(ev.mean.raw.size(), va.raw.size());
+    for (std::size_t i = 0; i < va.raw.size(); ++i) {
+      double mean, err;
+      mean_and_error(va.normalized[i], vb.normalized[i], vc.normalized[i], mean, err);
+      if (std::isnan(mean)) {
+        EXPECT_TRUE(std::isnan(ev.mean.normalized[i]));  // lags past the end of the run
+      } else {
+        EXPECT_DOUBLE_EQ(ev.mean.normalized[i], mean);
+        EXPECT_NEAR(ev.normalized_stderr[i], err, 1e-12);
+      }
+    }
+    const HeightProfiles pa = io::read_profiles(files[0]), pb = io::read_profiles(files[1]),
+                         pc = io::read_profiles(files[2]);
+    const io::EnsembleProfiles ep = io::read_ensemble_profiles(ens, p.label);
+    EXPECT_EQ(ep.mean.z, pa.z);
+    for (std::size_t i = 0; i < pa.density.size(); ++i) {
+      double mean, err;
+      mean_and_error(pa.density[i], pb.density[i], pc.density[i], mean, err);
+      EXPECT_DOUBLE_EQ(ep.mean.density[i], mean);
+    }
+    double mean, err;
+    mean_and_error(pa.fit_lambda, pb.fit_lambda, pc.fit_lambda, mean, err);
+    EXPECT_DOUBLE_EQ(ep.mean.fit_lambda, mean);
+    EXPECT_NEAR(ep.mean.fit_lambda_stderr, err, 1e-12 * std::max(1.0, std::abs(err)));
+  }
+}
+
+TEST_F(CampaignRun, OneReplicaHasNaNErrors) {
+  const fs::path d = work_dir("one_replica");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  const fs::path ens = d / "out" / "ensemble.h5";
+  const io::EnsembleSeries t = io::read_ensemble_series(ens, "base", "temperature");
+  const io::Series run = io::read_series(d / "out" / "runs" / "base" / "replica-0.h5", "temperature");
+  EXPECT_EQ(t.value, run.value);
+  for (double e : t.std_error) EXPECT_TRUE(std::isnan(e));
+}
+
+TEST_F(CampaignRun, ResumeKeepsDoneRunsAndExtendingReplicasReusesThem) {
+  const fs::path d = work_dir("extend");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  const fs::path first = d / "out" / "runs" / "base" / "replica-0.h5";
+  struct stat before {};
+  ASSERT_EQ(::stat(first.c_str(), &before), 0);
+  ASSERT_EQ(campaign(cfg, d / "out", {"ensemble.replicas=3"}), 0);
+  struct stat after {};
+  ASSERT_EQ(::stat(first.c_str(), &after), 0);
+  EXPECT_EQ(before.st_ino, after.st_ino);
+  EXPECT_EQ(before.st_mtim.tv_nsec, after.st_mtim.tv_nsec);
+  EXPECT_EQ(io::read_ensemble_index(d / "out" / "ensemble.h5").replicas, 3u);
+  // The same as a campaign of 3 from scratch.
+  ASSERT_EQ(campaign(cfg, d / "fresh", {"ensemble.replicas=3"}), 0);
+  expect_same_ensemble(d / "out" / "ensemble.h5", d / "fresh" / "ensemble.h5");
+}
+
+TEST_F(CampaignRun, ADirectoryHoldingAnotherCampaignIsRefused) {
+  const fs::path d = work_dir("mismatch");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(campaign(cfg, d / "out", {"system.particles=300"}), 2);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, AllOf(HasSubstr("replica-0.h5: made with a different config"), HasSubstr("particles = 400"),
+                         HasSubstr("particles = 300")));
+}
+
+TEST(DirectoryLock, IsExclusive) {
+  const fs::path d = work_dir("lock");
+  DirectoryLock first(d / "out");
+  try {
+    DirectoryLock second(d / "out");
+    ADD_FAILURE() << "two locks on one directory";
+  } catch (const CampaignError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("another campaign is running"), HasSubstr("pid " + std::to_string(getpid()))));
+  }
+}
+
+TEST(EnsembleWriter, RoundTrip) {
+  const fs::path d = work_dir("writer");
+  io::EnsembleOutput e;
+  e.campaign_text = "# campaign\n";
+  e.keys = {"collisions.restitution", "base.model"};
+  e.replicas = 2;
+  e.seeds = {11, 12};
+  io::EnsemblePoint p;
+  p.label = "restitution=0.8,model=moving";
+  p.value_text = {"0.8", "\"moving\""};
+  p.values = {0.8, NAN};
+  p.replicas = 2;
+  p.seeds = e.seeds;
+  p.files = {"runs/x/replica-0.h5", "runs/x/replica-1.h5"};
+  p.config_text = "[run]\nseed = 1\n";
+  p.species_names = {"A"};
+  p.masses = {1.0};
+  io::EnsembleSeries s;
+  s.step = {0, 1, 2};
+  s.time = {0.0, 0.5, 1.0};
+  s.value = {1, 2, 3, 4, 5, 6};
+  s.std_error = {0.1, 0.2, 0.3, 0.4, NAN, 0.6};
+  s.shape = {3, 2};
+  p.observables = {{"temperature", s}, {"a_second", s}};
+  p.vacf.mean.waiting_times = {1.0};
+  p.vacf.mean.lag = {0.0, 1.0};
+  p.vacf.mean.species = 1;
+  p.vacf.mean.origins_used = {1};
+  p.vacf.mean.raw = {1.0, 0.5};
+  p.vacf.mean.normalized = {1.0, 0.5};
+  p.vacf.raw_stderr = {0.0, 0.1};
+  p.vacf.normalized_stderr = {0.0, 0.1};
+  p.profiles.mean.z = {0.5, 1.5};
+  p.profiles.mean.density = {0.1, 0.2};
+  p.profiles.mean.temperature = {1.0, 0.9};
+  p.profiles.mean.temperature_total = {1.0, 0.9};
+  p.profiles.density_stderr = {0.01, 0.02};
+  p.profiles.temperature_stderr = {0.01, 0.02};
+  p.profiles.temperature_total_stderr = {0.01, 0.02};
+  p.profiles.mean.fit_lambda = 0.3;
+  p.profiles.mean.fit_lambda_stderr = 0.01;
+  e.points = {p};
+  io::write_ensemble(d / "e.h5", e);
+  const io::EnsembleOutput r = io::read_ensemble(d / "e.h5");
+  EXPECT_EQ(r.keys, e.keys);
+  EXPECT_EQ(r.seeds, e.seeds);
+  ASSERT_EQ(r.points.size(), 1u);
+  const io::EnsemblePoint& q = r.points[0];
+  EXPECT_EQ(q.label, p.label);
+  EXPECT_EQ(q.value_text, p.value_text);
+  EXPECT_EQ(q.values[0], 0.8);
+  EXPECT_TRUE(std::isnan(q.values[1]));
+  EXPECT_EQ(q.files, p.files);
+  EXPECT_EQ(q.config_text, p.config_text);
+  ASSERT_EQ(q.observables.size(), 2u);
+  EXPECT_EQ(q.observables[0].first, "temperature");  // in the order written
+  EXPECT_EQ(q.observables[1].first, "a_second");
+  EXPECT_EQ(q.observables[1].second.shape, s.shape);
+  EXPECT_EQ(q.observables[1].second.time, s.time);
+  expect_same_values(q.observables[0].second.std_error, s.std_error, "stderr");
+  EXPECT_EQ(q.vacf.mean.raw, p.vacf.mean.raw);
+  EXPECT_EQ(q.profiles.mean.density, p.profiles.mean.density);
+  EXPECT_EQ(q.profiles.mean.fit_lambda_stderr, 0.01);
+  EXPECT_THROW(io::read_ensemble_series(d / "e.h5", "nope", "temperature"), io::OutputError);
+  EXPECT_THROW(io::read_ensemble_index(d / "missing.h5"), io::OutputError);
+}
+
+// ---- kill -9 and resume, with the real binary ---------------------------------------
+
+// Starts `granmix args...` with stdout and stderr to `log`.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    std::string binary = GRANMIX_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<fs::path> files_named(const fs::path& dir, const std::string& ending) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() >= ending.size() && name.compare(name.size() - ending.size(), ending.size(), ending) == 0)
+      out.push_back(it->path());
+  }
+  return out;
+}
+
+// Runs of about 0.2 s each (2000 particles to tau = 200).
+const char* kResumeEnsemble = R"([ensemble]
+replicas = 3
+sweep = { "collisions.restitution" = [0.8, 0.9] }
+)";
+
+TEST(CampaignResume, AfterKill9FinishedRunsAreKeptAndTheEnsembleIsTheSame) {
+  const fs::path d = work_dir("kill9");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + kResumeEnsemble);
+  const std::vector<std::string> common = {"campaign",     cfg.string(),         "--quiet",
+                                           "--jobs",       "1",                  "--set",
+                                           "system.particles=2000", "--set",     "run.time=200"};
+  auto args = [&](const fs::path& out) {
+    std::vector<std::string> a = common;
+    a.push_back("-o");
+    a.push_back(out.string());
+    return a;
+  };
+
+  // The reference: uninterrupted.
+  ASSERT_EQ(wait_for(spawn(args(d / "reference"), d / "reference.log")), 0) << read_text(d / "reference.log");
+
+  // Killed with SIGKILL once two runs are done.
+  const pid_t pid = spawn(args(d / "resumed"), d / "killed.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (files_named(d / "resumed" / "runs", ".h5").size() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  EXPECT_EQ(wait_for(pid), 128 + SIGKILL);
+  const std::vector<fs::path> kept = files_named(d / "resumed" / "runs", ".h5");
+  ASSERT_GE(kept.size(), 2u);
+  ASSERT_LT(kept.size(), 6u) << "the campaign finished before it was killed; make its runs longer";
+  EXPECT_FALSE(fs::exists(d / "resumed" / "ensemble.h5"));
+  std::map<fs::path, std::pair<ino_t, struct timespec>> before;
+  for (const fs::path& f : kept) {
+    struct stat st {};
+    ASSERT_EQ(::stat(f.c_str(), &st), 0);
+    before[f] = {st.st_ino, st.st_mtim};
+    EXPECT_TRUE(io::is_complete(f)) << f;
+  }
+
+  // Started again: only the unfinished runs are done.
+  ASSERT_EQ(wait_for(spawn(args(d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  const std::string log = read_text(d / "resumed.log");
+  EXPECT_THAT(log, HasSubstr(std::to_string(kept.size()) + " already done"));
+  for (const auto& [f, id] : before) {
+    struct stat st {};
+    ASSERT_EQ(::stat(f.c_str(), &st), 0);
+    EXPECT_EQ(st.st_ino, id.first) << f << " was rewritten";
+    EXPECT_EQ(st.st_mtim.tv_sec, id.second.tv_sec) << f;
+    EXPECT_EQ(st.st_mtim.tv_nsec, id.second.tv_nsec) << f;
+    EXPECT_THAT(log, Not(HasSubstr(fs::relative(f, d / "resumed" / "runs").replace_extension().string() + " done")));
+  }
+  EXPECT_EQ(files_named(d / "resumed" / "runs", ".h5").size(), 6u);
+  for (const fs::path& f : files_named(d / "resumed", "")) EXPECT_EQ(f.string().find(".partial-"), std::string::npos) << f;
+  expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
+}
+
+// SIGTERM (a cluster's scheduler ending the job) or Ctrl-C: the running run
+// saves a checkpoint, the command exits with 130, and the next start goes on
+// from there.
+TEST(CampaignResume, SigtermCheckpointsTheRunningRunAndTheNextStartResumesIt) {
+  const fs::path d = work_dir("sigterm");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
+  auto args = [&](const fs::path& out) {
+    return std::vector<std::string>{"campaign", cfg.string(), "-o", out.string(), "--quiet", "--jobs", "1",
+                                    "--set", "system.particles=3000", "--set", "run.time=300"};
+  };
+  ASSERT_EQ(wait_for(spawn(args(d / "reference"), d / "reference.log")), 0) << read_text(d / "reference.log");
+  const pid_t pid = spawn(args(d / "resumed"), d / "stopped.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (files_named(d / "resumed" / "runs", ".h5").empty() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const int status = wait_for(pid);
+  const std::string stopped = read_text(d / "stopped.log");
+  if (status == 0) GTEST_SKIP() << "the campaign finished before SIGTERM arrived";
+  EXPECT_EQ(status, 130) << stopped;
+  EXPECT_THAT(stopped, AllOf(HasSubstr("base/replica-1 stopped at tau"), HasSubstr("its checkpoint keeps the progress"),
+                             HasSubstr("interrupted; 1/2 runs done")));
+  EXPECT_TRUE(fs::exists(d / "resumed" / "runs" / "base" / "replica-1.ckpt"));
+  ASSERT_EQ(wait_for(spawn(args(d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  const std::string resumed = read_text(d / "resumed.log");
+  EXPECT_THAT(resumed, AllOf(HasSubstr("1 already done, 1 to run (1 from its checkpoint)"),
+                             HasSubstr("base/replica-1 done"), HasSubstr("resumed from its checkpoint at tau")));
+  EXPECT_FALSE(fs::exists(d / "resumed" / "runs" / "base" / "replica-1.ckpt"));
+  expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
+}
+
+TEST(CampaignCommand, DryRunListsTheRunsAndWritesNothing) {
+  const fs::path d = work_dir("dry_run");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
+  CampaignOptions o;
+  o.config = cfg.string();
+  o.output = (d / "out").string();
+  o.dry_run = true;
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_campaign_threads(o), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, AllOf(HasSubstr("1 grid point x 2 replicas = 2 runs"), HasSubstr(std::to_string(replica_seed(7, 1))),
+                         HasSubstr("to do")));
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+// ---- Checkpoints ----------------------------------------------------------------------
+
+TEST(CampaignCheckpoint, FileRoundTripAndCorruptionIsDetected) {
+  const fs::path d = work_dir("ckpt_file");
+  Checkpoint c;
+  c.config = "[run]\nseed = 1\n";
+  c.wall_seconds = 12.5;
+  c.tau = 3.25;
+  c.engine = {1, 2, 3, 4, 5};
+  write_checkpoint(d / "x.ckpt", c);
+  const Checkpoint r = read_checkpoint(d / "x.ckpt");
+  EXPECT_EQ(r.config, c.config);
+  EXPECT_EQ(r.wall_seconds, c.wall_seconds);
+  EXPECT_EQ(r.tau, c.tau);
+  EXPECT_EQ(r.engine, c.engine);
+  {
+    std::fstream f(d / "x.ckpt", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(20);
+    f.put('\x7f');
+  }
+  EXPECT_THROW(read_checkpoint(d / "x.ckpt"), CheckpointError);
+  EXPECT_THROW(read_checkpoint(d / "missing.ckpt"), CheckpointError);
+}
+
+// A run stopped midway (as by Ctrl-C) leaves a checkpoint; executed again it
+// continues from it and ends with the same file as an uninterrupted run.
+TEST(CampaignCheckpoint, StoppedRunContinuesBitForBit) {
+  const fs::path d = work_dir("ckpt_stop");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
+  const Plan plan = make_plan(cfg, {"system.particles=2000", "run.time=200"}, d / "out");
+  prepare_directory(plan);
+  RunPlan straight = plan.runs[0];
+  straight.file = d / "straight.h5";
+  straight.checkpoint = d / "straight.ckpt";
+  JobOptions options;
+  options.checkpoint_every = 0;
+  ASSERT_EQ(execute_run(straight, options, {}).status, RunResult::Status::done);
+
+  std::atomic<bool> stop{false};
+  options.stop = &stop;
+  const RunResult first = execute_run(plan.runs[0], options, [&](double f) {
+    if (f > 0.4) stop = true;
+  });
+  ASSERT_EQ(first.status, RunResult::Status::interrupted);
+  EXPECT_TRUE(first.checkpoint_saved);
+  ASSERT_TRUE(fs::exists(plan.runs[0].checkpoint));
+  stop = false;
+  const RunResult second = execute_run(plan.runs[0], options, {});
+  ASSERT_EQ(second.status, RunResult::Status::done) << second.message;
+  EXPECT_TRUE(second.resumed);
+  EXPECT_NEAR(second.resumed_at_tau, first.stopped_at_tau, 1e-12);
+  EXPECT_FALSE(fs::exists(plan.runs[0].checkpoint));
+  for (const std::string& name : io::list_series(straight.file)) {
+    expect_same_values(io::read_series(plan.runs[0].file, name).value, io::read_series(straight.file, name).value,
+                       name);
+  }
+  expect_same_values(io::read_vacf(plan.runs[0].file).raw, io::read_vacf(straight.file).raw, "vacf");
+}
+
+// kill -9 while a long run is in progress: it resumes from its last periodic
+// checkpoint and the campaign ends as an uninterrupted one.
+TEST(CampaignCheckpoint, KilledRunResumesFromItsCheckpoint) {
+  const fs::path d = work_dir("ckpt_kill");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
+  auto args = [&](const fs::path& out) {
+    return std::vector<std::string>{"campaign", cfg.string(), "-o", out.string(), "--quiet",
+                                    "--checkpoint-every", "0.02", "--set", "system.particles=4000",
+                                    "--set", "run.time=300"};
+  };
+  ASSERT_EQ(wait_for(spawn(args(d / "reference"), d / "reference.log")), 0) << read_text(d / "reference.log");
+  const pid_t pid = spawn(args(d / "resumed"), d / "killed.log");
+  const fs::path ckpt = d / "resumed" / "runs" / "base" / "replica-0.ckpt";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGKILL);
+  wait_for(pid);
+  if (!fs::exists(ckpt)) GTEST_SKIP() << "the run finished before a checkpoint was written";
+  ASSERT_EQ(wait_for(spawn(args(d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  EXPECT_THAT(read_text(d / "resumed.log"), HasSubstr("resumed from its checkpoint"));
+  expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
+}
+
+}  // namespace
+}  // namespace granmix::campaign

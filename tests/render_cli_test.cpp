@@ -1,0 +1,415 @@
+// `granmix render`, `figures` and `export` as a user runs them, on small
+// runs made here with `granmix run`; with DISPLAY unset (no X server).
+#include <gtest/gtest.h>
+
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "campaign/aggregate.hpp"
+#include "io/ensemble_writer.hpp"
+#include "io/h5_writer.hpp"
+#include "offscreen_window.hpp"
+#include "render_support.hpp"
+#include "style.hpp"
+
+namespace granmix {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path& work() {
+  static const fs::path dir = [] {
+    fs::path d = fs::path(GRANMIX_TEST_WORK_DIR) / std::to_string(getpid());
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs granmix with `args` (a shell-quoted string) in the work directory.
+Result granmix(const std::string& args, const std::string& env = "") {
+  const fs::path log = work() / "last_command.log";
+  const std::string cmd = "cd '" + work().string() + "' && " + env + " '" + GRANMIX_BINARY + "' " + args + " > '" +
+                          log.string() + "' 2>&1";
+  Result r;
+  const int raw = std::system(cmd.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.output = test::read_text(log);
+  return r;
+}
+
+// The small vibrated binary mixture of these tests: 600 particles (a box of
+// 31 sigma), the plate at A = 1 sigma (big enough to see it move), f = 1,
+// a frame every quarter period.
+std::string tiny_config(double e, int seed = 1) {
+  char buf[1200];
+  std::snprintf(buf, sizeof buf, R"([system]
+particles = 600
+number_density = 0.02
+[[species]]
+name = "A"
+mass = 1.0
+diameter = 1.0
+fraction = 0.5
+[[species]]
+name = "B"
+mass = 0.1
+diameter = 1.0
+fraction = 0.5
+[collisions]
+restitution = %g
+[base]
+amplitude = 1.0
+frequency = 1.0
+[run]
+seed = %d
+relax_time = 1
+time = 8
+sample_interval = 0.25
+snapshot_interval = 0.25
+[vacf]
+waiting_times = [1, 2, 4]
+[profiles]
+bins = 12
+)",
+                e, seed);
+  return buf;
+}
+
+// Makes (once) RUN e0.9.h5 and friends from tiny_config.
+fs::path tiny_run(double e, int seed = 1) {
+  char name[64];
+  std::snprintf(name, sizeof name, "tiny_e%.2f_s%d", e, seed);
+  const fs::path h5 = work() / (std::string(name) + ".h5");
+  if (fs::exists(h5)) return h5;
+  const fs::path toml = work() / (std::string(name) + ".toml");
+  std::ofstream(toml) << tiny_config(e, seed);
+  const Result r = granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet");
+  EXPECT_EQ(r.status, 0) << r.output;
+  return h5;
+}
+
+std::size_t count_files(const fs::path& dir, const std::string& ext) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ext ? 1 : 0;
+  return n;
+}
+
+// ---- render ---------------------------------------------------------------------
+
+TEST(RenderCommand, OnePngPerSnapshotShowingBothSpeciesAndThePlate) {
+  EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
+  const fs::path run = tiny_run(0.9);
+  const Result r = granmix("render '" + run.string() + "' --out frames --size 320x240");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // tau = 0, 0.25, ..., 8: 33 snapshots.
+  ASSERT_EQ(count_files(work() / "frames", ".png"), 33u);
+  std::vector<viewer::Image> frames;
+  for (int k : {0, 1, 3, 32}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    frames.push_back(viewer::read_png(work() / "frames" / name));
+  }
+  for (const viewer::Image& img : frames) {
+    ASSERT_EQ(img.width, 320);
+    ASSERT_EQ(img.height, 240);
+    // Not blank: a good part of the image is drawn.
+    const auto drawn = test::count_pixels(img, [](const std::uint8_t* p) { return !test::is_white(p); });
+    EXPECT_GT(drawn, 320u * 240u / 20);
+    // Half A, half B: about as many pixels of each colour (below the caption).
+    const double a = static_cast<double>(test::count_pixels(img, test::is_species_a, 0, 0.25, 1, 1));
+    const double b = static_cast<double>(test::count_pixels(img, test::is_species_b, 0, 0.25, 1, 1));
+    ASSERT_GT(a, 300);
+    ASSERT_GT(b, 300);
+    EXPECT_GT(a / b, 0.6);
+    EXPECT_LT(a / b, 1.6);
+  }
+  // Frames 1 and 3 are half a period apart (tau = 0.25 and 0.75): the plate
+  // is at +A and -A, 2 sigma apart, about 9 pixels in this image.
+  const int up = test::top_of_lowest_band(frames[1], test::is_plate, 0.35, 0.65, 0.5);
+  const int down = test::top_of_lowest_band(frames[2], test::is_plate, 0.35, 0.65, 0.5);
+  ASSERT_GT(up, 120);  // in the lower half
+  ASSERT_GT(down, 120);
+  EXPECT_GE(down - up, 6) << "plate top rows " << up << " and " << down;
+  std::printf("plate top rows %d and %d\n", up, down);
+}
+
+TEST(RenderCommand, SimulatesAConfigAndDrawsTheSameFrames) {
+  const fs::path run = tiny_run(0.9);
+  ASSERT_EQ(granmix("render '" + run.string() + "' --out from_file --size 200x150 --every 8 -q").status, 0);
+  const fs::path toml = work() / "tiny_e0.90_s1.toml";
+  const Result r = granmix("render '" + toml.string() + "' --out from_config --size 200x150 --every 8");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("5 frames"), std::string::npos) << r.output;
+  ASSERT_EQ(count_files(work() / "from_config", ".png"), 5u);  // tau = 0, 2, 4, 6, 8
+  // The same spec gives the same trajectory: the frames match the stored snapshots.
+  for (const char* name : {"frame_00000.png", "frame_00004.png"}) {
+    const viewer::Image a = viewer::read_png(work() / "from_file" / name);
+    const viewer::Image b = viewer::read_png(work() / "from_config" / name);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) differ += std::abs(a.rgb[i] - b.rgb[i]) > 8 ? 1 : 0;
+    EXPECT_LT(differ, a.rgb.size() / 100) << name;
+  }
+}
+
+TEST(RenderCommand, ColourModesCamerasAndSlab) {
+  const fs::path run = tiny_run(0.9);
+  for (const char* opts : {"--color speed --camera orbit", "--color height --camera top", "--color energy --camera side",
+                           "--camera perspective --slab y:0.5:0.3"}) {
+    const Result r = granmix("render '" + run.string() + "' --out modes --size 240x180 --every 16 -q " + opts);
+    ASSERT_EQ(r.status, 0) << opts << "\n" << r.output;
+    const viewer::Image img = viewer::read_png(work() / "modes" / "frame_00001.png");
+    EXPECT_GT(test::count_pixels(img, [](const std::uint8_t* p) { return !test::is_white(p); }), 2000u) << opts;
+  }
+}
+
+TEST(RenderCommand, Mp4WithFfmpegAndAClearMessageWithout) {
+  const fs::path run = tiny_run(0.9);
+  const bool have_ffmpeg = std::system("command -v ffmpeg > /dev/null 2>&1") == 0;
+  if (have_ffmpeg) {
+    const Result r = granmix("render '" + run.string() + "' --out movie --size 161x121 --every 4 --mp4 movie.mp4");
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_TRUE(fs::exists(work() / "movie.mp4"));
+    EXPECT_GT(fs::file_size(work() / "movie.mp4"), 1000u);
+  }
+  // No ffmpeg on PATH: the frames are written, and the message says what to do.
+  const Result r = granmix("render '" + run.string() + "' --out movie2 --size 160x120 --every 8 --mp4 m2.mp4 -q",
+                           "PATH=/nonexistent");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("ffmpeg is not installed"), std::string::npos) << r.output;
+  EXPECT_EQ(count_files(work() / "movie2", ".png"), 5u);
+  EXPECT_FALSE(fs::exists(work() / "m2.mp4"));
+}
+
+TEST(RenderCommand, BadInputIsExitStatus2) {
+  // A run without snapshots.
+  const fs::path toml = work() / "nosnap.toml";
+  std::string cfg = tiny_config(0.9);
+  cfg.replace(cfg.find("snapshot_interval = 0.25"), 24, "snapshot_interval = 0");
+  std::ofstream(toml) << cfg;
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o nosnap.h5 -q").status, 0);
+  Result r = granmix("render nosnap.h5 --out x");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("snapshot_interval"), std::string::npos) << r.output;
+  r = granmix("render nosnap.toml --out x");  // a config without a frame interval
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("snapshot_interval"), std::string::npos) << r.output;
+  EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --size 10").status, 2);
+  EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --color rainbow").status, 2);
+  EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --camera fisheye").status, 2);
+  EXPECT_EQ(granmix("render missing.h5 --out x").status, 2);
+}
+
+// ---- figures ----------------------------------------------------------------------
+
+// The PNG has more pixels of colour c inside the plot area than the
+// fraction `share` of its pixels (a legend's swatch is under 0.03%).
+void expect_curve(const fs::path& png, std::array<unsigned char, 3> c, double share) {
+  const viewer::Image img = viewer::read_png(png);
+  const std::size_t n = test::count_pixels(img, test::near_color(c, 30), 0.05, 0.05, 0.98, 0.95);
+  EXPECT_GT(static_cast<double>(n), share * img.width * img.height)
+      << png << " colour " << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+}
+
+void expect_vector_files(const fs::path& dir, const std::string& stem) {
+  EXPECT_TRUE(test::looks_like_pdf(dir / (stem + ".pdf"))) << stem;
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName((dir / (stem + ".svg")).c_str());
+  ASSERT_EQ(parser->Parse(), 1) << stem;
+  EXPECT_STREQ(parser->GetRootElement()->GetName(), "svg");
+}
+
+TEST(FiguresCommand, FromOneRun) {
+  const fs::path run = tiny_run(0.9);
+  const Result r = granmix("figures '" + run.string() + "' --out figs1 --dpi 100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "figs1";
+  // e = 0.9: the paper's Fig. 4 panels; no Fig. 3 (e = 0.80, 0.85).
+  for (const char* stem : {"fig1_energy_semilog", "fig2_energy_loglog", "fig4_vacf", "fig5_temperature_ratio",
+                           "fig6_height_profiles"}) {
+    for (const char* ext : {".png", ".pdf", ".svg"}) ASSERT_TRUE(fs::exists(d / (std::string(stem) + ext))) << stem << ext;
+    expect_vector_files(d, stem);
+  }
+  EXPECT_FALSE(fs::exists(d / "fig3_vacf.png"));
+  EXPECT_NE(r.output.find("fig3_vacf: no run"), std::string::npos) << r.output;
+  // One run: the total in black and each species in its colour.
+  expect_curve(d / "fig1_energy_semilog.png", viewer::style::kBlack, 0.002);
+  expect_curve(d / "fig1_energy_semilog.png", viewer::style::species(0), 0.001);  // dashed
+  expect_curve(d / "fig1_energy_semilog.png", viewer::style::species(1), 0.001);
+  // One colour per waiting time (1, 2, 4).
+  for (std::size_t w = 0; w < 3; ++w) expect_curve(d / "fig4_vacf.png", viewer::style::series(w), 0.001);
+  // The Garzo-Dufty curve.
+  expect_curve(d / "fig5_temperature_ratio.png", viewer::style::series(1), 0.001);
+  // A 2 x 2 grid for e = 0.9, species A and B: 2 columns, 1 row.
+  const viewer::Image vacf = viewer::read_png(d / "fig4_vacf.png");
+  EXPECT_GT(vacf.width, vacf.height);
+}
+
+TEST(FiguresCommand, FromSeveralRunsOneCurvePerRestitution) {
+  const fs::path a = tiny_run(0.8), b = tiny_run(0.9);
+  const Result r = granmix("figures '" + b.string() + "' '" + a.string() + "' --out figs2 --dpi 100 --format png,svg");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "figs2";
+  EXPECT_TRUE(fs::exists(d / "fig3_vacf.png"));  // e = 0.8
+  EXPECT_TRUE(fs::exists(d / "fig4_vacf.png"));  // e = 0.9
+  EXPECT_FALSE(fs::exists(d / "fig1_energy_semilog.pdf"));
+  // Sorted by e: 0.8 first (blue), 0.9 second (vermilion).
+  expect_curve(d / "fig1_energy_semilog.png", viewer::style::series(0), 0.002);
+  expect_curve(d / "fig1_energy_semilog.png", viewer::style::series(1), 0.002);
+  const std::string svg = test::read_text(d / "fig1_energy_semilog.svg");
+  EXPECT_NE(svg.find("e = 0.80"), std::string::npos);
+  EXPECT_NE(svg.find("e = 0.90"), std::string::npos);
+}
+
+TEST(FiguresCommand, FromAnEnsembleWithErrorBands) {
+  // Two points (e = 0.8, 0.9) of two replicas each, aggregated as a campaign does.
+  io::EnsembleOutput ens;
+  ens.keys = {"collisions.restitution"};
+  ens.replicas = 2;
+  ens.seeds = {1, 2};
+  for (double e : {0.8, 0.9}) {
+    const std::vector<fs::path> files = {tiny_run(e, 1), tiny_run(e, 2)};
+    io::EnsemblePoint p = campaign::aggregate_runs(files);
+    char label[32];
+    std::snprintf(label, sizeof label, "e%.2f", e);
+    p.label = label;
+    p.value_text = {std::to_string(e)};
+    p.values = {e};
+    p.replicas = 2;
+    p.seeds = {1, 2};
+    p.files = {files[0].filename().string(), files[1].filename().string()};
+    p.config_text = io::read_config_text(files[0]);
+    ens.points.push_back(std::move(p));
+  }
+  io::write_ensemble(work() / "ensemble.h5", ens);
+  const Result r = granmix("figures ensemble.h5 --out figs3 --dpi 100 --format png,pdf");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("standard error"), std::string::npos) << r.output;
+  const fs::path d = work() / "figs3";
+  for (const char* stem : {"fig1_energy_semilog", "fig3_vacf", "fig4_vacf", "fig5_temperature_ratio",
+                           "fig6_height_profiles"}) {
+    EXPECT_TRUE(fs::exists(d / (std::string(stem) + ".png"))) << stem;
+    EXPECT_TRUE(test::looks_like_pdf(d / (std::string(stem) + ".pdf"))) << stem;
+  }
+  // The bands: light tints of the series colours around the means.
+  const viewer::Image img = viewer::read_png(d / "fig1_energy_semilog.png");
+  const auto tint = [](std::array<unsigned char, 3> c) {
+    std::array<unsigned char, 3> t{};
+    for (int k = 0; k < 3; ++k) t[k] = static_cast<unsigned char>(255 - (255 - c[k]) * 60 / 255);
+    return t;
+  };
+  EXPECT_GT(test::count_pixels(img, test::near_color(tint(viewer::style::series(0)), 12)), 200u);
+}
+
+TEST(FiguresCommand, BadInput) {
+  EXPECT_EQ(granmix("figures missing.h5 --out f").status, 2);
+  EXPECT_EQ(granmix("figures '" + tiny_run(0.9).string() + "' --out f --format gif").status, 2);
+}
+
+// ---- export -------------------------------------------------------------------------
+
+TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
+  const fs::path run = tiny_run(0.9);
+  const Result r = granmix("export '" + run.string() + "' --format vtp --out vtp --every 4");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "vtp";
+  const std::string stem = run.stem().string();
+  // Snapshots 0, 4, ..., 32.
+  ASSERT_EQ(count_files(d, ".vtp"), 9u);
+  const io::RunOutput out = io::read_run(run);
+  for (std::size_t k : {0u, 4u, 32u}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "_%05zu.vtp", k);
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName((d / (stem + name)).c_str());
+    reader->Update();
+    vtkPolyData* pd = reader->GetOutput();
+    ASSERT_EQ(pd->GetNumberOfPoints(), 600);
+    EXPECT_EQ(pd->GetNumberOfVerts(), 600);
+    vtkPointData* pt = pd->GetPointData();
+    for (const char* a : {"species", "mass", "diameter", "radius", "velocity"}) ASSERT_NE(pt->GetArray(a), nullptr) << a;
+    EXPECT_EQ(pt->GetArray("velocity")->GetNumberOfComponents(), 3);
+    const Snapshot& s = out.snapshots[k];
+    double p[3];
+    pd->GetPoint(17, p);
+    EXPECT_DOUBLE_EQ(p[0], s.position[3 * 17]);
+    EXPECT_DOUBLE_EQ(p[2], s.position[3 * 17 + 2]);
+    EXPECT_DOUBLE_EQ(pt->GetArray("velocity")->GetComponent(17, 1), s.velocity[3 * 17 + 1]);
+    EXPECT_EQ(pt->GetArray("species")->GetTuple1(17), s.species[17]);
+    EXPECT_EQ(pt->GetArray("mass")->GetTuple1(17), s.species[17] == 0 ? 1.0 : 0.1);
+    ASSERT_NE(pd->GetFieldData()->GetArray("TimeValue"), nullptr);
+    EXPECT_DOUBLE_EQ(pd->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), s.tau);
+  }
+  // The .pvd: one DataSet per file, with its time.
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName((d / (stem + ".pvd")).c_str());
+  ASSERT_EQ(parser->Parse(), 1);
+  vtkXMLDataElement* collection = parser->GetRootElement()->GetNestedElement(0);
+  ASSERT_STREQ(collection->GetName(), "Collection");
+  ASSERT_EQ(collection->GetNumberOfNestedElements(), 9);
+  EXPECT_STREQ(collection->GetNestedElement(1)->GetAttribute("timestep"), "1");
+  EXPECT_TRUE(fs::exists(d / collection->GetNestedElement(8)->GetAttribute("file")));
+}
+
+TEST(ExportCommand, ExtendedXyzForOvito) {
+  const fs::path run = tiny_run(0.9);
+  const Result r = granmix("export '" + run.string() + "' --format xyz --out xyz --every 8");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path file = work() / "xyz" / (run.stem().string() + ".xyz");
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  // 5 frames (tau = 0, 2, 4, 6, 8) of a count line, a header line and 600 particles.
+  ASSERT_EQ(lines.size(), 5u * 602u);
+  const double L = std::cbrt(600 / 0.02);
+  const std::regex header(
+      R"re(^Lattice="([0-9.e+]+) 0 0 0 ([0-9.e+]+) 0 0 0 ([0-9.e+]+)" Origin="0 0 0" )re"
+      R"re(Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1 Time=([-0-9.e+]+) pbc="T T F" .*$)re");
+  const std::regex particle(R"(^[AB]( \S+){8}$)");
+  for (std::size_t f = 0; f < 5; ++f) {
+    EXPECT_EQ(lines[f * 602], "600");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(lines[f * 602 + 1], m, header)) << lines[f * 602 + 1];
+    EXPECT_NEAR(std::stod(m[1]), L, 1e-9 * L);
+    EXPECT_NEAR(std::stod(m[4]), 2.0 * f, 1e-12);
+    for (std::size_t i = 0; i < 600; ++i) ASSERT_TRUE(std::regex_match(lines[f * 602 + 2 + i], particle)) << lines[f * 602 + 2 + i];
+  }
+  // Columns: name x y z vx vy vz m r.
+  double x, y, z, vx, vy, vz, m, rad;
+  char name[8];
+  ASSERT_EQ(std::sscanf(lines[2].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf", name, &x, &y, &z, &vx, &vy, &vz, &m, &rad), 9);
+  EXPECT_EQ(rad, 0.5);
+  EXPECT_TRUE((std::string(name) == "A" && m == 1.0) || (std::string(name) == "B" && m == 0.1));
+}
+
+TEST(ExportCommand, BadInput) {
+  EXPECT_EQ(granmix("export '" + tiny_run(0.9).string() + "' --format csv --out e").status, 2);
+  EXPECT_EQ(granmix("export missing.h5 --out e").status, 2);
+}
+
+}  // namespace
+}  // namespace granmix

@@ -1,0 +1,352 @@
+// The viewer's hand-off between the engine thread and the UI thread: the
+// TripleBuffer and the Worker. Built twice: plainly (worker_tests) and under
+// ThreadSanitizer (worker_tsan_tests), where any data race fails the run.
+//
+// In these tests the main thread plays the UI: it is the one reader of the
+// frames, and it sends commands; the stress test adds a second thread sending
+// commands at the same time.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "io/h5_writer.hpp"
+#include "test_support.hpp"
+#include "triple_buffer.hpp"
+#include "worker.hpp"
+
+namespace granmix::viewer {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// ---- TripleBuffer ------------------------------------------------------------
+
+struct Payload {
+  std::uint64_t seq = 0;
+  std::vector<std::uint64_t> values;
+};
+
+TEST(TripleBuffer, ReaderOnlyEverSeesWholeValuesInOrder) {
+  TripleBuffer<Payload> buffer;
+  constexpr std::uint64_t kLast = 20000;
+  std::thread writer([&] {
+    for (std::uint64_t seq = 1; seq <= kLast; ++seq) {
+      Payload& p = buffer.back();
+      p.seq = seq;
+      p.values.assign(16 + seq % 48, seq);  // a size that changes: reallocations too
+      buffer.publish();
+    }
+  });
+  std::uint64_t last_seen = 0, updates = 0;
+  while (last_seen < kLast) {
+    if (!buffer.update()) {
+      std::this_thread::yield();
+      continue;
+    }
+    ++updates;
+    const Payload& p = buffer.front();
+    ASSERT_GT(p.seq, last_seen) << "an update must give a newer value";
+    ASSERT_EQ(p.values.size(), 16 + p.seq % 48);
+    for (std::uint64_t v : p.values) ASSERT_EQ(v, p.seq) << "a torn value";
+    last_seen = p.seq;
+  }
+  writer.join();
+  EXPECT_EQ(last_seen, kLast);
+  EXPECT_GE(updates, 1u);
+  EXPECT_FALSE(buffer.update()) << "nothing newer than the last value";
+  EXPECT_TRUE(buffer.consumed());
+}
+
+TEST(TripleBuffer, ConsumedTellsTheWriterWhenTheReaderTookTheValue) {
+  TripleBuffer<int> buffer;
+  EXPECT_TRUE(buffer.consumed());
+  buffer.back() = 7;
+  buffer.publish();
+  EXPECT_FALSE(buffer.consumed());
+  buffer.back() = 8;
+  buffer.publish();  // overwrites the unread 7
+  EXPECT_TRUE(buffer.update());
+  EXPECT_EQ(buffer.front(), 8);
+  EXPECT_TRUE(buffer.consumed());
+  EXPECT_FALSE(buffer.update());
+  EXPECT_EQ(buffer.front(), 8);
+}
+
+// ---- Worker ------------------------------------------------------------------
+
+Spec small_spec(std::size_t particles = 400, double time = 5000.0) {
+  Spec spec = test::vibrated_binary(particles, 0.9, 3);
+  spec.run.relax_time = 2.0;
+  spec.run.time = time;
+  spec.run.sample_interval = 0.5;
+  spec.run.vacf_waiting_times = {1.0, 2.0};
+  spec.run.profile_bins = 8;
+  return spec;
+}
+
+Worker::Options flat_out(std::uint64_t batch = 2000) {
+  Worker::Options o;
+  o.batch_events = batch;
+  o.flat_out = true;
+  o.start_playing = true;
+  return o;
+}
+
+// Checks that one frame is a consistent whole: particles, status, spec and
+// observables of one run at one time.
+void expect_consistent(const Frame& f) {
+  if (!f.has_simulation) return;
+  const std::size_t particles = f.spec.system.particles;
+  ASSERT_EQ(f.snapshot.position.size(), 3 * particles);
+  ASSERT_EQ(f.snapshot.velocity.size(), 3 * particles);
+  ASSERT_EQ(f.snapshot.species.size(), particles);
+  ASSERT_EQ(f.status.tau, f.snapshot.tau) << "status and particles from different times";
+  ASSERT_EQ(f.status.phase, f.snapshot.phase);
+  ASSERT_EQ(f.status.restitution.size(), 4u);
+  for (std::size_t k = 1; k < f.samples.size(); ++k) ASSERT_LT(f.samples[k - 1].tau, f.samples[k].tau);
+  if (!f.samples.empty()) {
+    ASSERT_LE(f.samples.back().tau, f.status.tau + 1e-12);
+  }
+  for (const Sample& s : f.samples) ASSERT_EQ(s.kinetic_energy.size(), 2u);
+  for (double z = 0; std::size_t i : {std::size_t{0}, particles / 2, particles - 1}) {
+    z = f.snapshot.position[3 * i + 2];
+    ASSERT_GE(z, f.snapshot.plate_height - 1.0);
+    ASSERT_LE(z, f.snapshot.box[2] + 1.0);
+  }
+}
+
+// Reads frames (the UI's loop) until `done` holds for the newest one or the
+// timeout passes; checks each new frame. Returns whether `done` held.
+bool pump(Worker& w, const std::function<bool(const Frame&)>& done,
+          std::chrono::milliseconds timeout = 20s) {
+  const auto end = Clock::now() + timeout;
+  std::uint64_t last_seq = w.frame().status.frame_seq;
+  while (Clock::now() < end) {
+    if (w.update()) {
+      const Frame& f = w.frame();
+      EXPECT_GT(f.status.frame_seq, last_seq);
+      last_seq = f.status.frame_seq;
+      expect_consistent(f);
+      if (::testing::Test::HasFatalFailure()) return false;
+    }
+    if (w.frame().status.frame_seq > 0 && done(w.frame())) return true;
+    std::this_thread::sleep_for(1ms);
+  }
+  return false;
+}
+
+bool has_message(std::vector<Message>& all, Worker& w, const std::string& part) {
+  for (Message& m : w.take_messages()) all.push_back(m);
+  for (const Message& m : all)
+    if (m.text.find(part) != std::string::npos) return true;
+  return false;
+}
+
+TEST(Worker, PublishesConsistentFramesWhileItRunsFlatOut) {
+  const Spec spec = small_spec();
+  Worker w(spec, "", "test", flat_out());
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 5.0 && f.samples.size() > 10; }));
+  const Frame& f = w.frame();
+  EXPECT_EQ(f.status.state, RunState::playing);
+  EXPECT_EQ(f.status.run_id, 1u);
+  EXPECT_GT(f.status.counters.pair_collisions, 0u);
+  EXPECT_FALSE(f.vacf.waiting_times.empty());
+  EXPECT_FALSE(f.config_text.empty());
+}
+
+TEST(Worker, PauseStopsTheClockAndStepAdvancesIt) {
+  Worker w(small_spec(), "", "test", flat_out());
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > -1.0; }));
+  w.send(Pause{});
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
+  const double paused_at = w.frame().status.tau;
+  std::this_thread::sleep_for(100ms);
+  pump(w, [](const Frame&) { return false; }, 50ms);
+  EXPECT_EQ(w.frame().status.tau, paused_at) << "a paused engine does not run";
+
+  w.send(Step{1.0});
+  ASSERT_TRUE(pump(w, [&](const Frame& f) {
+    return f.status.state == RunState::paused && f.status.tau > paused_at;
+  }));
+  EXPECT_NEAR(w.frame().status.tau, paused_at + 1.0, 1e-9) << "a step of 1 ends exactly one time unit later";
+
+  const double before = w.frame().status.tau;
+  w.send(Step{});  // one batch of events
+  ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.tau > before; }));
+  EXPECT_EQ(w.frame().status.state, RunState::paused);
+
+  w.send(Play{});
+  ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.tau > before + 1.0; }));
+}
+
+TEST(Worker, SteeringIsAppliedBetweenBatchesAndLogged) {
+  Worker w(small_spec(), "", "test", flat_out());
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 0.5; }));
+  w.send(SetRestitution{{0.8, 0.85, 0.85, 0.9}});
+  w.send(SetPlate{0.2, 2.0});
+  ASSERT_TRUE(pump(w, [](const Frame& f) {
+    return f.status.restitution[1] == 0.85 && f.status.plate_amplitude == 0.2 && f.parameter_log.size() >= 2;
+  }));
+  EXPECT_EQ(w.frame().spec.system.base.frequency, 2.0);
+  EXPECT_NE(w.frame().parameter_log.front().what.find("restitution"), std::string::npos);
+
+  std::vector<Message> messages;
+  w.send(SetRestitution{{1.5, 0.9, 0.9, 0.9}});  // out of range: refused with a message
+  w.send(SetPlate{10.0, 1.0});
+  ASSERT_TRUE(pump(w, [&](const Frame&) {
+    return has_message(messages, w, "restitution not changed") && has_message(messages, w, "plate not changed");
+  }));
+  EXPECT_EQ(w.frame().status.restitution[0], 0.8);
+}
+
+TEST(Worker, RestartWithANewSeedStartsAFreshRun) {
+  Worker w(small_spec(), "", "test", flat_out());
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 2.0; }));
+  w.send(SetRestitution{{0.7, 0.7, 0.7, 0.7}});
+  w.send(RestartSeed{42});
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.run_id == 2 && f.has_simulation; }));
+  const Frame& f = w.frame();
+  EXPECT_EQ(f.spec.run.seed, 42u);
+  EXPECT_EQ(f.spec.system.restitution[0], 0.7) << "steered values carry over";
+  EXPECT_LT(f.status.tau, 0.0) << "back in the relaxation";
+  for (const Sample& s : f.samples) EXPECT_LE(s.tau, f.status.tau);
+  ASSERT_TRUE(pump(w, [](const Frame& g) { return g.status.run_id == 2 && g.status.tau > 1.0; }));
+
+  // A new spec: another number of particles.
+  w.send(Restart{small_spec(250), "", "other"});
+  ASSERT_TRUE(pump(w, [](const Frame& g) { return g.status.run_id == 3 && g.status.tau > 0.0; }));
+  EXPECT_EQ(w.frame().config_source, "other");
+  EXPECT_EQ(w.frame().snapshot.species.size(), 250u);
+}
+
+TEST(Worker, ABadSpecFailsWithAMessageAndARestartRecovers) {
+  Spec bad = small_spec();
+  bad.system.particles = 0;
+  Worker w(bad, "", "bad", flat_out());
+  std::vector<Message> messages;
+  ASSERT_TRUE(pump(w, [&](const Frame& f) {
+    return f.status.state == RunState::failed && has_message(messages, w, "cannot start");
+  }));
+  EXPECT_FALSE(w.frame().has_simulation);
+  w.send(Play{});  // nothing to play: no crash
+  w.send(Restart{small_spec(), "", "good"});
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.has_simulation && f.status.tau > 0.0; }));
+}
+
+TEST(Worker, SavesTheCurrentStateAndObservablesAsHdf5) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "state.h5";
+  Worker w(small_spec(), "", "test", flat_out());
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 3.0; }));
+  w.send(SetRestitution{{0.8, 0.85, 0.85, 0.9}});
+  w.send(SaveHdf5{file});
+  std::vector<Message> messages;
+  ASSERT_TRUE(pump(w, [&](const Frame&) { return has_message(messages, w, "wrote"); }));
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const io::RunOutput back = io::read_run(file);
+  EXPECT_FALSE(back.completed);
+  EXPECT_GT(back.samples.size(), 5u);
+  ASSERT_EQ(back.snapshots.size(), 1u) << "the current state";
+  EXPECT_EQ(back.snapshots.back().position.size(), 3u * 400);
+  EXPECT_EQ(back.parameter_log.size(), 1u);
+
+  w.send(SaveHdf5{dir / "no" / "such" / "dir" / "x.h5"});
+  ASSERT_TRUE(pump(w, [&](const Frame&) { return has_message(messages, w, "HDF5 not written"); }));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Worker, FollowsTheRequestedSpeedAndNeverRunsAhead) {
+  Worker::Options o = flat_out(500);
+  o.flat_out = false;
+  o.tau_per_second = 10.0;
+  const Spec spec = small_spec();
+  // The worker's clock starts when it has built the run, after this.
+  const auto t0 = Clock::now();
+  Worker w(spec, "", "test", o);
+  pump(w, [](const Frame&) { return false; }, 700ms);
+  const double advanced = w.frame().status.tau + spec.run.relax_time;
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_GT(advanced, 0.0);
+  EXPECT_LE(advanced, 10.0 * wall + 1e-6) << "ahead of the requested 10 per second";
+}
+
+TEST(Worker, ReachesTheEndAndReportsFinished) {
+  Worker w(small_spec(200, 5.0), "", "test", flat_out(5000));
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::finished; }, 60s));
+  EXPECT_EQ(w.frame().status.tau, 5.0);
+  EXPECT_EQ(w.frame().status.phase, Phase::finished);
+  w.send(Play{});
+  std::vector<Message> messages;
+  ASSERT_TRUE(pump(w, [&](const Frame&) { return has_message(messages, w, "finished"); }));
+}
+
+// The UI's side of the hand-off never waits for the engine, however long a
+// batch runs: taking a frame and sending a command return at once.
+TEST(Worker, TheReaderNeverWaitsForALongBatch) {
+  Worker w(small_spec(2000), "", "test", flat_out(2000));
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.has_simulation && f.status.tau > -1.5; }));
+  // A batch of about a second of engine time.
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.events_per_second > 0.0; }));
+  const auto long_batch = static_cast<std::uint64_t>(w.frame().status.events_per_second);
+  w.send(SetBatch{long_batch});
+  ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.batch_events == long_batch; }));
+  std::this_thread::sleep_for(100ms);
+  double worst = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const auto t0 = Clock::now();
+    w.update();
+    w.send(SetSpeed{10.0, true});
+    (void)w.take_messages();
+    worst = std::max(worst, std::chrono::duration<double>(Clock::now() - t0).count());
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_LT(worst, 0.05) << "the UI waited " << worst << " s for the engine";
+  EXPECT_EQ(w.frame().status.batch_events, long_batch);
+  // Destroying the worker waits for the current batch only.
+}
+
+// Two threads send commands while the reader reads, with restarts and saves
+// in between: everything a UI does at once. Mostly for ThreadSanitizer.
+TEST(Worker, StressCommandsFromTwoThreadsWhileReading) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_stress_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  Worker w(small_spec(300), "", "test", flat_out(1000));
+  std::atomic<bool> stop{false};
+  std::thread commander([&] {
+    int k = 0;
+    while (!stop.load()) {
+      switch (k++ % 6) {
+        case 0: w.send(SetBatch{static_cast<std::uint64_t>(200 + 100 * (k % 7))}); break;
+        case 1: w.send(SetRestitution{{0.9, 0.9, 0.9, 0.8 + 0.01 * (k % 10)}}); break;
+        case 2: w.send(SetPlate{0.05 + 0.01 * (k % 5), 1.0}); break;
+        case 3: w.send(SetSpeed{50.0, k % 4 == 0}); break;
+        case 4: w.send(Step{0.1}); break;
+        case 5: w.send(Play{}); break;
+      }
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  for (int round = 0; round < 3; ++round) {
+    w.send(RestartSeed{static_cast<std::uint64_t>(10 + round)});
+    w.send(SaveHdf5{dir / ("stress" + std::to_string(round) + ".h5")});
+    const std::uint64_t run = static_cast<std::uint64_t>(round) + 2;
+    ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.run_id == run && f.status.tau > -1.0; }));
+  }
+  stop = true;
+  commander.join();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace granmix::viewer

@@ -1,0 +1,211 @@
+#include "offscreen_window.hpp"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkGL2PSExporter.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
+#include <vtkRendererCollection.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <GL/osmesa.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "osmesa_context.hpp"
+
+namespace granmix::viewer {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// vtkImageData (bottom row first, 3 or 4 components) -> Image.
+Image from_image_data(vtkImageData* data) {
+  Image img;
+  int dims[3];
+  data->GetDimensions(dims);
+  img.width = dims[0];
+  img.height = dims[1];
+  const int nc = data->GetNumberOfScalarComponents();
+  auto* src = static_cast<const unsigned char*>(data->GetScalarPointer());
+  if (src == nullptr || nc < 3 || data->GetScalarType() != VTK_UNSIGNED_CHAR)
+    throw std::runtime_error("image has no 8-bit RGB pixels");
+  img.rgb.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3);
+  for (int y = 0; y < img.height; ++y) {
+    const unsigned char* row = src + static_cast<std::size_t>(img.height - 1 - y) * img.width * nc;
+    std::uint8_t* out = &img.rgb[static_cast<std::size_t>(y) * img.width * 3];
+    for (int x = 0; x < img.width; ++x)
+      for (int c = 0; c < 3; ++c) out[x * 3 + c] = row[x * nc + c];
+  }
+  return img;
+}
+
+}  // namespace
+
+struct OffscreenWindow::Impl {
+  OsmesaContext context;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkCallbackCommand> on_make_current;
+  vtkNew<vtkCallbackCommand> on_is_current;
+
+  Impl(int width, int height) : context(width, height) {
+    // The context is ours, current, and ready; VTK only draws into it.
+    window->SetOwnContext(false);
+    window->SetIsCurrent(true);
+    window->SetReadyForRendering(true);
+    window->SetMapped(true);
+    window->SetOffScreenRendering(true);
+    window->SetMultiSamples(4);
+    window->SetSize(width, height);
+    on_make_current->SetClientData(&context);
+    on_make_current->SetCallback(
+        [](vtkObject*, unsigned long, void* ctx, void*) { static_cast<OsmesaContext*>(ctx)->make_current(); });
+    window->AddObserver(vtkCommand::WindowMakeCurrentEvent, on_make_current);
+    on_is_current->SetCallback([](vtkObject*, unsigned long, void*, void* call_data) {
+      if (call_data) *static_cast<bool*>(call_data) = OSMesaGetCurrentContext() != nullptr;
+    });
+    window->AddObserver(vtkCommand::WindowIsCurrentEvent, on_is_current);
+  }
+};
+
+OffscreenWindow::OffscreenWindow(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {}
+
+OffscreenWindow::~OffscreenWindow() {
+  // Release VTK's OpenGL resources while the context still exists.
+  impl_->context.make_current();
+  impl_->window->Finalize();
+}
+
+vtkRenderWindow* OffscreenWindow::window() const { return impl_->window; }
+int OffscreenWindow::width() const { return impl_->context.width(); }
+int OffscreenWindow::height() const { return impl_->context.height(); }
+
+void OffscreenWindow::set_size(int width, int height) {
+  impl_->context.resize(width, height);
+  impl_->window->SetSize(width, height);
+}
+
+void OffscreenWindow::set_multisamples(int samples) { impl_->window->SetMultiSamples(std::max(0, samples)); }
+
+void OffscreenWindow::render() {
+  impl_->context.make_current();
+  impl_->window->Render();
+}
+
+Image OffscreenWindow::capture() {
+  render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(impl_->window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  grab->Update();
+  return from_image_data(grab->GetOutput());
+}
+
+void OffscreenWindow::write_png(const fs::path& file) { viewer::write_png(capture(), file); }
+
+void OffscreenWindow::write_vector(const fs::path& file) {
+  const std::string ext = lower(file.extension().string());
+  vtkSmartPointer<vtkGL2PSExporter> exporter = vtkSmartPointer<vtkGL2PSExporter>::New();
+  if (!exporter)  // an object factory override that was not registered
+    throw std::runtime_error("cannot write '" + file.string() + "': VTK's GL2PS exporter is not available");
+  exporter->SetRenderWindow(impl_->window);
+  fs::path prefix = file;
+  prefix.replace_extension();
+  exporter->SetFilePrefix(prefix.string().c_str());
+  exporter->SetTitle(file.stem().string().c_str());
+  exporter->DrawBackgroundOn();  // (always, in VTK 9.1's OpenGL2 backend)
+  exporter->CompressOff();
+  exporter->SetSortToBSP();
+  if (ext == ".pdf") {
+    exporter->SetFileFormatToPDF();
+    exporter->CompressOn();    // zlib streams inside the PDF (the name stays .pdf)
+    exporter->TextAsPathOn();  // Greek letters and the chosen font survive in any PDF reader
+  } else if (ext == ".svg") {
+    exporter->SetFileFormatToSVG();
+    exporter->TextAsPathOff();  // editable text (UTF-8)
+  } else if (ext == ".eps") {
+    exporter->SetFileFormatToEPS();
+    exporter->TextAsPathOn();
+  } else if (ext == ".ps") {
+    exporter->SetFileFormatToPS();
+    exporter->TextAsPathOn();
+  } else {
+    throw std::runtime_error("cannot write '" + file.string() + "': vector formats are .pdf, .svg, .eps and .ps");
+  }
+  impl_->context.make_current();
+  std::error_code ec;
+  fs::remove(file, ec);
+  if (ext == ".svg") {
+    // GL2PS writes the 3-D layer (here just the white page) as an image, which
+    // Debian's GL2PS cannot embed in SVG (no PNG support), and says so on
+    // stderr for every file. The page is white without it: keep stderr quiet.
+    std::fflush(stderr);
+    const int saved = dup(2);
+    const int devnull = open("/dev/null", O_WRONLY);
+    if (saved >= 0 && devnull >= 0) dup2(devnull, 2);
+    exporter->Write();
+    std::fflush(stderr);
+    if (saved >= 0) {
+      dup2(saved, 2);
+      close(saved);
+    }
+    if (devnull >= 0) close(devnull);
+  } else {
+    exporter->Write();
+  }
+  if (!fs::exists(file) || fs::file_size(file) == 0)
+    throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed)");
+  // The exporter leaves the window in its own state; draw once normally.
+  render();
+}
+
+std::string OffscreenWindow::gl_info() const {
+  return "OSMesa " + impl_->context.renderer() + ", OpenGL " + impl_->context.version();
+}
+
+void write_png(const Image& image, const fs::path& file) {
+  if (image.width <= 0 || image.height <= 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+    throw std::runtime_error("cannot write '" + file.string() + "': empty image");
+  vtkNew<vtkImageData> data;
+  data->SetDimensions(image.width, image.height, 1);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* dst = static_cast<unsigned char*>(data->GetScalarPointer());
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy(dst + static_cast<std::size_t>(image.height - 1 - y) * row, &image.rgb[static_cast<std::size_t>(y) * row], row);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputData(data);
+  writer->SetFileName(file.string().c_str());
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !fs::exists(file))
+    throw std::runtime_error("cannot write '" + file.string() + "'");
+}
+
+Image read_png(const fs::path& file) {
+  if (!fs::exists(file)) throw std::runtime_error("no such file '" + file.string() + "'");
+  vtkNew<vtkPNGReader> reader;
+  if (!reader->CanReadFile(file.string().c_str())) throw std::runtime_error("'" + file.string() + "' is not a PNG");
+  reader->SetFileName(file.string().c_str());
+  reader->Update();
+  return from_image_data(reader->GetOutput());
+}
+
+}  // namespace granmix::viewer

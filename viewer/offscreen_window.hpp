@@ -1,0 +1,66 @@
+// A VTK render window with no display: an OsmesaContext (osmesa_context.hpp)
+// and a vtkGenericOpenGLRenderWindow that draws into it without owning it.
+// Add a Scene's renderer or a figure's renderers to window(), then render,
+// read the pixels back, or write a PNG or a vector file (GL2PS).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+class vtkRenderWindow;
+
+namespace granmix::viewer {
+
+// RGB pixels, top row first.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  // [(y * width + x) * 3 + c]
+  const std::uint8_t* at(int x, int y) const {
+    return &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+  }
+};
+
+class OffscreenWindow {
+ public:
+  // Throws std::runtime_error when no headless context can be made.
+  OffscreenWindow(int width, int height);
+  ~OffscreenWindow();
+  OffscreenWindow(const OffscreenWindow&) = delete;
+  OffscreenWindow& operator=(const OffscreenWindow&) = delete;
+
+  vtkRenderWindow* window() const;
+  void set_size(int width, int height);
+  int width() const;
+  int height() const;
+  // Anti-aliasing by multisampling (0 = off, the default 4).
+  void set_multisamples(int samples);
+
+  void render();
+  // Renders and reads the image back.
+  Image capture();
+  // Renders and writes a PNG. Throws std::runtime_error when it cannot.
+  void write_png(const std::filesystem::path& file);
+  // Writes what the window draws as a vector file, by its extension: .pdf,
+  // .svg, .eps or .ps. Charts, lines and text become vector paths (PDF, EPS:
+  // text as outlines in the window's fonts; SVG: text as text); 3-D
+  // geometry, if any, becomes an embedded image. Throws std::runtime_error.
+  void write_vector(const std::filesystem::path& file);
+
+  // "OSMesa llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6".
+  std::string gl_info() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes RGB pixels (top row first) as a PNG. Throws std::runtime_error.
+void write_png(const Image& image, const std::filesystem::path& file);
+// Reads a PNG into RGB (an alpha channel is dropped). Throws std::runtime_error.
+Image read_png(const std::filesystem::path& file);
+
+}  // namespace granmix::viewer

@@ -1,0 +1,332 @@
+#include "plot.hpp"
+
+#include <vtkAxis.h>
+#include <vtkBrush.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextActor.h>
+#include <vtkContextScene.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkPlotArea.h>
+#include <vtkPlotLine.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <array>
+#include <limits>
+
+namespace granmix::viewer {
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> column(const char* name, const std::vector<double>& v) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfValues(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+  return a;
+}
+
+vtkSmartPointer<vtkTable> table(std::initializer_list<std::pair<const char*, const std::vector<double>*>> cols) {
+  auto t = vtkSmartPointer<vtkTable>::New();
+  for (const auto& [name, v] : cols) t->AddColumn(column(name, *v));
+  return t;
+}
+
+// The points of a curve that can be drawn on the panel's axes.
+struct Cleaned {
+  std::vector<double> x, y, lo, hi;
+  bool has_error = false;
+};
+
+Cleaned clean(const Curve& c, const Panel& p) {
+  Cleaned out;
+  out.has_error = !c.error.empty() && c.error.size() == c.y.size();
+  const std::size_t n = std::min(c.x.size(), c.y.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = c.x[i], y = c.y[i];
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    if (p.log_x && !(x > 0.0)) continue;
+    if (p.log_y && !(y > 0.0)) continue;
+    out.x.push_back(x);
+    out.y.push_back(y);
+    if (out.has_error) {
+      const double e = std::isfinite(c.error[i]) ? std::abs(c.error[i]) : 0.0;
+      double lo = y - e;
+      if (p.log_y && !(lo > 0.0)) lo = y;  // no lower extent below zero on a log axis
+      out.lo.push_back(lo);
+      out.hi.push_back(y + e);
+    }
+  }
+  return out;
+}
+
+void set_pen(vtkPen* pen, const style::Rgb& c, double width, LineStyle ls, unsigned char alpha = 255) {
+  pen->SetColor(c[0], c[1], c[2], alpha);
+  pen->SetWidth(static_cast<float>(width));
+  switch (ls) {
+    case LineStyle::solid: pen->SetLineType(vtkPen::SOLID_LINE); break;
+    case LineStyle::dashed: pen->SetLineType(vtkPen::DASH_LINE); break;
+    case LineStyle::dotted: pen->SetLineType(vtkPen::DOT_LINE); break;
+  }
+}
+
+void style_axis(vtkAxis* axis, const std::string& title, bool log, double lo, double hi, double scale) {
+  axis->SetTitle(title);
+  axis->SetLogScale(log);
+  style::apply_font(axis->GetTitleProperties(), static_cast<int>(std::lround(17 * scale)));
+  style::apply_font(axis->GetLabelProperties(), static_cast<int>(std::lround(15 * scale)));
+  axis->GetPen()->SetColor(0, 0, 0, 255);
+  axis->GetPen()->SetWidth(static_cast<float>(std::max(1.0, 1.2 * scale)));
+  axis->SetGridVisible(true);
+  axis->GetGridPen()->SetColor(style::kGrid[0], style::kGrid[1], style::kGrid[2], 255);
+  axis->GetGridPen()->SetWidth(static_cast<float>(std::max(1.0, 0.8 * scale)));
+  axis->SetNotation(vtkAxis::STANDARD_NOTATION);
+  axis->SetTickLabelAlgorithm(vtkAxis::TICK_SIMPLE);
+  // Always a fixed range: with VTK's automatic range a log axis turns
+  // logarithmic only after the plots have cached their points linearly.
+  if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo)) {
+    lo = log ? 0.1 : 0.0;
+    hi = log ? 10.0 : 1.0;
+  }
+  axis->SetBehavior(vtkAxis::FIXED);
+  axis->SetUnscaledRange(lo, hi);
+  if (log && hi / lo > 30.0) {
+    axis->SetCustomTickPositions(nullptr, nullptr);  // VTK's decades with 2 and 5 between
+  } else if (log) {
+    // Less than a decade and a half: VTK would label one or two ticks; label
+    // 1, 2, 5 (or 1, 2, 3, 5, 7 within a decade) times the powers of ten.
+    vtkNew<vtkDoubleArray> positions;
+    vtkNew<vtkStringArray> labels;
+    const bool narrow = hi / lo < 10.0;
+    for (int p = static_cast<int>(std::floor(std::log10(lo))); p <= static_cast<int>(std::ceil(std::log10(hi))); ++p)
+      for (int m = 1; m <= 9; ++m) {
+        if (m != 1 && m != 2 && m != 5 && !(narrow && (m == 3 || m == 7))) continue;
+        const double v = m * std::pow(10.0, p);
+        if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9)) continue;
+        positions->InsertNextValue(std::log10(v));
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", v);
+        labels->InsertNextValue(buf);
+      }
+    axis->SetCustomTickPositions(positions, labels);
+  } else {
+    // Our own round ticks: VTK's simple algorithm crowds them, its Wilkinson
+    // algorithm widens a fixed range.
+    vtkNew<vtkDoubleArray> positions;
+    vtkNew<vtkStringArray> labels;
+    for (const auto& [v, text] : style::nice_ticks(lo, hi)) {
+      positions->InsertNextValue(v);
+      labels->InsertNextValue(text);
+    }
+    axis->SetCustomTickPositions(positions, labels);
+  }
+}
+
+
+// The axis range: the panel's fixed limits where given, else the data's
+// (with error bars) padded by 4% (y) or exact (x), on a log axis padded by
+// a factor.
+std::array<double, 2> data_range(const std::vector<Cleaned>& curves, bool x_axis, bool log, double fixed_lo,
+                                 double fixed_hi) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Cleaned& c : curves) {
+    const std::vector<double>& v = x_axis ? c.x : c.y;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      lo = std::min(lo, x_axis || !c.has_error ? v[i] : c.lo[i]);
+      hi = std::max(hi, x_axis || !c.has_error ? v[i] : c.hi[i]);
+    }
+  }
+  if (!(lo <= hi)) {
+    lo = log ? 0.1 : 0.0;
+    hi = log ? 10.0 : 1.0;
+  }
+  if (log) {
+    lo = std::max(lo, 1e-300);
+    if (!x_axis || lo == hi) {
+      lo /= 1.15;
+      hi *= 1.15;
+    }
+  } else {
+    double pad = x_axis ? 0.0 : 0.04 * (hi - lo);
+    if (hi - lo <= 0.0) pad = std::max(std::abs(hi) * 0.05, 1e-12);
+    lo -= pad;
+    hi += pad;
+  }
+  if (std::isfinite(fixed_lo) && (!log || fixed_lo > 0.0)) lo = fixed_lo;
+  if (std::isfinite(fixed_hi)) hi = fixed_hi;
+  if (!(hi > lo)) hi = lo + (log ? lo : 1.0);
+  return {lo, hi};
+}
+
+}  // namespace
+
+void fill_chart(vtkChartXY* chart, const Panel& panel, double scale) {
+  chart->ClearPlots();
+  // Room on the right and at the top (no axes there) for the last tick label.
+  chart->SetHiddenAxisBorder(static_cast<int>(std::lround(30 * scale)));
+  chart->SetTitle(panel.title);
+  style::apply_font(chart->GetTitleProperties(), static_cast<int>(std::lround(17 * scale)));
+  chart->SetShowLegend(panel.legend != LegendCorner::none);
+  vtkChartLegend* legend = chart->GetLegend();
+  style::apply_font(legend->GetLabelProperties(), static_cast<int>(std::lround(14 * scale)));
+  legend->SetLabelSize(static_cast<int>(std::lround(14 * scale)));
+  legend->GetBrush()->SetColor(255, 255, 255, 235);
+  legend->GetPen()->SetColor(190, 190, 190, 255);
+  legend->SetSymbolWidth(static_cast<int>(std::lround(28 * scale)));
+  legend->SetDragEnabled(false);
+  switch (panel.legend) {
+    case LegendCorner::top_right:
+      legend->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+      legend->SetVerticalAlignment(vtkChartLegend::TOP);
+      break;
+    case LegendCorner::top_left:
+      legend->SetHorizontalAlignment(vtkChartLegend::LEFT);
+      legend->SetVerticalAlignment(vtkChartLegend::TOP);
+      break;
+    case LegendCorner::bottom_left:
+      legend->SetHorizontalAlignment(vtkChartLegend::LEFT);
+      legend->SetVerticalAlignment(vtkChartLegend::BOTTOM);
+      break;
+    case LegendCorner::bottom_right:
+    case LegendCorner::none:
+      legend->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+      legend->SetVerticalAlignment(vtkChartLegend::BOTTOM);
+      break;
+  }
+  std::vector<Cleaned> cleaned;
+  for (const Curve& c : panel.curves) cleaned.push_back(clean(c, panel));
+  const auto xr = data_range(cleaned, true, panel.log_x, panel.x_min, panel.x_max);
+  const auto yr = data_range(cleaned, false, panel.log_y, panel.y_min, panel.y_max);
+  style_axis(chart->GetAxis(vtkAxis::BOTTOM), panel.x_label, panel.log_x, xr[0], xr[1], scale);
+  style_axis(chart->GetAxis(vtkAxis::LEFT), panel.y_label, panel.log_y, yr[0], yr[1], scale);
+
+  const double lw = 2.2 * scale;
+  // Bands first, so that every line is drawn over every band.
+  for (std::size_t k = 0; k < panel.curves.size(); ++k) {
+    const Curve& c = panel.curves[k];
+    const Cleaned& d = cleaned[k];
+    if (c.markers || !d.has_error || d.x.size() < 2) continue;
+    auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
+    area->SetInputData(table({{"x", &d.x}, {"lo", &d.lo}, {"hi", &d.hi}}));
+    area->SetInputArray(0, "x");
+    area->SetInputArray(1, "lo");
+    area->SetInputArray(2, "hi");
+    area->GetBrush()->SetColor(c.color[0], c.color[1], c.color[2], 60);
+    area->GetPen()->SetLineType(vtkPen::NO_PEN);
+    area->SetLegendVisibility(false);
+    area->SetSelectable(false);
+  }
+  for (std::size_t k = 0; k < panel.curves.size(); ++k) {
+    const Curve& c = panel.curves[k];
+    const Cleaned& d = cleaned[k];
+    if (d.x.empty()) continue;
+    const std::string name = c.label.empty() ? " " : c.label;
+    if (c.markers) {
+      if (d.has_error) {
+        // Error bars with caps: one segment per pair of points.
+        std::vector<double> bx, by;
+        const double span = d.x.size() > 1 ? (*std::max_element(d.x.begin(), d.x.end()) -
+                                              *std::min_element(d.x.begin(), d.x.end()))
+                                           : 1.0;
+        const double cap = 0.008 * (span > 0.0 ? span : 1.0);
+        for (std::size_t i = 0; i < d.x.size(); ++i) {
+          if (!(d.hi[i] > d.lo[i])) continue;
+          const double x = d.x[i];
+          for (const auto& [x0, y0, x1, y1] :
+               {std::array<double, 4>{x, d.lo[i], x, d.hi[i]}, std::array<double, 4>{x - cap, d.lo[i], x + cap, d.lo[i]},
+                std::array<double, 4>{x - cap, d.hi[i], x + cap, d.hi[i]}}) {
+            bx.push_back(x0);
+            by.push_back(y0);
+            bx.push_back(x1);
+            by.push_back(y1);
+          }
+        }
+        if (!bx.empty()) {
+          auto* bars = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
+          bars->SetInputData(table({{"x", &bx}, {"bar", &by}}), "x", "bar");
+          bars->SetPolyLine(false);
+          set_pen(bars->GetPen(), c.color, std::max(1.0, 0.7 * lw), LineStyle::solid);
+          bars->SetMarkerStyle(vtkPlotPoints::NONE);
+          bars->SetLegendVisibility(false);
+          bars->SetSelectable(false);
+        }
+      }
+      auto* pts = vtkPlotPoints::SafeDownCast(chart->AddPlot(vtkChart::POINTS));
+      pts->SetInputData(table({{"x", &d.x}, {name.c_str(), &d.y}}), "x", name.c_str());
+      pts->SetColor(c.color[0], c.color[1], c.color[2], 255);
+      pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+      pts->SetMarkerSize(static_cast<float>(9.0 * scale * c.width));
+      pts->SetWidth(static_cast<float>(lw * c.width));
+      pts->SetLegendVisibility(!c.label.empty());
+    } else {
+      auto* line = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
+      line->SetInputData(table({{"x", &d.x}, {name.c_str(), &d.y}}), "x", name.c_str());
+      set_pen(line->GetPen(), c.color, lw * c.width, c.line);
+      line->SetMarkerStyle(vtkPlotPoints::NONE);
+      line->SetLegendVisibility(!c.label.empty());
+    }
+  }
+  chart->RecalculateBounds();
+}
+
+struct FigureView::Impl {
+  vtkSmartPointer<vtkRenderer> page;
+  std::vector<vtkSmartPointer<vtkRenderer>> renderers;
+  std::vector<vtkSmartPointer<vtkChartXY>> charts;
+};
+
+FigureView::FigureView() : impl_(std::make_unique<Impl>()) {}
+FigureView::~FigureView() = default;
+
+std::size_t FigureView::panels() const { return impl_->charts.size(); }
+vtkChartXY* FigureView::chart(std::size_t k) const { return impl_->charts.at(k); }
+vtkRenderer* FigureView::renderer(std::size_t k) const { return impl_->renderers.at(k); }
+
+std::array<int, 2> print_size_pt(const Figure& figure) {
+  const int cols = std::max(1, figure.columns), rows = std::max(1, figure.rows());
+  if (cols == 1 && rows == 1) return {400, 300};
+  return {340 * cols, 270 * rows};
+}
+
+double figure_scale(double pixels_per_point) { return 0.62 * pixels_per_point; }
+
+void FigureView::show(vtkRenderWindow* window, const Figure& figure, double scale) {
+  window->GetRenderers()->RemoveAllItems();
+  impl_->renderers.clear();
+  impl_->charts.clear();
+  const int cols = std::max(1, figure.columns);
+  const int rows = std::max(1, figure.rows());
+  // A white page under the panels (an empty cell of the grid stays white).
+  auto page = vtkSmartPointer<vtkRenderer>::New();
+  page->SetBackground(1.0, 1.0, 1.0);
+  page->InteractiveOff();
+  window->AddRenderer(page);
+  impl_->page = page;
+  for (std::size_t k = 0; k < figure.panels.size(); ++k) {
+    const int r = static_cast<int>(k) / cols, c = static_cast<int>(k) % cols;
+    auto renderer = vtkSmartPointer<vtkRenderer>::New();
+    renderer->SetBackground(1.0, 1.0, 1.0);
+    renderer->SetViewport(static_cast<double>(c) / cols, 1.0 - static_cast<double>(r + 1) / rows,
+                          static_cast<double>(c + 1) / cols, 1.0 - static_cast<double>(r) / rows);
+    auto chart = vtkSmartPointer<vtkChartXY>::New();
+    fill_chart(chart, figure.panels[k], scale);
+    vtkNew<vtkContextActor> actor;
+    actor->GetScene()->AddItem(chart);
+    renderer->AddActor(actor);
+    window->AddRenderer(renderer);
+    impl_->renderers.push_back(renderer);
+    impl_->charts.push_back(chart);
+  }
+}
+
+}  // namespace granmix::viewer

@@ -1,0 +1,526 @@
+#include "scene.hpp"
+
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkCoordinate.h>
+#include <vtkCubeSource.h>
+#include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkLightKit.h>
+#include <vtkLookupTable.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkOpenGLSphereMapper.h>
+#include <vtkOutlineSource.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "style.hpp"
+
+namespace granmix::viewer {
+namespace {
+
+double to_unit(unsigned char c) { return c / 255.0; }
+
+// Number text without trailing zeros ("0.1", "1", "2.5e-05").
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+double mass_of(const SceneInfo& info, std::uint8_t a) {
+  return a < info.masses.size() ? info.masses[a] : 1.0;
+}
+
+double scalar_of(const Snapshot& s, const SceneInfo& info, ColorMode mode, std::size_t i) {
+  const double* v = &s.velocity[3 * i];
+  switch (mode) {
+    case ColorMode::speed: return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    case ColorMode::height: return s.position[3 * i + 2];
+    case ColorMode::kinetic_energy:
+      return 0.5 * mass_of(info, s.species[i]) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    case ColorMode::species: break;
+  }
+  return 0.0;
+}
+
+std::string color_title(ColorMode mode) {
+  using style::greek;
+  switch (mode) {
+    case ColorMode::speed: return "speed |v|";
+    case ColorMode::height: return "height z / " + greek("sigma");
+    case ColorMode::kinetic_energy: return "m v\xc2\xb2 / 2";
+    case ColorMode::species: break;
+  }
+  return "";
+}
+
+// printf format for the colour bar's tick labels (the decimals of the step).
+std::string tick_format(double lo, double hi) {
+  const auto ticks = style::nice_ticks(lo, hi);
+  std::size_t decimals = 0;
+  for (const auto& t : ticks) {
+    const std::size_t dot = t.second.find('.');
+    if (dot != std::string::npos) decimals = std::max(decimals, t.second.size() - dot - 1);
+  }
+  return "%." + std::to_string(decimals) + "f";
+}
+
+}  // namespace
+
+std::array<unsigned char, 3> species_color(std::size_t a) { return style::species(a); }
+
+std::array<double, 2> auto_color_range(const Snapshot& s, const SceneInfo& info, ColorMode mode) {
+  if (mode == ColorMode::height) return {0.0, s.box[2] > 0.0 ? s.box[2] : 1.0};
+  if (mode == ColorMode::species) return {0.0, 1.0};
+  std::vector<double> values(s.species.size());
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = scalar_of(s, info, mode, i);
+  double hi = quantile(std::move(values), 0.99);
+  if (!(hi > 0.0)) hi = 1.0;
+  return {0.0, hi};
+}
+
+struct Scene::Impl {
+  vtkNew<vtkRenderer> renderer;
+
+  // Particles.
+  vtkNew<vtkPolyData> particles;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkUnsignedCharArray> colors;
+  vtkNew<vtkFloatArray> radius;
+  vtkNew<vtkOpenGLSphereMapper> sphere_mapper;
+  vtkNew<vtkActor> particle_actor;
+  std::size_t verts_for = static_cast<std::size_t>(-1);
+
+  // Plate and box.
+  vtkNew<vtkCubeSource> plate;
+  vtkNew<vtkActor> plate_actor;
+  vtkNew<vtkOutlineSource> outline;
+  vtkNew<vtkActor> outline_actor;
+
+  // Text.
+  vtkNew<vtkTextActor> caption;
+  struct LegendEntry {
+    vtkSmartPointer<vtkTextActor> mark, text;
+  };
+  std::vector<LegendEntry> legend;
+  bool legend_visible = true;
+  vtkNew<vtkLookupTable> lut;
+  vtkNew<vtkScalarBarActor> color_bar;
+
+  std::array<double, 3> box{1.0, 1.0, 1.0};
+  bool have_box = false;
+  double floor = -0.8;  // lowest point of the plate's travel (camera framing)
+  CameraPreset preset = CameraPreset::reset;
+  bool fit_pending = true;
+  double top_band = 0.15, right_band = 0.0;  // reserved for text, normalised
+  double pending_orbit = 0.0;  // orbit() before the first fit
+  std::size_t drawn = 0;
+
+  vtkNew<vtkCallbackCommand> on_start;
+
+  Impl() {
+    renderer->SetBackground(1.0, 1.0, 1.0);
+    renderer->UseFXAAOff();
+    {
+      vtkNew<vtkLightKit> lights;
+      lights->SetKeyLightIntensity(0.85);
+      lights->AddLightsToRenderer(renderer);
+    }
+
+    particles->SetPoints(points);
+    colors->SetName("colors");
+    colors->SetNumberOfComponents(3);
+    radius->SetName("radius");
+    particles->GetPointData()->SetScalars(colors);
+    particles->GetPointData()->AddArray(radius);
+    sphere_mapper->SetInputData(particles);
+    sphere_mapper->SetScaleArray("radius");
+    sphere_mapper->SetColorModeToDirectScalars();
+    sphere_mapper->SetScalarModeToUsePointData();
+    sphere_mapper->ScalarVisibilityOn();
+    particle_actor->SetMapper(sphere_mapper);
+    vtkProperty* pp = particle_actor->GetProperty();
+    pp->SetAmbient(0.12);
+    pp->SetDiffuse(0.85);
+    pp->SetSpecular(0.35);
+    pp->SetSpecularPower(40.0);
+    renderer->AddActor(particle_actor);
+
+    vtkNew<vtkPolyDataMapper> plate_mapper;
+    plate_mapper->SetInputConnection(plate->GetOutputPort());
+    plate_actor->SetMapper(plate_mapper);
+    vtkProperty* plp = plate_actor->GetProperty();
+    plp->SetColor(to_unit(style::kPlate[0]), to_unit(style::kPlate[1]), to_unit(style::kPlate[2]));
+    plp->SetAmbient(0.45);
+    plp->SetDiffuse(0.55);
+    plp->SetSpecular(0.1);
+    renderer->AddActor(plate_actor);
+
+    vtkNew<vtkPolyDataMapper> outline_mapper;
+    outline_mapper->SetInputConnection(outline->GetOutputPort());
+    outline_actor->SetMapper(outline_mapper);
+    vtkProperty* op = outline_actor->GetProperty();
+    op->SetColor(to_unit(style::kOutline[0]), to_unit(style::kOutline[1]), to_unit(style::kOutline[2]));
+    op->SetLighting(false);
+    op->SetLineWidth(2.0f);
+    renderer->AddActor(outline_actor);
+
+    caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    caption->GetTextProperty()->SetJustificationToLeft();
+    caption->GetTextProperty()->SetVerticalJustificationToTop();
+    caption->SetInput("");
+    renderer->AddActor2D(caption);
+
+    lut->SetNumberOfTableValues(256);
+    for (int i = 0; i < 256; ++i) {
+      const style::Rgb c = style::colormap(i / 255.0);
+      lut->SetTableValue(i, to_unit(c[0]), to_unit(c[1]), to_unit(c[2]), 1.0);
+    }
+    lut->SetRange(0.0, 1.0);
+    lut->Build();
+    color_bar->SetLookupTable(lut);
+    color_bar->SetNumberOfLabels(5);
+    color_bar->SetOrientationToVertical();
+    color_bar->SetUnconstrainedFontSize(true);
+    color_bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    color_bar->SetPosition(0.90, 0.12);
+    color_bar->SetPosition2(0.08, 0.70);
+    color_bar->SetVisibility(false);
+    renderer->AddActor2D(color_bar);
+
+    on_start->SetClientData(this);
+    on_start->SetCallback([](vtkObject*, unsigned long, void* self, void*) { static_cast<Impl*>(self)->layout(); });
+    renderer->AddObserver(vtkCommand::StartEvent, on_start);
+    apply_box();
+  }
+
+  // Called at the start of every render: text sizes from the viewport height,
+  // the caption band at the top (caption lines, then the species legend on
+  // one line), the camera fit of a preset below that band, clipping range.
+  void layout() {
+    const int* size = renderer->GetSize();
+    const int w = std::max(1, size[0]), h = std::max(1, size[1]);
+    const int font = std::clamp(static_cast<int>(std::lround(h * 0.028)), 11, 64);
+    const double mx = 0.018 * h / w, my = 0.018;  // margins, normalised
+    const double line = 1.4 * font / h;
+    style::apply_font(caption->GetTextProperty(), font);
+    caption->GetTextProperty()->SetJustificationToLeft();
+    caption->GetTextProperty()->SetVerticalJustificationToTop();
+    caption->GetTextProperty()->SetLineSpacing(1.15);
+    caption->SetPosition(mx, 1.0 - my);
+    const std::string text = caption->GetInput() ? caption->GetInput() : "";
+    const double caption_lines =
+        text.empty() ? 0.0 : 1.0 + static_cast<double>(std::count(text.begin(), text.end(), '\n'));
+    double x = mx;
+    const double y = 1.0 - my - caption_lines * line - (caption_lines > 0 ? 0.25 * line : 0.0);
+    for (std::size_t a = 0; a < legend.size(); ++a) {
+      LegendEntry& e = legend[a];
+      style::apply_font(e.mark->GetTextProperty(), font);
+      const style::Rgb c = style::species(a);
+      e.mark->GetTextProperty()->SetColor(to_unit(c[0]), to_unit(c[1]), to_unit(c[2]));
+      e.mark->GetTextProperty()->SetVerticalJustificationToTop();
+      e.mark->SetPosition(x, y);
+      style::apply_font(e.text->GetTextProperty(), font);
+      e.text->GetTextProperty()->SetVerticalJustificationToTop();
+      x += 1.25 * font / w;
+      e.text->SetPosition(x, y);
+      double bbox[4] = {0, 0, 0, 0};
+      e.text->GetBoundingBox(renderer, bbox);
+      const double text_w = bbox[1] > bbox[0] ? (bbox[1] - bbox[0]) / w : 0.6 * font * 12.0 / w;
+      x += text_w + 2.0 * font / w;
+      e.mark->SetVisibility(legend_visible);
+      e.text->SetVisibility(legend_visible);
+    }
+    const double legend_lines = legend_visible && !legend.empty() ? 1.0 : 0.0;
+    top_band = my + (caption_lines + legend_lines) * line + (caption_lines + legend_lines > 0 ? 0.6 * line : 0.0);
+    right_band = color_bar->GetVisibility() ? 0.16 : 0.0;
+    style::apply_font(color_bar->GetTitleTextProperty(), font);
+    // Numbers only, in VTK's own Arial: the bar's label actors do not take a font file.
+    style::apply_font(color_bar->GetLabelTextProperty(), static_cast<int>(font * 0.85));
+    color_bar->GetLabelTextProperty()->SetFontFamilyToArial();
+    color_bar->SetBarRatio(0.3);
+    color_bar->SetPosition(0.885, 0.10);
+    color_bar->SetPosition2(0.10, std::max(0.3, 0.88 - top_band));
+    if (fit_pending) {
+      fit_camera(static_cast<double>(w) / h);
+      fit_pending = false;
+      if (pending_orbit != 0.0) {
+        renderer->GetActiveCamera()->Azimuth(pending_orbit);
+        renderer->GetActiveCamera()->OrthogonalizeViewUp();
+        pending_orbit = 0.0;
+      }
+    }
+    renderer->ResetCameraClippingRange();
+  }
+
+  void apply_box() {
+    outline->SetBounds(0.0, box[0], 0.0, box[1], 0.0, box[2]);
+  }
+
+  // Frames the box (from the lowest point of the plate to the lid) in the
+  // part of the viewport below the caption band and left of the colour bar:
+  // sets the view direction, then scales and shifts until the projected
+  // corners fill that area.
+  void fit_camera(double aspect) {
+    vtkCamera* cam = renderer->GetActiveCamera();
+    const double zlo = std::min(0.0, floor);
+    const double lo[3] = {0.0, 0.0, zlo}, hi[3] = {box[0], box[1], box[2]};
+    const double c[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+    const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    // Direction from the focal point to the camera, and the view up.
+    double d[3] = {0, -1, 0}, up[3] = {0, 0, 1};
+    bool parallel = true;
+    switch (preset) {
+      case CameraPreset::front: break;
+      case CameraPreset::side: d[0] = 1; d[1] = 0; break;
+      case CameraPreset::top: d[1] = 0; d[2] = 1; up[1] = 1; up[2] = 0; break;
+      case CameraPreset::reset: {
+        // A three-quarter view from the front left, a little above.
+        parallel = false;
+        const double az = -35.0 * M_PI / 180.0, el = 22.0 * M_PI / 180.0;
+        d[0] = std::cos(el) * std::sin(az);
+        d[1] = -std::cos(el) * std::cos(az);
+        d[2] = std::sin(el);
+        break;
+      }
+    }
+    cam->SetParallelProjection(parallel);
+    cam->SetViewAngle(30.0);
+    double dist = 2.0 * diag;
+    double f[3] = {c[0], c[1], c[2]};
+    cam->SetParallelScale(0.5 * diag);
+    // The free area in normalised device coordinates ([-1, 1] both ways).
+    const double bottom = 0.035, side = 0.03;
+    const double avail_h = std::max(0.2, 1.0 - top_band - bottom), avail_w = std::max(0.2, 1.0 - right_band - 2 * side);
+    const double want_cx = 2.0 * (side + 0.5 * avail_w) - 1.0, want_cy = 2.0 * (bottom + 0.5 * avail_h) - 1.0;
+    for (int iter = 0; iter < 4; ++iter) {
+      cam->SetFocalPoint(f);
+      cam->SetPosition(f[0] + d[0] * dist, f[1] + d[1] * dist, f[2] + d[2] * dist);
+      cam->SetViewUp(up);
+      cam->OrthogonalizeViewUp();
+      cam->SetClippingRange(0.01 * dist, 4.0 * dist + diag);
+      vtkMatrix4x4* m = cam->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0);
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+      for (int k = 0; k < 8; ++k) {
+        const double p[4] = {(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2], 1.0};
+        double q[4];
+        m->MultiplyPoint(p, q);
+        if (q[3] <= 0.0) continue;
+        x0 = std::min(x0, q[0] / q[3]);
+        x1 = std::max(x1, q[0] / q[3]);
+        y0 = std::min(y0, q[1] / q[3]);
+        y1 = std::max(y1, q[1] / q[3]);
+      }
+      if (!(x1 > x0 && y1 > y0)) break;
+      // Scale: the projected size goes as the parallel scale, or about as 1/distance.
+      const double s = std::max((x1 - x0) / (2.0 * avail_w), (y1 - y0) / (2.0 * avail_h)) * 1.02;
+      // Shift: NDC offsets to world units on the focal plane.
+      const double half_h = parallel ? cam->GetParallelScale() : dist * std::tan(0.5 * 30.0 * M_PI / 180.0);
+      const double dx = (0.5 * (x0 + x1) - want_cx) * half_h * aspect, dy = (0.5 * (y0 + y1) - want_cy) * half_h;
+      double right[3];
+      const double* vu = cam->GetViewUp();
+      const double* dop = cam->GetDirectionOfProjection();
+      right[0] = dop[1] * vu[2] - dop[2] * vu[1];
+      right[1] = dop[2] * vu[0] - dop[0] * vu[2];
+      right[2] = dop[0] * vu[1] - dop[1] * vu[0];
+      for (int k = 0; k < 3; ++k) f[k] += dx * right[k] + dy * vu[k];
+      if (parallel) cam->SetParallelScale(cam->GetParallelScale() * s);
+      else dist *= s;
+    }
+    cam->SetFocalPoint(f);
+    cam->SetPosition(f[0] + d[0] * dist, f[1] + d[1] * dist, f[2] + d[2] * dist);
+    cam->SetViewUp(up);
+    cam->OrthogonalizeViewUp();
+    renderer->ResetCameraClippingRange();
+  }
+
+  void set_legend(const SceneInfo& info) {
+    const std::size_t S = info.species_names.size();
+    if (legend.size() != S) {
+      for (LegendEntry& e : legend) {
+        renderer->RemoveActor2D(e.mark);
+        renderer->RemoveActor2D(e.text);
+      }
+      legend.clear();
+      for (std::size_t a = 0; a < S; ++a) {
+        LegendEntry e{vtkSmartPointer<vtkTextActor>::New(), vtkSmartPointer<vtkTextActor>::New()};
+        for (vtkTextActor* t : {e.mark.Get(), e.text.Get()}) {
+          t->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+          renderer->AddActor2D(t);
+        }
+        e.mark->SetInput(style::greek("bullet").c_str());
+        legend.push_back(e);
+      }
+    }
+    for (std::size_t a = 0; a < S; ++a) {
+      std::string text = info.species_names[a];
+      if (a < info.masses.size()) text += "   m = " + short_number(info.masses[a]);
+      if (a < info.diameters.size()) text += ", " + style::greek("sigma") + " = " + short_number(info.diameters[a]);
+      legend[a].text->SetInput(text.c_str());
+    }
+  }
+};
+
+Scene::Scene() : impl_(new Impl) {}
+Scene::~Scene() { delete impl_; }
+
+vtkRenderer* Scene::renderer() const { return impl_->renderer; }
+std::size_t Scene::drawn_particles() const { return impl_->drawn; }
+
+void Scene::update(const Snapshot& s, const SceneInfo& info, const SceneOptions& options) {
+  Impl& m = *impl_;
+  const std::size_t n = s.species.size();
+  if (s.position.size() != 3 * n || s.velocity.size() != 3 * n) return;
+
+  // Box and plate.
+  const bool box_changed = !m.have_box || s.box != m.box;
+  if (s.box[0] > 0.0 && s.box[1] > 0.0 && s.box[2] > 0.0) m.box = s.box;
+  m.have_box = true;
+  if (box_changed) {
+    m.apply_box();
+    m.fit_pending = true;
+  }
+  const double thickness = std::max(0.8, 0.02 * std::max(m.box[0], m.box[2]));
+  const double floor = -(std::abs(info.plate_amplitude) + thickness);
+  if (floor != m.floor) {
+    m.floor = floor;
+    m.fit_pending = true;
+  }
+  m.plate->SetBounds(0.0, m.box[0], 0.0, m.box[1], s.plate_height - thickness, s.plate_height);
+
+  // Which particles to draw.
+  auto visible = [&](std::size_t i) {
+    const std::uint8_t a = s.species[i];
+    if (!options.species_visible.empty() && a < options.species_visible.size() && !options.species_visible[a])
+      return false;
+    if (options.slab) {
+      const int ax = std::clamp(options.slab_axis, 0, 2);
+      const double c = options.slab_center * m.box[ax];
+      const double half = 0.5 * options.slab_width * m.box[ax];
+      if (std::abs(s.position[3 * i + ax] - c) > half) return false;
+    }
+    return true;
+  };
+  std::size_t count = 0;
+  const bool filter = !options.species_visible.empty() || options.slab;
+  if (filter) {
+    for (std::size_t i = 0; i < n; ++i) count += visible(i) ? 1 : 0;
+  } else {
+    count = n;
+  }
+
+  // Colour map.
+  const bool by_species = options.color == ColorMode::species;
+  double lo = options.color_min, hi = options.color_max;
+  if (!by_species && !(hi > lo)) {
+    const auto r = auto_color_range(s, info, options.color);
+    lo = r[0];
+    hi = r[1];
+  }
+  const double inv = hi > lo ? 1.0 / (hi - lo) : 0.0;
+
+  m.points->SetDataTypeToFloat();
+  m.points->SetNumberOfPoints(static_cast<vtkIdType>(count));
+  m.colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
+  m.radius->SetNumberOfTuples(static_cast<vtkIdType>(count));
+  auto* p = static_cast<float*>(m.points->GetVoidPointer(0));
+  unsigned char* c = m.colors->GetPointer(0);
+  float* r = m.radius->GetPointer(0);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (filter && !visible(i)) continue;
+    const std::uint8_t a = s.species[i];
+    p[3 * j + 0] = static_cast<float>(s.position[3 * i + 0]);
+    p[3 * j + 1] = static_cast<float>(s.position[3 * i + 1]);
+    p[3 * j + 2] = static_cast<float>(s.position[3 * i + 2]);
+    const double d = a < info.diameters.size() ? info.diameters[a] : 1.0;
+    r[j] = static_cast<float>(0.5 * d * options.sphere_scale);
+    const style::Rgb col =
+        by_species ? style::species(a) : style::colormap((scalar_of(s, info, options.color, i) - lo) * inv);
+    c[3 * j + 0] = col[0];
+    c[3 * j + 1] = col[1];
+    c[3 * j + 2] = col[2];
+    ++j;
+  }
+  if (m.verts_for != count) {
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfValues(static_cast<vtkIdType>(count + 1));
+    connectivity->SetNumberOfValues(static_cast<vtkIdType>(count));
+    for (vtkIdType k = 0; k < static_cast<vtkIdType>(count); ++k) {
+      offsets->SetValue(k, k);
+      connectivity->SetValue(k, k);
+    }
+    offsets->SetValue(static_cast<vtkIdType>(count), static_cast<vtkIdType>(count));
+    vtkNew<vtkCellArray> verts;
+    verts->SetData(offsets, connectivity);
+    m.particles->SetVerts(verts);
+    m.verts_for = count;
+  }
+  m.points->Modified();
+  m.colors->Modified();
+  m.radius->Modified();
+  m.particles->Modified();
+  m.drawn = count;
+
+  // Legend or colour bar.
+  m.set_legend(info);
+  m.legend_visible = by_species;
+  m.color_bar->SetVisibility(!by_species);
+  if (!by_species) {
+    m.lut->SetRange(lo, hi);
+    m.color_bar->SetTitle(color_title(options.color).c_str());
+    vtkNew<vtkDoubleArray> ticks;
+    for (const auto& t : style::nice_ticks(lo, hi)) ticks->InsertNextValue(t.first);
+    m.color_bar->SetUseCustomLabels(true);
+    m.color_bar->SetCustomLabels(ticks);
+    m.color_bar->SetLabelFormat(tick_format(lo, hi).c_str());
+  }
+}
+
+void Scene::set_caption(const std::string& text) { impl_->caption->SetInput(text.c_str()); }
+
+void Scene::set_camera(CameraPreset preset) {
+  impl_->preset = preset;
+  impl_->fit_pending = true;
+  impl_->pending_orbit = 0.0;
+}
+
+void Scene::orbit(double degrees) {
+  if (impl_->fit_pending) {
+    impl_->pending_orbit += degrees;
+    return;
+  }
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  cam->Azimuth(degrees);
+  cam->OrthogonalizeViewUp();
+}
+
+}  // namespace granmix::viewer

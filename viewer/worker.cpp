@@ -1,0 +1,484 @@
+#include "worker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+
+#include "io/config.hpp"
+#include "io/h5_writer.hpp"
+
+namespace granmix::viewer {
+
+using Clock = std::chrono::steady_clock;
+
+// Shortest wall time between two recomputations of the VACF and profiles.
+constexpr double kAnalysisInterval = 0.25;
+
+namespace {
+double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// The plate amplitudes the engine accepts: it keeps room below z = 0 for
+// max(2 A_0, 0.5) with the moving plate (A_0 the amplitude it was built with).
+double max_amplitude_for(const Spec& spec) { return std::max(2.0 * spec.system.base.amplitude, 0.5); }
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+}  // namespace
+
+const char* run_state_name(RunState state) {
+  switch (state) {
+    case RunState::starting: return "starting";
+    case RunState::playing: return "playing";
+    case RunState::paused: return "paused";
+    case RunState::stepping: return "stepping";
+    case RunState::finished: return "finished";
+    case RunState::failed: return "failed";
+  }
+  return "";
+}
+
+const char* phase_name(Phase phase) {
+  switch (phase) {
+    case Phase::relaxation: return "relaxation";
+    case Phase::inelastic: return "inelastic";
+    case Phase::finished: return "finished";
+  }
+  return "";
+}
+
+struct Worker::State {
+  Options options;
+  std::unique_ptr<Simulation> sim;
+  std::string config_text;
+  std::string source;
+  double max_amplitude = 0.0;
+  double starting_relax_time = 0.0;  // of the spec being built
+  RunState state = RunState::starting;
+  bool want_playing = true;  // what to do after a (re)start
+  double step_target = std::numeric_limits<double>::quiet_NaN();
+
+  std::uint64_t run_id = 0;
+  std::uint64_t frame_seq = 0;
+  std::uint64_t snapshot_seq = 0;
+  std::uint64_t observables_seq = 0;
+
+  // Observables computed once per new sample, copied into each frame.
+  std::size_t samples_at_last_analysis = std::numeric_limits<std::size_t>::max();
+  VacfResult vacf;
+  HeightProfiles profiles;
+
+  // Speed control: tau should follow ref_tau + speed * (wall - ref_wall).
+  Clock::time_point ref_wall{};
+  double ref_tau = 0.0;
+  double events_per_tau = 0.0;  // running estimate, 0 = unknown
+  double probe_tau = 1e-4;      // next probe while the estimate is unknown
+
+  // Rates over windows of about half a second.
+  Clock::time_point rate_wall{};
+  std::uint64_t rate_collisions = 0;
+  std::uint64_t rate_events = 0;
+  double rate_tau = 0.0;
+  double collisions_per_second = 0.0;
+  double events_per_second = 0.0;
+  double tau_per_wall_second = 0.0;
+
+  double last_batch_seconds = 0.0;
+  double advancing_seconds = 0.0;  // wall time spent in the engine, for the HDF5 file
+  Clock::time_point last_publish{};
+  Clock::time_point last_analysis{};
+  bool dirty = true;  // something changed that the UI has not seen
+  bool moved = false;  // the engine advanced since the last publish
+
+  bool advancing() const {
+    return sim && (state == RunState::playing || state == RunState::stepping) && !sim->finished();
+  }
+};
+
+Worker::Worker(Spec spec, std::string config_text, std::string source, Options options)
+    : s_(std::make_unique<State>()) {
+  s_->options = options;
+  s_->want_playing = options.start_playing;
+  thread_ = std::thread([this, spec = std::move(spec), text = std::move(config_text), src = std::move(source)]() mutable {
+    build(spec, std::move(text), std::move(src));
+    run();
+  });
+}
+
+Worker::~Worker() {
+  {
+    std::lock_guard lock(queue_mutex_);
+    quit_ = true;
+  }
+  queue_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Worker::send(Command command) {
+  {
+    std::lock_guard lock(queue_mutex_);
+    queue_.push_back(std::move(command));
+  }
+  queue_cv_.notify_all();
+}
+
+std::vector<Message> Worker::take_messages() {
+  std::vector<Message> out;
+  std::lock_guard lock(messages_mutex_);
+  out.swap(messages_);
+  return out;
+}
+
+void Worker::say(Message::Kind kind, std::string text) {
+  std::lock_guard lock(messages_mutex_);
+  messages_.push_back({kind, std::move(text)});
+}
+
+void Worker::build(const Spec& spec, std::string config_text, std::string source) {
+  State& s = *s_;
+  s.sim.reset();
+  s.state = RunState::starting;
+  s.config_text = config_text.empty() ? io::to_toml(spec) : std::move(config_text);
+  s.source = std::move(source);
+  ++s.run_id;
+  s.starting_relax_time = spec.run.relax_time;
+  publish();  // "starting", without particles
+  try {
+    s.sim = std::make_unique<Simulation>(spec);
+  } catch (const std::exception& e) {
+    s.state = RunState::failed;
+    say(Message::Kind::error, std::string("cannot start the run: ") + e.what());
+    publish();
+    return;
+  }
+  s.max_amplitude = max_amplitude_for(spec);
+  s.samples_at_last_analysis = std::numeric_limits<std::size_t>::max();
+  s.events_per_tau = 0.0;
+  s.probe_tau = 1e-4;
+  s.advancing_seconds = 0.0;
+  s.step_target = std::numeric_limits<double>::quiet_NaN();
+  s.state = s.sim->finished() ? RunState::finished : (s.want_playing ? RunState::playing : RunState::paused);
+  const auto now = Clock::now();
+  s.ref_wall = now;
+  s.ref_tau = s.sim->tau();
+  s.rate_wall = now;
+  s.rate_collisions = 0;
+  s.rate_events = 0;
+  s.rate_tau = s.sim->tau();
+  s.collisions_per_second = s.events_per_second = s.tau_per_wall_second = 0.0;
+  s.dirty = true;
+  publish();
+}
+
+void Worker::run() {
+  State& s = *s_;
+  std::deque<Command> commands;
+  for (;;) {
+    {
+      std::unique_lock lock(queue_mutex_, std::defer_lock);
+      if (s.advancing()) {
+        // Running: look at the queue only if the UI is not pushing right now.
+        (void)lock.try_lock();
+      } else {
+        // Idle (paused, finished, failed): sleep until a command arrives.
+        lock.lock();
+        queue_cv_.wait_for(lock, std::chrono::milliseconds(50), [this] { return quit_ || !queue_.empty(); });
+      }
+      if (lock.owns_lock()) {
+        if (quit_) return;
+        commands.swap(queue_);
+      }
+    }
+    for (Command& c : commands) apply(c);
+    if (!commands.empty()) s.dirty = true;
+    commands.clear();
+    if (s.advancing()) advance_once();
+    const auto now = Clock::now();
+    update_rates(now);
+    // State changes at once; new particles at the reader's pace, at most every
+    // publish_interval.
+    const bool due = s.moved && frames_.consumed() &&
+                     seconds_between(s.last_publish, now) >= s.options.publish_interval;
+    if (s.dirty || due) publish();
+  }
+}
+
+void Worker::apply(Command& command) {
+  State& s = *s_;
+  const bool have = s.sim != nullptr;
+  auto anchor = [&] {
+    s.ref_wall = Clock::now();
+    if (have) s.ref_tau = s.sim->tau();
+  };
+  std::visit(Overloaded{
+                 [&](Play&) {
+                   s.want_playing = true;
+                   if (!have) return;
+                   if (s.sim->finished()) {
+                     s.state = RunState::finished;
+                     say(Message::Kind::info, "the run has finished; restart to run again");
+                     return;
+                   }
+                   s.state = RunState::playing;
+                   anchor();
+                 },
+                 [&](Pause&) {
+                   s.want_playing = false;
+                   if (have && !s.sim->finished()) s.state = RunState::paused;
+                 },
+                 [&](Step& c) {
+                   s.want_playing = false;
+                   if (!have || s.sim->finished()) return;
+                   s.step_target = c.tau > 0.0 ? s.sim->tau() + c.tau : std::numeric_limits<double>::quiet_NaN();
+                   s.state = RunState::stepping;
+                 },
+                 [&](SetSpeed& c) {
+                   if (c.tau_per_second > 0.0) s.options.tau_per_second = c.tau_per_second;
+                   s.options.flat_out = c.flat_out;
+                   anchor();
+                 },
+                 [&](SetBatch& c) { s.options.batch_events = std::max<std::uint64_t>(1, c.events); },
+                 [&](SetRestitution& c) {
+                   if (!have) return;
+                   try {
+                     s.sim->set_restitution(c.matrix);
+                   } catch (const std::exception& e) {
+                     say(Message::Kind::error, std::string("restitution not changed: ") + e.what());
+                   }
+                 },
+                 [&](SetPlate& c) {
+                   if (!have) return;
+                   try {
+                     s.sim->set_plate(c.amplitude, c.frequency);
+                   } catch (const std::exception& e) {
+                     say(Message::Kind::error, std::string("plate not changed: ") + e.what());
+                   }
+                 },
+                 [&](RestartSeed& c) {
+                   if (!have) {
+                     say(Message::Kind::error, "no run to restart; open a config");
+                     return;
+                   }
+                   // The spec the run started from, with the values steered since.
+                   Spec spec = s.sim->spec();
+                   spec.run.seed = c.seed;
+                   std::string source = s.source;
+                   build(spec, io::to_toml(spec, "# restarted in granmix-viewer with seed " + std::to_string(c.seed)),
+                         source);
+                   if (s.sim) say(Message::Kind::info, "restarted with seed " + std::to_string(c.seed));
+                 },
+                 [&](Restart& c) {
+                   build(c.spec, std::move(c.config_text), std::move(c.source));
+                   if (s.sim) say(Message::Kind::info, "restarted: " + std::to_string(c.spec.system.particles) +
+                                                           " particles");
+                 },
+                 [&](SaveHdf5& c) {
+                   if (!have) {
+                     say(Message::Kind::error, "no run to save");
+                     return;
+                   }
+                   save(c.path);
+                 },
+             },
+             command);
+}
+
+void Worker::advance_once() {
+  State& s = *s_;
+  Simulation& sim = *s.sim;
+  const auto t0 = Clock::now();
+  const double tau0 = sim.tau();
+  const std::uint64_t events0 = sim.counters().events;
+  const std::uint64_t batch = s.options.batch_events;
+
+  // Run toward a simulated time: one call to advance_to when the estimate says
+  // it is at most a batch away, else one batch of events.
+  // With no estimate yet, probe with short, growing steps of simulated time,
+  // so a step never overshoots its target.
+  auto toward = [&](double target) {
+    if (s.events_per_tau <= 0.0) {
+      sim.advance_to(std::min(target, sim.tau() + s.probe_tau));
+      s.probe_tau *= 4.0;
+    } else if ((target - sim.tau()) * s.events_per_tau <= static_cast<double>(batch)) {
+      sim.advance_to(target);
+    } else {
+      sim.advance_events(batch);
+    }
+  };
+
+  if (s.state == RunState::stepping) {
+    if (std::isnan(s.step_target)) {
+      sim.advance_events(batch);
+      s.state = RunState::paused;
+    } else {
+      toward(s.step_target);
+      if (sim.tau() >= s.step_target) s.state = RunState::paused;
+    }
+    s.dirty = true;  // show the end of every step
+  } else if (s.options.flat_out) {
+    sim.advance_events(batch);
+  } else {
+    const double speed = s.options.tau_per_second;
+    double target = s.ref_tau + speed * seconds_between(s.ref_wall, t0);
+    // An engine slower than the requested speed runs flat out but builds up no
+    // debt: never more than a quarter second of simulated time behind.
+    const double max_lag = 0.25 * speed;
+    if (target - tau0 > max_lag) {
+      s.ref_tau = tau0 + max_lag;
+      s.ref_wall = t0;
+      target = s.ref_tau;
+    }
+    if (tau0 < target) {
+      toward(target);
+    } else {
+      // Ahead of the clock: sleep a little (commands still wake the thread).
+      const double ahead = (tau0 - target) / speed;
+      std::unique_lock lock(queue_mutex_);
+      queue_cv_.wait_for(lock, std::chrono::duration<double>(std::clamp(ahead, 0.0005, 0.02)),
+                         [this] { return quit_ || !queue_.empty(); });
+      return;
+    }
+  }
+  s.moved = true;
+  const auto t1 = Clock::now();
+  s.last_batch_seconds = seconds_between(t0, t1);
+  s.advancing_seconds += s.last_batch_seconds;
+  const double dtau = sim.tau() - tau0;
+  const std::uint64_t devents = sim.counters().events - events0;
+  if (dtau > 0.0 && devents >= 20) {
+    const double estimate = static_cast<double>(devents) / dtau;
+    s.events_per_tau = s.events_per_tau > 0.0 ? 0.7 * s.events_per_tau + 0.3 * estimate : estimate;
+  }
+  if (sim.finished()) {
+    s.state = RunState::finished;
+    s.dirty = true;
+  }
+}
+
+void Worker::update_rates(Clock::time_point now) {
+  State& s = *s_;
+  if (!s.sim) return;
+  const double dt = seconds_between(s.rate_wall, now);
+  if (dt < 0.5) return;
+  const Counters& c = s.sim->counters();
+  s.collisions_per_second = static_cast<double>(c.pair_collisions - s.rate_collisions) / dt;
+  s.events_per_second = static_cast<double>(c.events - s.rate_events) / dt;
+  s.tau_per_wall_second = (s.sim->tau() - s.rate_tau) / dt;
+  s.rate_wall = now;
+  s.rate_collisions = c.pair_collisions;
+  s.rate_events = c.events;
+  s.rate_tau = s.sim->tau();
+}
+
+void Worker::publish() {
+  State& s = *s_;
+  Frame& f = frames_.back();
+  WorkerStatus& st = f.status;
+  st.run_id = s.run_id;
+  st.frame_seq = ++s.frame_seq;
+  st.state = s.state;
+  st.tau_per_second = s.options.tau_per_second;
+  st.flat_out = s.options.flat_out;
+  st.batch_events = s.options.batch_events;
+  st.collisions_per_second = s.collisions_per_second;
+  st.events_per_second = s.events_per_second;
+  st.tau_per_wall_second = s.tau_per_wall_second;
+  st.last_batch_seconds = s.last_batch_seconds;
+  st.max_plate_amplitude = s.max_amplitude;
+  f.config_text = s.config_text;
+  f.config_source = s.source;
+  f.has_simulation = s.sim != nullptr;
+  if (!s.sim) {
+    st.tau = -s.starting_relax_time;
+    st.phase = Phase::relaxation;
+    st.relax_time = s.starting_relax_time;
+    st.counters = Counters{};
+    f.snapshot = Snapshot{};
+    f.samples.clear();
+    f.vacf = VacfResult{};
+    f.profiles = HeightProfiles{};
+    f.parameter_log.clear();
+    f.samples_run_id = 0;
+    f.snapshot_seq = ++s.snapshot_seq;
+    f.observables_seq = ++s.observables_seq;
+  } else {
+    const Simulation& sim = *s.sim;
+    st.tau = sim.tau();
+    st.phase = sim.phase();
+    st.relax_time = sim.spec().run.relax_time;
+    st.time = sim.spec().run.time;
+    st.counters = sim.counters();
+    st.plate_amplitude = sim.spec().system.base.amplitude;
+    st.plate_frequency = sim.spec().system.base.frequency;
+    st.restitution = sim.spec().system.restitution;
+    f.spec = sim.spec();
+    f.snapshot = sim.snapshot();
+    f.snapshot_seq = ++s.snapshot_seq;
+    // The slot may hold samples of an earlier publish of this run: append the new ones.
+    const std::vector<Sample>& all = sim.samples();
+    if (f.samples.size() > all.size() || f.samples_run_id != s.run_id) {
+      f.samples.clear();
+    }
+    f.samples.insert(f.samples.end(), all.begin() + static_cast<std::ptrdiff_t>(f.samples.size()), all.end());
+    f.samples_run_id = s.run_id;
+    // The VACF and profiles are recomputed from the sampler at most a few
+    // times a second (they are sums over every lag and bin).
+    const auto now = Clock::now();
+    if (s.samples_at_last_analysis != all.size() &&
+        (!s.advancing() || seconds_between(s.last_analysis, now) >= kAnalysisInterval ||
+         s.samples_at_last_analysis == std::numeric_limits<std::size_t>::max())) {
+      s.last_analysis = now;
+      s.vacf = sim.vacf();
+      s.profiles = sim.height_profiles();
+      s.samples_at_last_analysis = all.size();
+      ++s.observables_seq;
+    }
+    if (f.observables_seq != s.observables_seq) {
+      f.vacf = s.vacf;
+      f.profiles = s.profiles;
+    }
+    f.observables_seq = s.observables_seq;
+    f.parameter_log = sim.parameter_log();
+  }
+  frames_.publish();
+  s.last_publish = Clock::now();
+  s.dirty = false;
+  s.moved = false;
+}
+
+void Worker::save(const std::filesystem::path& path) {
+  State& s = *s_;
+  const Simulation& sim = *s.sim;
+  try {
+    io::RunOutput out;
+    out.config_text = s.config_text;
+    out.spec = sim.spec();
+    out.samples = sim.samples();
+    out.vacf = sim.vacf();
+    out.profiles = sim.height_profiles();
+    out.snapshots = sim.stored_snapshots();
+    // The current state is part of what is saved.
+    if (out.snapshots.empty() || out.snapshots.back().tau != sim.tau()) out.snapshots.push_back(sim.snapshot());
+    out.parameter_log = sim.parameter_log();
+    out.box = sim.box();
+    out.counters = sim.counters();
+    out.wall_seconds = s.advancing_seconds;
+    out.collisions_per_second =
+        s.advancing_seconds > 0.0 ? static_cast<double>(out.counters.pair_collisions) / s.advancing_seconds : 0.0;
+    out.completed = sim.finished();
+    io::write_run(path, out);
+    std::ostringstream text;
+    text << "wrote " << path.string() << " at tau = " << sim.tau() << (out.completed ? "" : " (run not finished)");
+    say(Message::Kind::info, text.str());
+  } catch (const std::exception& e) {
+    say(Message::Kind::error, std::string("HDF5 not written: ") + e.what());
+  }
+}
+
+}  // namespace granmix::viewer

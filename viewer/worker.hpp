@@ -1,0 +1,200 @@
+// The engine in a worker thread, for the live viewer.
+//
+// The worker owns the Simulation: it is built, advanced, steered, read and
+// saved on the worker thread only. It advances in batches of events and, between
+// batches, applies the commands the UI sent (a short mutex-protected queue; the
+// worker only try_locks it, so it never waits for the UI) and publishes a Frame
+// (a consistent copy: particles, plate, observables so far, status) through a
+// lock-free TripleBuffer. The UI takes the newest frame with update() and reads
+// frame(); it never waits for the engine. Frames with the particles are
+// published at the UI's pace (when the previous one was taken) and at most
+// every Options::publish_interval, so the engine spends its time running.
+//
+// Messages (file written, a rejected value, a config error) come back through
+// take_messages(), none lost.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "granmix/observables.hpp"
+#include "granmix/simulation.hpp"
+#include "granmix/spec.hpp"
+#include "triple_buffer.hpp"
+
+namespace granmix::viewer {
+
+// ---- commands (UI -> worker) ------------------------------------------------
+
+struct Play {};
+struct Pause {};
+// Advance by `tau` of simulated time (0: one batch of events), then pause.
+struct Step {
+  double tau = 0.0;
+};
+// Simulated time per wall-clock second; flat_out ignores it and runs as fast
+// as the engine can.
+struct SetSpeed {
+  double tau_per_second = 10.0;
+  bool flat_out = false;
+};
+// Events per batch: how long the engine runs between two looks at the queue.
+struct SetBatch {
+  std::uint64_t events = 20000;
+};
+// Full S x S matrix, row-major; applied between batches, logged by the engine.
+struct SetRestitution {
+  std::vector<double> matrix;
+};
+struct SetPlate {
+  double amplitude = 0.1;
+  double frequency = 1.0;
+};
+// Restart the current spec (steered values included) with another seed.
+struct RestartSeed {
+  std::uint64_t seed = 1;
+};
+// Restart from a new spec; config_text is what is saved with it (to_toml of
+// the spec when empty).
+struct Restart {
+  Spec spec;
+  std::string config_text;
+  std::string source;
+};
+// Write the current state and observables (the engine issue's HDF5 format).
+struct SaveHdf5 {
+  std::filesystem::path path;
+};
+
+using Command = std::variant<Play, Pause, Step, SetSpeed, SetBatch, SetRestitution, SetPlate, RestartSeed, Restart,
+                             SaveHdf5>;
+
+// ---- what the worker publishes (worker -> UI) -------------------------------
+
+enum class RunState {
+  starting,  // building the Simulation (placing particles)
+  playing,
+  paused,
+  stepping,
+  finished,  // the run reached its end; restart to go on
+  failed,    // the spec could not be set up; see the messages
+};
+
+struct WorkerStatus {
+  std::uint64_t run_id = 0;     // +1 at every (re)start
+  std::uint64_t frame_seq = 0;  // +1 at every publish
+  RunState state = RunState::starting;
+  double tau = 0.0;
+  Phase phase = Phase::relaxation;
+  double relax_time = 0.0;  // the run's clock: tau in [-relax_time, time]
+  double time = 0.0;
+  // Speed settings in force.
+  double tau_per_second = 10.0;
+  bool flat_out = false;
+  std::uint64_t batch_events = 20000;
+  // Measured over the last half second of wall time spent advancing.
+  double collisions_per_second = 0.0;
+  double events_per_second = 0.0;
+  double tau_per_wall_second = 0.0;
+  double last_batch_seconds = 0.0;  // wall time of the last batch
+  Counters counters;                // cumulative, from the engine
+  // The plate and restitution in force (after pending changes are applied).
+  double plate_amplitude = 0.0;
+  double plate_frequency = 0.0;
+  double max_plate_amplitude = 0.0;  // the engine accepts amplitudes up to this
+  std::vector<double> restitution;   // S x S
+};
+
+struct Frame {
+  WorkerStatus status;
+  Spec spec;  // the running spec with the steered values
+  std::string config_text;  // the config the run started from (resolved TOML)
+  std::string config_source;
+  // Particles and plate at status.tau. snapshot_seq changes with them.
+  Snapshot snapshot;
+  std::uint64_t snapshot_seq = 0;
+  // Observables so far; observables_seq changes when they do.
+  std::vector<Sample> samples;
+  VacfResult vacf;
+  HeightProfiles profiles;
+  std::vector<Simulation::ParameterChange> parameter_log;
+  std::uint64_t observables_seq = 0;
+  std::uint64_t samples_run_id = 0;  // the run the samples belong to
+  bool has_simulation = false;  // false while starting or after a failed start
+};
+
+struct Message {
+  enum class Kind { info, error } kind = Kind::info;
+  std::string text;
+};
+
+class Worker {
+ public:
+  struct Options {
+    std::uint64_t batch_events = 20000;
+    double tau_per_second = 10.0;
+    bool flat_out = false;
+    bool start_playing = true;
+    // Shortest wall time between two frames with particles (seconds).
+    double publish_interval = 1.0 / 60.0;
+  };
+
+  // Starts the thread; the Simulation is built there (a bad spec gives
+  // RunState::failed and an error message, the worker then waits for Restart).
+  Worker(Spec spec, std::string config_text, std::string source, Options options);
+  ~Worker();  // stops the thread and joins it
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  // ---- any thread but the worker's; never waits for the engine ----
+  void send(Command command);
+
+  // ---- the one reader thread ----
+  // Takes the newest frame; true when it is new.
+  bool update() { return frames_.update(); }
+  const Frame& frame() const { return frames_.front(); }
+  std::vector<Message> take_messages();
+
+ private:
+  void run();
+  void build(const Spec& spec, std::string config_text, std::string source);
+  void apply(Command& command);
+  void advance_once();
+  void publish();
+  void say(Message::Kind kind, std::string text);
+  void save(const std::filesystem::path& path);
+  void update_rates(std::chrono::steady_clock::time_point now);
+
+  TripleBuffer<Frame> frames_;
+
+  // Command queue: the UI locks to push, the worker only try_locks to take.
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Command> queue_;
+  bool quit_ = false;  // guarded by queue_mutex_
+
+  std::mutex messages_mutex_;
+  std::vector<Message> messages_;
+
+  // ---- worker thread only ----
+  struct State;
+  std::unique_ptr<State> s_;
+
+  std::thread thread_;  // last: started when everything else exists
+};
+
+const char* run_state_name(RunState state);
+const char* phase_name(Phase phase);
+
+}  // namespace granmix::viewer
