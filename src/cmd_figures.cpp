@@ -404,6 +404,10 @@ int figures(const FiguresOptions& o) {
   try {
     const auto first = viewer::print_size_pt(built.figures.front());
     viewer::OffscreenWindow window(first[0], first[1]);
+    // No multisampling for charts: with it VTK's 2-D text textures bleed (a
+    // faint copy of each label's top under it). PNGs are drawn at twice the
+    // size and averaged down instead, which smooths lines and text alike.
+    window.set_multisamples(0);
     for (const Figure& fig : built.figures) {
       viewer::FigureView view;
       const auto pt = viewer::print_size_pt(fig);
@@ -411,11 +415,14 @@ int figures(const FiguresOptions& o) {
         const fs::path out = fs::path(o.out_dir) / (fig.name + "." + format);
         if (format == "png") {
           const double k = o.dpi / 72.0;
-          window.set_size(static_cast<int>(std::lround(pt[0] * k)), static_cast<int>(std::lround(pt[1] * k)));
-          view.show(window.window(), fig, viewer::figure_scale(k));
+          constexpr int kSuper = 2;
+          window.set_size(kSuper * static_cast<int>(std::lround(pt[0] * k)),
+                          kSuper * static_cast<int>(std::lround(pt[1] * k)));
+          view.show(window.window(), fig, viewer::figure_scale(kSuper * k));
+          const viewer::Image image = viewer::downsample(window.capture(), kSuper);
           // Write under a temporary name, then rename (no half-written PNGs).
           io::AtomicFile af(out);
-          window.write_png(af.temp_path());
+          viewer::write_png(image, af.temp_path());
           af.commit();
         } else {
           window.set_size(pt[0], pt[1]);

@@ -93,16 +93,22 @@ viewer::SceneInfo scene_info(const Spec& spec) {
     info.masses.push_back(s.mass);
     info.diameters.push_back(s.diameter);
   }
-  if (spec.system.boundary == Boundary::vibrated && spec.system.base.model == PlateModel::moving)
-    info.plate_amplitude = spec.system.base.amplitude;
+  info.plate = spec.system.boundary == Boundary::vibrated;
+  if (info.plate && spec.system.base.model == PlateModel::moving) info.plate_amplitude = spec.system.base.amplitude;
   return info;
 }
 
-std::string caption(const Snapshot& s, const Spec& spec) {
+std::string caption(const Snapshot& s, const Spec& spec, const viewer::SceneOptions& o) {
   using viewer::style::greek;
   std::string text = greek("tau") + " = " + num(s.tau, "%.2f") + "     " + restitution_label(spec) + "     N = " +
                      grouped(s.species.size());
   if (s.tau < 0.0) text += "     (elastic relaxation)";
+  if (o.slab) {
+    const char axis = static_cast<char>('x' + o.slab_axis);
+    text += "     slab " + std::string(1, axis) + " / L_" + std::string(1, axis) + " in [" +
+            num(o.slab_center - 0.5 * o.slab_width, "%.2f") + ", " + num(o.slab_center + 0.5 * o.slab_width, "%.2f") +
+            "]";
+  }
   if (spec.system.boundary == Boundary::vibrated) {
     const double h = std::abs(s.plate_height) < 5e-4 ? 0.0 : s.plate_height;
     text += "\nplate z_b = " + std::string(h < 0 ? greek("minus") : h > 0 ? "+" : "") + num(std::abs(h), "%.3f") + " " +
@@ -227,7 +233,11 @@ int render(const RenderOptions& o) {
   std::vector<std::size_t> file_frames;
   try {
     if (from_config) {
-      spec = io::load_config(o.input, o.overrides).spec;
+      // The VACF is not drawn: no waiting times (so that a shortened
+      // --set run.time needs no matching vacf.waiting_times); --set wins.
+      std::vector<std::string> overrides{"vacf.waiting_times=[]"};
+      overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+      spec = io::load_config(o.input, overrides).spec;
       const double dt = o.interval > 0.0 ? o.interval : spec.run.snapshot_interval;
       if (!(dt > 0.0))
         throw BadInput("rendering " + o.input + " needs a frame interval: set run.snapshot_interval in the config "
@@ -259,7 +269,10 @@ int render(const RenderOptions& o) {
   std::signal(SIGINT, on_render_signal);
   std::signal(SIGTERM, on_render_signal);
   const auto started = std::chrono::steady_clock::now();
-  double draw_seconds = 0.0;
+  // Seconds spent, summed over the frames: getting the snapshot (reading or
+  // simulating), filling the scene, drawing and reading the pixels back,
+  // writing the PNG.
+  double input_s = 0.0, update_s = 0.0, draw_s = 0.0, png_s = 0.0;
   std::size_t written = 0;
   try {
     viewer::OffscreenWindow window(width, height);
@@ -274,6 +287,12 @@ int render(const RenderOptions& o) {
     const double orbit_step = orbit && frame_times.size() > 1 ? 360.0 / static_cast<double>(frame_times.size()) : 0.0;
     for (std::size_t f = 0; f < frame_times.size(); ++f) {
       if (g_render_interrupted) break;
+      using Clock = std::chrono::steady_clock;
+      auto lap = [t = Clock::now()](double& into) mutable {
+        const auto now = Clock::now();
+        into += std::chrono::duration<double>(now - t).count();
+        t = now;
+      };
       Snapshot snap;
       if (sim) {
         sim->advance_to(frame_times[f]);
@@ -287,14 +306,17 @@ int render(const RenderOptions& o) {
         scene_options.color_min = r[0];
         scene_options.color_max = r[1];
       }
-      const auto t0 = std::chrono::steady_clock::now();
+      lap(input_s);
       scene.update(snap, info, scene_options);
-      scene.set_caption(caption(snap, spec));
+      scene.set_caption(caption(snap, spec, scene_options));
       if (f > 0 && orbit_step != 0.0) scene.orbit(orbit_step);
+      lap(update_s);
+      const viewer::Image image = window.capture();
+      lap(draw_s);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05zu.png", f);
-      window.write_png(fs::path(o.out_dir) / name);
-      draw_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      viewer::write_png(image, fs::path(o.out_dir) / name);
+      lap(png_s);
       ++written;
       progress.update(written, snap.tau);
     }
@@ -306,9 +328,15 @@ int render(const RenderOptions& o) {
       std::printf("  particles   %s (%s), colour by %s, camera %s\n",
                   grouped(frame_times.empty() ? 0 : (file ? file->particles() : spec.system.particles)).c_str(),
                   restitution_label(spec).c_str(), o.color.c_str(), o.camera.c_str());
-      std::printf("  time        %.2f s drawing (%.3f s a frame), %.2f s in all; %s\n", draw_seconds,
-                  written ? draw_seconds / static_cast<double>(written) : 0.0, wall, window.gl_info().c_str());
+      const double n = written ? static_cast<double>(written) : 1.0;
+      std::printf("  per frame   %.3f s: %s %.3f, scene %.3f, draw %.3f, PNG %.3f (%.1f s in all)\n",
+                  (input_s + update_s + draw_s + png_s) / n, from_config ? "simulate" : "read", input_s / n,
+                  update_s / n, draw_s / n, png_s / n, wall);
+      std::printf("  OpenGL      %s, %d x multisampling\n", window.gl_info().c_str(), o.msaa);
     }
+  } catch (const SpecError& e) {
+    print_error(e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     print_error(std::string("render: ") + e.what());
     return kExitFailure;

@@ -28,7 +28,7 @@ int run(const RunOptions& options);
 
 struct BenchOptions {
   std::vector<std::size_t> particles{100000, 500000};
-  double events_per_particle = 20.0;
+  double events_per_particle = 100.0;
   double restitution = 0.9;
   double cell_size = 0.0;  // 0: the engine's default
 };

@@ -45,6 +45,19 @@ const fs::path& work() {
   return dir;
 }
 
+// The work files stay for a look when a test failed, and go when all passed.
+class RemoveWorkWhenPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) {
+      std::error_code ec;
+      std::filesystem::remove_all(work(), ec);
+    }
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveWork =
+    ::testing::AddGlobalTestEnvironment(new RemoveWorkWhenPassed);
+
 struct Result {
   int status = -1;
   std::string output;  // stdout and stderr

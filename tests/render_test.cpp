@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <vtkActor.h>
+#include <vtkGL2PSExporter.h>
 #include <vtkContextActor.h>
 #include <vtkContextScene.h>
 #include <vtkChartXY.h>
@@ -23,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,6 +33,7 @@
 #include "charts.hpp"
 #include "offscreen_window.hpp"
 #include "osmesa_context.hpp"
+#include "pdf_compress.hpp"
 #include "plot.hpp"
 #include "render_support.hpp"
 #include "scene.hpp"
@@ -44,8 +48,11 @@ namespace fs = std::filesystem;
 // printing it.
 class RecordingOutput : public vtkOutputWindow {
  public:
-  static RecordingOutput* New();
-  vtkTypeMacro(RecordingOutput, vtkOutputWindow);
+  static RecordingOutput* New() {
+    auto* o = new RecordingOutput;
+    o->InitializeObjectBase();
+    return o;
+  }
   void DisplayText(const char* t) override { messages.emplace_back(t ? t : ""); }
   void DisplayErrorText(const char* t) override { DisplayText(t); }
   void DisplayWarningText(const char* t) override { DisplayText(t); }
@@ -53,7 +60,6 @@ class RecordingOutput : public vtkOutputWindow {
   void DisplayDebugText(const char* t) override { DisplayText(t); }
   std::vector<std::string> messages;
 };
-vtkStandardNewMacro(RecordingOutput)
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -61,11 +67,26 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
+fs::path work_root() { return fs::temp_directory_path() / ("granmix_render_test_" + std::to_string(getpid())); }
+
 fs::path work_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("granmix_render_test_" + std::to_string(getpid())) / name;
+  const fs::path d = work_root() / name;
   fs::create_directories(d);
   return d;
 }
+
+// The work files stay for a look when a test failed, and go when all passed.
+class RemoveWorkWhenPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) {
+      std::error_code ec;
+      std::filesystem::remove_all(work_root(), ec);
+    }
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveWork =
+    ::testing::AddGlobalTestEnvironment(new RemoveWorkWhenPassed);
 
 // A vibrated-box snapshot of N particles at random, a fraction `xa` of species 0.
 Snapshot random_snapshot(std::size_t n, double xa, double L, double plate, unsigned seed = 3) {
@@ -165,6 +186,15 @@ TEST(OffscreenWindow, PngRoundTrip) {
   EXPECT_EQ(back.height, 5);
   EXPECT_EQ(back.rgb, img.rgb);
   EXPECT_THROW(read_png(work_dir("png") / "missing.png"), std::runtime_error);
+  // Averaging 2 x 2 blocks (the figures' supersampling).
+  Image big;
+  big.width = 4;
+  big.height = 2;
+  big.rgb = {0, 0, 0, 255, 255, 255, 10, 10, 10, 10, 10, 10, 255, 255, 255, 0, 0, 0, 20, 20, 20, 20, 20, 20};
+  const Image small = downsample(big, 2);
+  ASSERT_EQ(small.width, 2);
+  ASSERT_EQ(small.height, 1);
+  EXPECT_EQ(small.rgb, (std::vector<std::uint8_t>{128, 128, 128, 15, 15, 15}));
 }
 
 // ---- The scene ----------------------------------------------------------------
@@ -330,6 +360,9 @@ TEST(Plot, VectorFilesParse) {
   window.write_vector(dir / "f.svg");
   window.write_vector(dir / "f.eps");
   EXPECT_TRUE(test::looks_like_pdf(dir / "f.pdf"));
+  const std::string pdf = test::read_text(dir / "f.pdf");
+  EXPECT_FALSE(pdf_objects(pdf).empty());  // every xref entry points at its object, every stream inflates
+  EXPECT_NE(pdf.find("/FlateDecode"), std::string::npos);
   vtkNew<vtkXMLDataParser> parser;
   parser->SetFileName((dir / "f.svg").c_str());
   ASSERT_EQ(parser->Parse(), 1);
@@ -339,6 +372,47 @@ TEST(Plot, VectorFilesParse) {
   EXPECT_NE(svg.find(">sine<"), std::string::npos);  // legend text stays text in SVG
   EXPECT_EQ(test::read_text(dir / "f.eps").rfind("%!PS-Adobe", 0), 0u);
   EXPECT_THROW(window.write_vector(dir / "f.jpg"), std::runtime_error);
+}
+
+TEST(Plot, PdfStreamsAreDeflatedWithoutChangingTheDrawing) {
+  const fs::path dir = work_dir("deflate");
+  OffscreenWindow window(680, 540);
+  Figure f = two_curve_figure(false);
+  f.columns = 2;
+  f.panels.push_back(f.panels[0]);
+  FigureView view;
+  view.show(window.window(), f, figure_scale(1.0));
+  window.render();
+  // GL2PS's own output, raw.
+  vtkNew<vtkGL2PSExporter> exporter;
+  exporter->SetRenderWindow(window.window());
+  exporter->SetFilePrefix((dir / "raw").c_str());
+  exporter->SetFileFormatToPDF();
+  exporter->CompressOff();
+  exporter->TextAsPathOn();
+  exporter->Write();
+  const std::string raw = test::read_text(dir / "raw.pdf");
+  const std::string packed = deflate_pdf_streams(raw);
+  EXPECT_LT(packed.size() * 4, raw.size());
+  const auto a = pdf_objects(raw), b = pdf_objects(packed);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t streams = 0;
+  for (const auto& [n, obj] : a) {
+    ASSERT_EQ(b.count(n), 1u) << n;
+    EXPECT_EQ(obj.has_stream, b.at(n).has_stream) << n;
+    EXPECT_EQ(obj.stream, b.at(n).stream) << "object " << n;  // inflated, byte for byte
+    streams += obj.has_stream ? 1 : 0;
+  }
+  EXPECT_GE(streams, 2u);  // the page's content and the background raster
+  {
+    std::ofstream out(dir / "packed.pdf", std::ios::binary);
+    out << packed;
+  }
+  EXPECT_TRUE(test::looks_like_pdf(dir / "packed.pdf"));
+  // Not a PDF it understands: returned as it was.
+  EXPECT_EQ(deflate_pdf_streams("%PDF-1.4\nnonsense"), "%PDF-1.4\nnonsense");
+  EXPECT_TRUE(pdf_objects("nonsense").empty());
 }
 
 // ---- The live charts ------------------------------------------------------------

@@ -1,9 +1,9 @@
 # viewer/: the 3-D scene and the plots shared by the live viewer and the
 # headless renderer (`granmix render`, `figures`, `export`), built on VTK 9.1.
 #
-#   granmix_viewer      scene, charts, plots: no window, no context. The live
-#                       viewer adds its window parts here (one line each in
-#                       target_sources below).
+#   granmix_viewer      scene, charts, plots: no window, no context (a new
+#                       file is one line in target_sources below). The live
+#                       viewer's window parts build on it (granmix_live below).
 #   granmix_offscreen   the headless context (OSMesa) and render window, for
 #                       programs that never open a window (granmix, tests).
 #                       Kept apart on purpose: it links libOSMesa first and
@@ -43,12 +43,14 @@ add_library(granmix_offscreen STATIC)
 target_sources(granmix_offscreen PRIVATE
   osmesa_context.cpp
   offscreen_window.cpp
+  pdf_compress.cpp
 )
+find_package(ZLIB REQUIRED)  # pdf_compress.cpp (Debian's GL2PS writes raw PDF streams)
 target_include_directories(granmix_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
 # libOSMesa first: VTK's direct OpenGL 1.1 calls must reach it, not glvnd's libGL.
 target_link_libraries(granmix_offscreen
   PUBLIC ${OSMESA_LIBRARY} granmix_viewer ${CMAKE_DL_LIBS}
-  PRIVATE granmix_warnings)
+  PRIVATE ZLIB::ZLIB granmix_warnings)
 vtk_module_autoinit(TARGETS granmix_offscreen MODULES ${VTK_LIBRARIES})  # GL2PS exporter, PNG
 # The GLX stand-ins must be visible to libGLEW: export them from every
 # executable that links this (see osmesa_context.cpp).

@@ -24,6 +24,7 @@
 #include <stdexcept>
 
 #include "osmesa_context.hpp"
+#include "pdf_compress.hpp"
 
 namespace granmix::viewer {
 namespace fs = std::filesystem;
@@ -136,7 +137,6 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   exporter->SetSortToBSP();
   if (ext == ".pdf") {
     exporter->SetFileFormatToPDF();
-    exporter->CompressOn();    // zlib streams inside the PDF (the name stays .pdf)
     exporter->TextAsPathOn();  // Greek letters and the chosen font survive in any PDF reader
   } else if (ext == ".svg") {
     exporter->SetFileFormatToSVG();
@@ -173,12 +173,48 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   }
   if (!fs::exists(file) || fs::file_size(file) == 0)
     throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed)");
+  if (ext == ".pdf") {
+    // Debian's GL2PS writes raw streams; deflate them (about ten times smaller).
+    std::string pdf;
+    {
+      std::ifstream in(file, std::ios::binary);
+      pdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string packed = deflate_pdf_streams(pdf);
+    if (packed.size() < pdf.size()) {
+      const fs::path tmp = file.string() + ".deflate";
+      {
+        std::ofstream out(tmp, std::ios::binary);
+        out.write(packed.data(), static_cast<std::streamsize>(packed.size()));
+        if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
+      }
+      fs::rename(tmp, file);
+    }
+  }
   // The exporter leaves the window in its own state; draw once normally.
   render();
 }
 
 std::string OffscreenWindow::gl_info() const {
   return "OSMesa " + impl_->context.renderer() + ", OpenGL " + impl_->context.version();
+}
+
+Image downsample(const Image& image, int factor) {
+  if (factor <= 1) return image;
+  Image out;
+  out.width = image.width / factor;
+  out.height = image.height / factor;
+  out.rgb.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 3);
+  const int area = factor * factor;
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < factor; ++dy)
+          for (int dx = 0; dx < factor; ++dx) sum += image.at(x * factor + dx, y * factor + dy)[c];
+        out.rgb[(static_cast<std::size_t>(y) * out.width + x) * 3 + c] = static_cast<std::uint8_t>((sum + area / 2) / area);
+      }
+  return out;
 }
 
 void write_png(const Image& image, const fs::path& file) {

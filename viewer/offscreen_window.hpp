@@ -58,6 +58,10 @@ class OffscreenWindow {
   std::unique_ptr<Impl> impl_;
 };
 
+// The image averaged over factor x factor blocks (a supersampled drawing
+// brought down to its size); the size is divided by `factor`, rounding down.
+Image downsample(const Image& image, int factor);
+
 // Writes RGB pixels (top row first) as a PNG. Throws std::runtime_error.
 void write_png(const Image& image, const std::filesystem::path& file);
 // Reads a PNG into RGB (an alpha channel is dropped). Throws std::runtime_error.

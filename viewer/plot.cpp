@@ -301,7 +301,12 @@ std::array<int, 2> print_size_pt(const Figure& figure) {
 double figure_scale(double pixels_per_point) { return 0.62 * pixels_per_point; }
 
 void FigureView::show(vtkRenderWindow* window, const Figure& figure, double scale) {
-  window->GetRenderers()->RemoveAllItems();
+  // RemoveRenderer (not clearing the collection) releases their OpenGL resources.
+  std::vector<vtkRenderer*> old;
+  vtkRendererCollection* all = window->GetRenderers();
+  all->InitTraversal();
+  while (vtkRenderer* r = all->GetNextItem()) old.push_back(r);
+  for (vtkRenderer* r : old) window->RemoveRenderer(r);
   impl_->renderers.clear();
   impl_->charts.clear();
   const int cols = std::max(1, figure.columns);

@@ -147,6 +147,8 @@ struct Scene::Impl {
 
   Impl() {
     renderer->SetBackground(1.0, 1.0, 1.0);
+    // No FXAA: in an OSMesa context it left everything but the 2-D text black.
+    // Anti-aliasing comes from the render window's multisampling instead.
     renderer->UseFXAAOff();
     {
       vtkNew<vtkLightKit> lights;
@@ -409,12 +411,13 @@ void Scene::update(const Snapshot& s, const SceneInfo& info, const SceneOptions&
     m.fit_pending = true;
   }
   const double thickness = std::max(0.8, 0.02 * std::max(m.box[0], m.box[2]));
-  const double floor = -(std::abs(info.plate_amplitude) + thickness);
+  const double floor = info.plate ? -(std::abs(info.plate_amplitude) + thickness) : 0.0;
   if (floor != m.floor) {
     m.floor = floor;
     m.fit_pending = true;
   }
   m.plate->SetBounds(0.0, m.box[0], 0.0, m.box[1], s.plate_height - thickness, s.plate_height);
+  m.plate_actor->SetVisibility(info.plate);
 
   // Which particles to draw.
   auto visible = [&](std::size_t i) {

@@ -48,6 +48,7 @@ struct SceneInfo {
   std::vector<double> masses;
   std::vector<double> diameters;
   double plate_amplitude = 0.0;  // the camera presets frame the plate's whole travel
+  bool plate = true;             // false: a periodic box, no plate drawn
 };
 
 // The colour of species `a` (Okabe-Ito, colour-blind safe: blue, orange,

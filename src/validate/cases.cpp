@@ -400,10 +400,10 @@ Plan case1(Context& ctx) {
 //
 // The engine's initial state is already Maxwellian at equipartition, which
 // would make this test trivial. So the mixture (phi = 0.1, x = 1/2, equal
-// sizes) is first cooled inelastically (e = 0.5 for 3 equipartition times),
-// which makes the heavy species hotter (T_A/T_B ~ 1.5) and both
-// distributions non-Maxwellian; then every restitution is set to 1 and the
-// elastic gas relaxes for 20 equipartition times (from then on the energy, so
+// sizes) is first cooled inelastically (e = 0.5 for 3 equipartition times,
+// ~4 collisions per particle), which makes the heavy species much hotter
+// (T_A/T_B ~ 3.7) and both distributions non-Maxwellian; then every
+// restitution is set to 1 and the elastic gas relaxes for 20 equipartition times (from then on the energy, so
 // T = 2E/3N, is conserved exactly). Theory (Boltzmann H-theorem): each species
 // becomes Maxwellian with the common T: T_A/T_B = 1, v components ~ N(0, T/m_a).
 // The equipartition time 1/lambda_eq is the linearised Enskog relaxation rate of
