@@ -134,6 +134,17 @@ if(GRANMIX_BUILD_TESTS)
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_xvfb
       -P ${PROJECT_SOURCE_DIR}/tests/viewer_xvfb.cmake)
     set_tests_properties(viewer_xvfb_screenshot PROPERTIES TIMEOUT 400)
+    # mouse orbit and zoom, driven by xdotool
+    find_program(XDOTOOL xdotool)
+    if(XDOTOOL)
+      add_executable(viewer_scene_diff ${PROJECT_SOURCE_DIR}/tests/viewer_scene_diff.cpp)
+      target_link_libraries(viewer_scene_diff PRIVATE granmix_viewer granmix_warnings)
+      add_test(NAME viewer_mouse_orbit_and_zoom
+        COMMAND ${XVFB_RUN} -a -s "-screen 0 1200x800x24" ${PROJECT_SOURCE_DIR}/tests/viewer_mouse.sh
+          $<TARGET_FILE:granmix-viewer> $<TARGET_FILE:viewer_scene_diff>
+          ${PROJECT_SOURCE_DIR}/assets/viewer_small.toml ${CMAKE_CURRENT_BINARY_DIR}/viewer_mouse)
+      set_tests_properties(viewer_mouse_orbit_and_zoom PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    endif()
   else()
     message(STATUS "xvfb-run not found: the live viewer's screenshot test is not built (apt-get install xvfb xauth)")
   endif()
