@@ -1,6 +1,7 @@
 // DIR/ensemble.h5: writer and readers. See ensemble_writer.hpp.
-// HDF5 C API, as h5_writer.cpp (whose helpers are private to it).
+// HDF5 C API, through the helpers shared with h5_writer.cpp (h5_support.hpp).
 #include "io/ensemble_writer.hpp"
+#include "io/h5_support.hpp"
 
 #include <hdf5.h>
 
@@ -8,255 +9,13 @@
 #include <cstdlib>
 #include <numeric>
 
-#ifndef GRANMIX_VERSION
-#define GRANMIX_VERSION "0.1.0"
-#endif
-
 namespace granmix::io {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// ---- HDF5 plumbing ----------------------------------------------------------
-
-herr_t innermost(unsigned n, const H5E_error2_t* e, void* out) {
-  if (n == 0 && e && e->desc) *static_cast<std::string*>(out) = e->desc;
-  return 0;
-}
-
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// Prefix of every message ("cannot write output 'x': ").
-thread_local std::string t_context;
-
-struct Context {
-  explicit Context(std::string c) : saved(std::move(t_context)) { t_context = std::move(c); }
-  ~Context() { t_context = std::move(saved); }
-  std::string saved;
-};
-
-[[noreturn]] void fail(const std::string& what) {
-  std::string detail;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost, &detail);
-  H5Eclear2(H5E_DEFAULT);
-  throw OutputError(t_context + what + (detail.empty() ? "" : " (HDF5: " + detail + ")"));
-}
-
-hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) fail(what);
-  return id;
-}
-
-void check_status(herr_t s, const std::string& what) {
-  if (s < 0) fail(what);
-}
-
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer c) : id_(id), close_(c) {}
-  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle& operator=(Handle&&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-  void close(const std::string& what) {
-    const hid_t id = id_;
-    id_ = -1;
-    check_status(close_(id), what);
-  }
-
- private:
-  hid_t id_;
-  Closer close_;
-};
-
-template <class T>
-struct Types;
-template <>
-struct Types<double> {
-  static hid_t mem() { return H5T_NATIVE_DOUBLE; }
-  static hid_t file() { return H5T_IEEE_F64LE; }
-};
-template <>
-struct Types<std::int64_t> {
-  static hid_t mem() { return H5T_NATIVE_INT64; }
-  static hid_t file() { return H5T_STD_I64LE; }
-};
-template <>
-struct Types<std::uint64_t> {
-  static hid_t mem() { return H5T_NATIVE_UINT64; }
-  static hid_t file() { return H5T_STD_U64LE; }
-};
-template <>
-struct Types<std::int32_t> {
-  static hid_t mem() { return H5T_NATIVE_INT32; }
-  static hid_t file() { return H5T_STD_I32LE; }
-};
-
-Handle group_create(hid_t loc, const std::string& name) {
-  return {check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                "cannot create group " + name),
-          H5Gclose};
-}
-
-Handle group_open(hid_t loc, const std::string& name) {
-  return {check(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "no group " + name), H5Gclose};
-}
-
-Handle space(const std::vector<hsize_t>& dims) {
-  if (dims.empty()) return {check(H5Screate(H5S_SCALAR), "cannot create dataspace"), H5Sclose};
-  return {check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "cannot create dataspace"),
-          H5Sclose};
-}
-
-Handle string_type() {
-  Handle t(check(H5Tcopy(H5T_C_S1), "cannot create string type"), H5Tclose);
-  check_status(H5Tset_size(t, H5T_VARIABLE), "cannot create string type");
-  check_status(H5Tset_cset(t, H5T_CSET_UTF8), "cannot create string type");
-  return t;
-}
-
-std::size_t product(const std::vector<hsize_t>& dims) {
-  std::size_t n = 1;
-  for (hsize_t d : dims) n *= static_cast<std::size_t>(d);
-  return n;
-}
-
-template <class T>
-void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims, const std::vector<T>& data) {
-  if (data.size() != product(dims))
-    fail("internal error: dataset " + name + " has " + std::to_string(data.size()) + " values for " +
-         std::to_string(product(dims)));
-  Handle sp = space(dims);
-  Handle ds(check(H5Dcreate2(loc, name.c_str(), Types<T>::file(), sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                  "cannot create dataset " + name),
-            H5Dclose);
-  if (!data.empty())
-    check_status(H5Dwrite(ds, Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
-                 "cannot write dataset " + name);
-}
-
-void write_strings(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-                   const std::vector<std::string>& v) {
-  if (v.size() != product(dims)) fail("internal error: dataset " + name + " has the wrong size");
-  Handle type = string_type();
-  Handle sp = space(dims);
-  Handle ds(check(H5Dcreate2(loc, name.c_str(), type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                  "cannot create dataset " + name),
-            H5Dclose);
-  std::vector<const char*> p;
-  for (const std::string& s : v) p.push_back(s.c_str());
-  if (!v.empty()) check_status(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "cannot write " + name);
-}
-
-template <class T>
-void write_attr(hid_t loc, const std::string& name, const T& value) {
-  Handle sp = space({});
-  Handle a(check(H5Acreate2(loc, name.c_str(), Types<T>::file(), sp, H5P_DEFAULT, H5P_DEFAULT),
-                 "cannot create attribute " + name),
-           H5Aclose);
-  check_status(H5Awrite(a, Types<T>::mem(), &value), "cannot write attribute " + name);
-}
-
-void write_attr_string(hid_t loc, const std::string& name, const std::string& value) {
-  Handle type = string_type();
-  Handle sp = space({});
-  Handle a(check(H5Acreate2(loc, name.c_str(), type, sp, H5P_DEFAULT, H5P_DEFAULT), "cannot create attribute " + name),
-           H5Aclose);
-  const char* p = value.c_str();
-  check_status(H5Awrite(a, type, &p), "cannot write attribute " + name);
-}
-
-Handle open_file(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw OutputError("cannot read '" + file.string() + "': no such file");
-  const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) {
-    H5Eclear2(H5E_DEFAULT);
-    throw OutputError("cannot read '" + file.string() + "': not an HDF5 file");
-  }
-  return {id, H5Fclose};
-}
-
-bool link_exists(hid_t loc, const std::string& path) {
-  std::string partial;
-  std::size_t pos = 0;
-  while (pos <= path.size()) {
-    const std::size_t next = path.find('/', pos);
-    partial += (partial.empty() ? "" : "/") + path.substr(pos, next == std::string::npos ? next : next - pos);
-    if (H5Lexists(loc, partial.c_str(), H5P_DEFAULT) <= 0) {
-      H5Eclear2(H5E_DEFAULT);
-      return false;
-    }
-    if (next == std::string::npos) break;
-    pos = next + 1;
-  }
-  return true;
-}
-
-template <class T>
-std::vector<T> read_dataset(hid_t loc, const std::string& name, std::vector<std::size_t>* shape = nullptr) {
-  Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no dataset " + name), H5Dclose);
-  Handle sp(check(H5Dget_space(ds), "cannot read " + name), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(sp);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-  if (rank > 0) H5Sget_simple_extent_dims(sp, dims.data(), nullptr);
-  std::vector<T> out(product(dims));
-  if (!out.empty())
-    check_status(H5Dread(ds, Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "cannot read " + name);
-  if (shape) shape->assign(dims.begin(), dims.end());
-  return out;
-}
-
-std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
-  Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no dataset " + name), H5Dclose);
-  Handle sp(check(H5Dget_space(ds), "cannot read " + name), H5Sclose);
-  const hssize_t n = H5Sget_simple_extent_npoints(sp);
-  std::vector<std::string> out;
-  if (n <= 0) return out;
-  Handle type = string_type();
-  std::vector<char*> buf(static_cast<std::size_t>(n), nullptr);
-  check_status(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "cannot read " + name);
-  for (char* p : buf) out.emplace_back(p ? p : "");
-  H5Dvlen_reclaim(type, sp, H5P_DEFAULT, buf.data());
-  return out;
-}
-
-template <class T>
-T read_attr(hid_t loc, const std::string& name) {
-  Handle a(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "no attribute " + name), H5Aclose);
-  T v{};
-  check_status(H5Aread(a, Types<T>::mem(), &v), "cannot read attribute " + name);
-  return v;
-}
-
-std::string read_attr_string(hid_t loc, const std::string& name) {
-  Handle a(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "no attribute " + name), H5Aclose);
-  Handle type = string_type();
-  char* p = nullptr;
-  check_status(H5Aread(a, type, &p), "cannot read attribute " + name);
-  std::string s = p ? p : "";
-  if (p) H5free_memory(p);
-  return s;
-}
+using namespace h5;
 
 std::vector<std::string> list_links(hid_t loc, const std::string& group) {
   Handle g = group_open(loc, group);
@@ -312,8 +71,8 @@ void write_point(hid_t points, std::uint64_t index, const EnsemblePoint& p, cons
       write_attr<double>(g, keys[a], p.values[a]);
   }
   write_dataset<std::uint64_t>(g, "seeds", {p.seeds.size()}, p.seeds);
-  write_strings(g, "files", {p.files.size()}, p.files);
-  write_strings(g, "species_names", {p.species_names.size()}, p.species_names);
+  write_strings_dataset(g, "files", p.files, {p.files.size()});
+  write_strings_dataset(g, "species_names", p.species_names, {p.species_names.size()});
   write_dataset<double>(g, "masses", {p.masses.size()}, p.masses);
 
   // Observables: the first element owns step and time, the others link to
@@ -391,7 +150,7 @@ EnsembleSeries read_series_at(hid_t f, const std::string& group) {
 }
 
 void require_point(hid_t f, std::string_view label) {
-  if (!link_exists(f, "points/" + std::string(label))) fail("no grid point '" + std::string(label) + "'");
+  if (!exists(f, "points/" + std::string(label))) fail("no grid point '" + std::string(label) + "'");
 }
 
 EnsembleVacf read_vacf_at(hid_t f, const std::string& point) {
@@ -405,7 +164,7 @@ EnsembleVacf read_vacf_at(hid_t f, const std::string& point) {
   v.raw_stderr = read_dataset<double>(f, g + "/raw_stderr");
   v.mean.normalized = read_dataset<double>(f, g + "/normalized");
   v.normalized_stderr = read_dataset<double>(f, g + "/normalized_stderr");
-  if (link_exists(f, g.substr(1) + "/paper_form")) {
+  if (exists(f, g.substr(1) + "/paper_form")) {
     v.mean.paper_form = read_dataset<double>(f, g + "/paper_form");
     v.paper_form_stderr = read_dataset<double>(f, g + "/paper_form_stderr");
   }
@@ -435,16 +194,10 @@ EnsembleProfiles read_profiles_at(hid_t f, const std::string& point) {
 
 }  // namespace
 
-std::size_t EnsembleSeries::width() const {
-  std::size_t w = 1;
-  for (std::size_t d = 1; d < shape.size(); ++d) w *= shape[d];
-  return w;
-}
+std::size_t EnsembleSeries::width() const { return h5::row_width(shape); }
 
 void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
-  QuietErrors quiet;
-  Context ctx("cannot write output '" + out.string() + "': ");
-  check_output_writable(out);
+  WriteScope scope(out);
   const std::size_t P = e.points.size(), A = e.keys.size();
   for (const EnsemblePoint& p : e.points)
     if (p.values.size() != A || p.value_text.size() != A)
@@ -452,30 +205,15 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
            " swept keys");
   AtomicFile atomic(out);
   {
-    Handle file(check(H5Fcreate(atomic.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                      "cannot create " + atomic.temp_path().string()),
-                H5Fclose);
-    {
-      Handle h5md = group_create(file, "/h5md");
-      Handle sp = space({2});
-      Handle a(check(H5Acreate2(h5md, "version", H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT), "cannot write version"),
-               H5Aclose);
-      const std::int32_t version[2] = {1, 1};
-      check_status(H5Awrite(a, H5T_NATIVE_INT32, version), "cannot write version");
-      Handle creator = group_create(h5md, "creator");
-      write_attr_string(creator, "name", "granmix");
-      write_attr_string(creator, "version", GRANMIX_VERSION);
-      Handle author = group_create(h5md, "author");
-      const char* user = std::getenv("USER");
-      write_attr_string(author, "name", user && *user ? user : "unknown");
-    }
+    Handle file = create_file(atomic.temp_path());
+    write_h5md(file);
     {
       Handle g = group_create(file, "/parameters");
       write_attr_string(g, "config", e.campaign_text);
     }
     {
       Handle g = group_create(file, "/ensemble");
-      write_strings(g, "keys", {A}, e.keys);
+      write_strings_dataset(g, "keys", e.keys, {A});
       std::vector<std::string> labels, text;
       std::vector<double> values;
       std::vector<std::uint64_t> replicas;
@@ -485,8 +223,8 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
         values.insert(values.end(), p.values.begin(), p.values.end());
         replicas.push_back(p.replicas);
       }
-      write_strings(g, "labels", {P}, labels);
-      write_strings(g, "value_text", {P, A}, text);
+      write_strings_dataset(g, "labels", labels, {P});
+      write_strings_dataset(g, "value_text", text, {P, A});
       write_dataset<double>(g, "values", {P, A}, values);
       write_dataset<std::uint64_t>(g, "replicas", {P}, replicas);
       write_dataset<std::uint64_t>(g, "seeds", {e.seeds.size()}, e.seeds);
@@ -511,10 +249,9 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
 }
 
 EnsembleOutput read_ensemble_index(const fs::path& file) {
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
-  if (!link_exists(f, "granmix")) fail("not a granmix ensemble file (no /granmix)");
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
+  if (!exists(f, "granmix")) fail("not a granmix ensemble file (no /granmix)");
   {
     Handle g = group_open(f, "/granmix");
     if (H5Aexists(g, "kind") <= 0 || read_attr_string(g, "kind") != "ensemble")
@@ -522,9 +259,9 @@ EnsembleOutput read_ensemble_index(const fs::path& file) {
   }
   EnsembleOutput e;
   e.campaign_text = read_attr_string(Handle(group_open(f, "/parameters")), "config");
-  e.keys = read_strings(f, "/ensemble/keys");
-  const auto labels = read_strings(f, "/ensemble/labels");
-  const auto text = read_strings(f, "/ensemble/value_text");
+  e.keys = read_strings_dataset(f, "/ensemble/keys");
+  const auto labels = read_strings_dataset(f, "/ensemble/labels");
+  const auto text = read_strings_dataset(f, "/ensemble/value_text");
   const auto values = read_dataset<double>(f, "/ensemble/values");
   const auto replicas = read_dataset<std::uint64_t>(f, "/ensemble/replicas");
   e.seeds = read_dataset<std::uint64_t>(f, "/ensemble/seeds");
@@ -543,8 +280,8 @@ EnsembleOutput read_ensemble_index(const fs::path& file) {
     const std::string g = point_path(p.label);
     require_point(f, p.label);
     p.seeds = read_dataset<std::uint64_t>(f, g + "/seeds");
-    p.files = read_strings(f, g + "/files");
-    p.species_names = read_strings(f, g + "/species_names");
+    p.files = read_strings_dataset(f, g + "/files");
+    p.species_names = read_strings_dataset(f, g + "/species_names");
     p.masses = read_dataset<double>(f, g + "/masses");
     p.config_text = read_attr_string(Handle(group_open(f, g)), "config");
     e.points.push_back(std::move(p));
@@ -553,45 +290,40 @@ EnsembleOutput read_ensemble_index(const fs::path& file) {
 }
 
 std::vector<std::string> list_ensemble_series(const fs::path& file, std::string_view label) {
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
   require_point(f, label);
   return list_links(f, point_path(label) + "/observables");
 }
 
 EnsembleSeries read_ensemble_series(const fs::path& file, std::string_view label, std::string_view name) {
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
   require_point(f, label);
   const std::string g = point_path(label) + "/observables/" + std::string(name);
-  if (!link_exists(f, g.substr(1)))
+  if (!exists(f, g.substr(1)))
     fail("no observable '" + std::string(name) + "' at grid point '" + std::string(label) + "'");
   return read_series_at(f, g);
 }
 
 EnsembleVacf read_ensemble_vacf(const fs::path& file, std::string_view label) {
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
   require_point(f, label);
   return read_vacf_at(f, point_path(label));
 }
 
 EnsembleProfiles read_ensemble_profiles(const fs::path& file, std::string_view label) {
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
   require_point(f, label);
   return read_profiles_at(f, point_path(label));
 }
 
 EnsembleOutput read_ensemble(const fs::path& file) {
   EnsembleOutput e = read_ensemble_index(file);
-  QuietErrors quiet;
-  Context ctx("cannot read '" + file.string() + "': ");
-  Handle f = open_file(file);
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
   for (EnsemblePoint& p : e.points) {
     const std::string g = point_path(p.label);
     for (const std::string& name : list_links(f, g + "/observables"))

@@ -12,10 +12,7 @@
 #include <type_traits>
 
 #include "io/config.hpp"
-
-#ifndef GRANMIX_VERSION
-#define GRANMIX_VERSION "0.1.0"
-#endif
+#include "io/h5_support.hpp"
 
 namespace granmix::io {
 
@@ -23,189 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// ---------------------------------------------------------------------------
-// Error handling: HDF5 calls return negative ids/status on failure and push
-// onto an error stack; we turn that into an OutputError with the innermost
-// description, and keep HDF5 from printing the stack itself.
-
-herr_t innermost(unsigned n, const H5E_error2_t* e, void* out) {
-  if (n == 0 && e && e->desc) *static_cast<std::string*>(out) = e->desc;
-  return 0;
-}
-
-std::string h5_error_text() {
-  std::string s;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost, &s);
-  H5Eclear2(H5E_DEFAULT);
-  return s;
-}
-
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// Context for messages: the file being written or read.
-thread_local std::string g_context;
-
-[[noreturn]] void fail(const std::string& what) {
-  std::string detail = h5_error_text();
-  std::string msg = g_context + what;
-  if (!detail.empty()) msg += " (HDF5: " + detail + ")";
-  throw OutputError(msg);
-}
-
-hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) fail(what);
-  return id;
-}
-
-void check_status(herr_t s, const std::string& what) {
-  if (s < 0) fail(what);
-}
-
-// Owns one HDF5 identifier.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer c) : id_(id), close_(c) {}
-  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { reset(); }
-  hid_t get() const { return id_; }
-  operator hid_t() const { return id_; }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  // Close now and report failure (the file: data is flushed here).
-  void close(const std::string& what) {
-    if (id_ < 0) return;
-    const herr_t s = close_(id_);
-    id_ = -1;
-    check_status(s, what);
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer close_ = nullptr;
-};
-
-Handle group_create(hid_t loc, const std::string& name) {
-  return {check(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                "cannot create group " + name),
-          H5Gclose};
-}
-
-Handle group_open(hid_t loc, const std::string& name) {
-  return {check(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "no group " + name), H5Gclose};
-}
-
-Handle simple_space(const std::vector<hsize_t>& dims, bool extensible = false) {
-  std::vector<hsize_t> max = dims;
-  if (extensible && !max.empty()) max[0] = H5S_UNLIMITED;
-  return {check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data()),
-                "cannot create dataspace"),
-          H5Sclose};
-}
-
-Handle scalar_space() { return {check(H5Screate(H5S_SCALAR), "cannot create dataspace"), H5Sclose}; }
-
-Handle vl_string_type() {
-  Handle t(check(H5Tcopy(H5T_C_S1), "cannot create string type"), H5Tclose);
-  check_status(H5Tset_size(t, H5T_VARIABLE), "cannot create string type");
-  check_status(H5Tset_cset(t, H5T_CSET_UTF8), "cannot create string type");
-  return t;
-}
-
-// C type -> (memory type, file type).
-template <class T>
-struct H5Types;
-template <>
-struct H5Types<double> {
-  static hid_t mem() { return H5T_NATIVE_DOUBLE; }
-  static hid_t file() { return H5T_IEEE_F64LE; }
-};
-template <>
-struct H5Types<std::int64_t> {
-  static hid_t mem() { return H5T_NATIVE_INT64; }
-  static hid_t file() { return H5T_STD_I64LE; }
-};
-template <>
-struct H5Types<std::uint64_t> {
-  static hid_t mem() { return H5T_NATIVE_UINT64; }
-  static hid_t file() { return H5T_STD_U64LE; }
-};
-template <>
-struct H5Types<std::int32_t> {
-  static hid_t mem() { return H5T_NATIVE_INT32; }
-  static hid_t file() { return H5T_STD_I32LE; }
-};
-template <>
-struct H5Types<std::uint8_t> {
-  static hid_t mem() { return H5T_NATIVE_UINT8; }
-  static hid_t file() { return H5T_STD_U8LE; }
-};
-
-std::size_t product(const std::vector<hsize_t>& dims) {
-  return std::accumulate(dims.begin(), dims.end(), std::size_t{1},
-                         [](std::size_t a, hsize_t b) { return a * static_cast<std::size_t>(b); });
-}
-
-// Creates a dataset. `time_axis`: the first axis is time, H5MD-style
-// extensible (chunked, unlimited).
-template <class T>
-Handle create_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-                      bool time_axis) {
-  Handle space = simple_space(dims, time_axis);
-  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list"), H5Pclose);
-  if (time_axis) {
-    // Chunks of about 1 MiB: whole rows, split along the second axis when a
-    // row alone is larger (particle snapshots).
-    std::vector<hsize_t> chunk = dims;
-    for (hsize_t& c : chunk) c = std::max<hsize_t>(c, 1);
-    const std::size_t target = (std::size_t{1} << 20) / sizeof(T);
-    std::size_t row = 1;
-    for (std::size_t d = 1; d < chunk.size(); ++d) row *= chunk[d];
-    if (row >= target) {
-      chunk[0] = 1;
-      if (chunk.size() > 1) {
-        const std::size_t inner = row / chunk[1];
-        chunk[1] = std::max<hsize_t>(
-            1, std::min<hsize_t>(chunk[1], target / std::max<std::size_t>(inner, 1)));
-      }
-    } else {
-      chunk[0] = std::min<hsize_t>(chunk[0], std::max<std::size_t>(1, target / row));
-    }
-    check_status(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()),
-                 "cannot set chunking for " + name);
-  }
-  return {check(H5Dcreate2(loc, name.c_str(), H5Types<T>::file(), space, H5P_DEFAULT, dcpl,
-                           H5P_DEFAULT),
-                "cannot create dataset " + name),
-          H5Dclose};
-}
+using namespace h5;
 
 // Writes `count` values (whole rows along the first axis) starting at row
 // `row` of a dataset.
@@ -228,60 +43,6 @@ void write_rows(hid_t ds, const std::string& name, hsize_t row, const T* data, s
   Handle mem_space = simple_space({n});
   check_status(H5Dwrite(ds, H5Types<T>::mem(), mem_space, file_space, H5P_DEFAULT, data),
                "cannot write dataset " + name);
-}
-
-// Creates and writes a whole dataset.
-template <class T>
-void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-                   const std::vector<T>& data, bool time_axis = false) {
-  if (data.size() != product(dims))
-    fail("internal error: dataset " + name + " has " + std::to_string(data.size()) +
-         " values for " + std::to_string(product(dims)));
-  Handle ds = create_dataset<T>(loc, name, dims, time_axis);
-  if (!data.empty())
-    check_status(H5Dwrite(ds, H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
-                 "cannot write dataset " + name);
-}
-
-void write_strings_dataset(hid_t loc, const std::string& name, const std::vector<std::string>& v) {
-  Handle type = vl_string_type();
-  Handle space = simple_space({v.size()});
-  Handle ds(check(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                  "cannot create dataset " + name),
-            H5Dclose);
-  std::vector<const char*> ptrs;
-  for (const std::string& s : v) ptrs.push_back(s.c_str());
-  if (!v.empty())
-    check_status(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()),
-                 "cannot write dataset " + name);
-}
-
-template <class T>
-void write_attr(hid_t loc, const std::string& name, const T& value) {
-  Handle space = scalar_space();
-  Handle a(check(H5Acreate2(loc, name.c_str(), H5Types<T>::file(), space, H5P_DEFAULT, H5P_DEFAULT),
-                 "cannot create attribute " + name),
-           H5Aclose);
-  check_status(H5Awrite(a, H5Types<T>::mem(), &value), "cannot write attribute " + name);
-}
-
-template <class T>
-void write_attr_array(hid_t loc, const std::string& name, const std::vector<T>& values) {
-  Handle space = simple_space({values.size()});
-  Handle a(check(H5Acreate2(loc, name.c_str(), H5Types<T>::file(), space, H5P_DEFAULT, H5P_DEFAULT),
-                 "cannot create attribute " + name),
-           H5Aclose);
-  check_status(H5Awrite(a, H5Types<T>::mem(), values.data()), "cannot write attribute " + name);
-}
-
-void write_attr_string(hid_t loc, const std::string& name, const std::string& value) {
-  Handle type = vl_string_type();
-  Handle space = scalar_space();
-  Handle a(check(H5Acreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                 "cannot create attribute " + name),
-           H5Aclose);
-  const char* p = value.c_str();
-  check_status(H5Awrite(a, type, &p), "cannot write attribute " + name);
 }
 
 void write_attr_strings(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
@@ -319,16 +80,7 @@ class RunWriter {
   }
 
  private:
-  void write_h5md() {
-    Handle h5md = group_create(file_, "/h5md");
-    write_attr_array<std::int32_t>(h5md, "version", {1, 1});
-    Handle creator = group_create(h5md, "creator");
-    write_attr_string(creator, "name", "granmix");
-    write_attr_string(creator, "version", GRANMIX_VERSION);
-    Handle author = group_create(h5md, "author");
-    const char* user = std::getenv("USER");
-    write_attr_string(author, "name", user && *user ? user : "unknown");
-  }
+  void write_h5md() { h5::write_h5md(file_); }
 
   // Hard links `step` and `time` in group g to those of the element `from`.
   void link_step_time(hid_t g, const std::string& from, const std::string& to) {
@@ -625,90 +377,6 @@ class RunWriter {
 // ---------------------------------------------------------------------------
 // Reading.
 
-Handle open_for_reading(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw OutputError("cannot read '" + file.string() + "': no such file");
-  const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) {
-    h5_error_text();
-    throw OutputError("cannot read '" + file.string() + "': not an HDF5 file");
-  }
-  return {id, H5Fclose};
-}
-
-bool exists(hid_t loc, const std::string& path) {
-  // Check each component so that a missing parent is not an error.
-  std::string partial;
-  std::size_t pos = path[0] == '/' ? 1 : 0;
-  if (pos) partial = "/";
-  while (pos <= path.size()) {
-    const std::size_t next = path.find('/', pos);
-    const std::string part = path.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
-    partial += (partial.empty() || partial == "/" ? "" : "/") + part;
-    const htri_t e = H5Lexists(loc, partial.c_str(), H5P_DEFAULT);
-    if (e <= 0) {
-      h5_error_text();
-      return false;
-    }
-    if (next == std::string::npos) break;
-    pos = next + 1;
-  }
-  return true;
-}
-
-template <class T>
-std::vector<T> read_dataset(hid_t loc, const std::string& name, std::vector<std::size_t>* shape = nullptr) {
-  Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no dataset " + name), H5Dclose);
-  Handle space(check(H5Dget_space(ds), "cannot read " + name), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-  if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  std::vector<T> out(product(dims));
-  if (!out.empty())
-    check_status(H5Dread(ds, H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
-                 "cannot read " + name);
-  if (shape) shape->assign(dims.begin(), dims.end());
-  return out;
-}
-
-std::vector<std::string> read_strings_dataset(hid_t loc, const std::string& name) {
-  Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no dataset " + name), H5Dclose);
-  Handle space(check(H5Dget_space(ds), "cannot read " + name), H5Sclose);
-  const hssize_t n = H5Sget_simple_extent_npoints(space);
-  std::vector<std::string> out;
-  if (n <= 0) return out;
-  Handle type = vl_string_type();
-  std::vector<char*> buf(static_cast<std::size_t>(n), nullptr);
-  check_status(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "cannot read " + name);
-  for (char* p : buf) out.emplace_back(p ? p : "");
-  H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
-  return out;
-}
-
-template <class T>
-T read_attr(hid_t loc, const std::string& name) {
-  Handle a(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "no attribute " + name), H5Aclose);
-  T v{};
-  check_status(H5Aread(a, H5Types<T>::mem(), &v), "cannot read attribute " + name);
-  return v;
-}
-
-std::string read_attr_string(hid_t loc, const std::string& name) {
-  Handle a(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "no attribute " + name), H5Aclose);
-  Handle type = vl_string_type();
-  char* p = nullptr;
-  check_status(H5Aread(a, type, &p), "cannot read attribute " + name);
-  std::string s = p ? p : "";
-  if (p) H5free_memory(p);
-  return s;
-}
-
-struct ContextGuard {
-  explicit ContextGuard(std::string c) : saved(std::move(g_context)) { g_context = std::move(c); }
-  ~ContextGuard() { g_context = std::move(saved); }
-  std::string saved;
-};
-
 Series read_series_in(hid_t file, const std::string& group) {
   Series s;
   s.step = read_dataset<std::int64_t>(file, group + "/step");
@@ -719,21 +387,13 @@ Series read_series_in(hid_t file, const std::string& group) {
 
 }  // namespace
 
-std::size_t Series::width() const {
-  std::size_t w = 1;
-  for (std::size_t d = 1; d < shape.size(); ++d) w *= shape[d];
-  return w;
-}
+std::size_t Series::width() const { return h5::row_width(shape); }
 
 void write_run(const fs::path& out, const RunOutput& r) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot write output '" + out.string() + "': ");
-  check_output_writable(out);
+  WriteScope scope(out);
   AtomicFile atomic(out);
   {
-    Handle file(check(H5Fcreate(atomic.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                      "cannot create " + atomic.temp_path().string()),
-                H5Fclose);
+    Handle file = create_file(atomic.temp_path());
     RunWriter w(file, r);
     w.write_all();
     w.write_completed();
@@ -744,8 +404,7 @@ void write_run(const fs::path& out, const RunOutput& r) {
 }
 
 std::vector<std::string> list_series(const fs::path& file) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   Handle g = group_open(f, "/observables");
   std::vector<std::string> names;
@@ -762,8 +421,7 @@ std::vector<std::string> list_series(const fs::path& file) {
 }
 
 Series read_series(const fs::path& file, std::string_view name) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   const std::string group = "/observables/" + std::string(name);
   if (!exists(f, group)) fail("no observable '" + std::string(name) + "'");
@@ -771,16 +429,14 @@ Series read_series(const fs::path& file, std::string_view name) {
 }
 
 std::string read_config_text(const fs::path& file) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   Handle g = group_open(f, "/parameters");
   return read_attr_string(g, "config");
 }
 
 VacfResult read_vacf(const fs::path& file) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   VacfResult v;
   std::vector<std::size_t> shape;
@@ -797,8 +453,7 @@ VacfResult read_vacf(const fs::path& file) {
 }
 
 HeightProfiles read_profiles(const fs::path& file) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   HeightProfiles p;
   p.z = read_dataset<double>(f, "/analysis/profiles/z");
@@ -815,8 +470,7 @@ HeightProfiles read_profiles(const fs::path& file) {
 }
 
 bool is_complete(const fs::path& file) {
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   if (!exists(f, "/granmix")) return false;
   Handle g = group_open(f, "/granmix");
@@ -835,8 +489,7 @@ RunOutput read_run(const fs::path& file) {
   r.vacf = read_vacf(file);
   r.profiles = read_profiles(file);
 
-  QuietErrors quiet;
-  ContextGuard ctx("cannot read '" + file.string() + "': ");
+  Scope scope("cannot read '" + file.string() + "': ");
   Handle f = open_for_reading(file);
   const std::size_t S = r.spec.system.species.size();
 
