@@ -27,35 +27,6 @@ inline double pair_contact_time(const double* dr, const double* dv, double sigma
   return c / (-b + std::sqrt(disc));
 }
 
-// Time for a coordinate x moving at constant speed v to reach lo (v < 0) or
-// hi (v > 0).
-inline double linear_exit_time(double x, double v, double lo, double hi) {
-  if (v > 0.0) return std::max(0.0, (hi - x) / v);
-  if (v < 0.0) return std::max(0.0, (lo - x) / v);
-  return kNever;
-}
-
-// Smallest s >= 0 with x + v s - g s^2 / 2 = level, for a coordinate under
-// gravity g > 0 (accelerating towards -z). Returns kNever if never reached.
-inline double ballistic_time_to_level(double x, double v, double g, double level) {
-  // 0 = (x - level) + v s - (g/2) s^2
-  const double c = x - level;
-  if (g == 0.0) {
-    if (v == 0.0) return c == 0.0 ? 0.0 : kNever;
-    const double s = -c / v;
-    return s >= 0.0 ? s : kNever;
-  }
-  const double disc = v * v + 2.0 * g * c;
-  if (disc < 0.0) return kNever;
-  const double root = std::sqrt(disc);
-  // roots s = (v -+ root) / g; take the smallest non-negative one
-  const double s1 = (v - root) / g;
-  const double s2 = (v + root) / g;
-  if (s1 >= 0.0) return s1;
-  if (s2 >= 0.0) return s2;
-  return kNever;
-}
-
 // Under gravity g > 0: the first time z reaches `hi` going up (kNever if
 // the apex stays below), and the time it comes down to `lo`.
 inline double ballistic_up_time(double z, double vz, double g, double hi) {
