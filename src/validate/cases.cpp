@@ -234,6 +234,42 @@ int grid_cells(std::size_t particles) {
 }
 
 std::string blocks_text(std::size_t n) { return std::to_string(n) + " blocks"; }
+
+// The two Maxwell-Boltzmann rows of a set of velocity components: chi-square
+// (40 bins) and Kolmogorov-Smirnov against N(0, sd^2) with sd fixed, not fitted.
+// `what` names the set ("MB" or "MB A"); `note` goes on the chi-square row.
+void add_maxwell_boltzmann_rows(std::vector<Row>& rows, const std::string& name, const std::string& what,
+                                const std::vector<double>& components, double sd, const std::string& note) {
+  const stats::GofResult chi = stats::chi_square_normal(components, 0.0, sd, 40);
+  Row c{name, what + ": v components, χ²/dof (40 bins)"};
+  c.measured = chi.statistic / chi.dof;
+  c.error = std::sqrt(2.0 / chi.dof);
+  c.error_source = std::to_string(chi.n) + " values";
+  c.theory = 1.0;
+  c.check = gof();
+  c.p_value = chi.p_value;
+  c.note = note;
+  rows.push_back(c);
+  const stats::GofResult ks = stats::ks_normal(components, 0.0, sd);
+  Row d{name, what + ": v components, KS √n·D"};
+  d.measured = ks.statistic;
+  d.error_source = std::to_string(ks.n) + " values";
+  d.theory = std::sqrt(kPi / 2.0) * std::log(2.0);  // mean of the Kolmogorov distribution
+  d.check = gof();
+  d.p_value = ks.p_value;
+  rows.push_back(d);
+}
+
+// Relative energy drift of an elastic run: round-off only, ~1e-16 per
+// collision with random signs over <= 1e7 collisions.
+Row energy_drift_row(const std::string& name, const std::string& quantity, double drift) {
+  Row e{name, quantity};
+  e.measured = drift;
+  e.error_source = "exact";
+  e.theory = 0.0;
+  e.check = upper_bound(1e-10);
+  return e;
+}
 std::string seeds_text(std::size_t n) { return std::to_string(n) + " seeds"; }
 
 // A case: independent simulations (tasks) and what turns their results into rows.
@@ -360,35 +396,12 @@ Plan case1(Context& ctx) {
       rows.push_back(b);
       worst_drift = std::max(worst_drift, r.drift);
       if (!r.components.empty()) {
-        const double sd = std::sqrt(r.T / 1.0);
-        const stats::GofResult chi = stats::chi_square_normal(r.components, 0.0, sd, 40);
-        Row c{name, "MB: v components, χ²/dof (40 bins)"};
-        c.measured = chi.statistic / chi.dof;
-        c.error = std::sqrt(2.0 / chi.dof);
-        c.error_source = std::to_string(chi.n) + " values";
-        c.theory = 1.0;
-        c.check = gof();
-        c.p_value = chi.p_value;
-        c.note = "variance fixed at T/m with T the conserved temperature (not fitted); snapshots " +
-                 fmt("%g", P.c1_block_collisions) + " collisions per particle apart";
-        rows.push_back(c);
-        const stats::GofResult ks = stats::ks_normal(r.components, 0.0, sd);
-        Row d{name, "MB: v components, KS √n·D"};
-        d.measured = ks.statistic;
-        d.error_source = std::to_string(ks.n) + " values";
-        d.theory = std::sqrt(kPi / 2.0) * std::log(2.0);  // mean of the Kolmogorov distribution
-        d.check = gof();
-        d.p_value = ks.p_value;
-        rows.push_back(d);
+        add_maxwell_boltzmann_rows(rows, name, "MB", r.components, std::sqrt(r.T / 1.0),
+                                   "variance fixed at T/m with T the conserved temperature (not fitted); snapshots " +
+                                       fmt("%g", P.c1_block_collisions) + " collisions per particle apart");
       }
     }
-    Row e{"1 elastic gas", "energy drift |E_end/E_0 - 1|, worst φ"};
-    e.measured = worst_drift;
-    e.error_source = "exact";
-    e.theory = 0.0;
-    // Round-off: ~1e-16 per collision, random signs, over <= 1e7 collisions.
-    e.check = upper_bound(1e-10);
-    rows.push_back(e);
+    rows.push_back(energy_drift_row("1 elastic gas", "energy drift |E_end/E_0 - 1|, worst φ", worst_drift));
     return rows;
   };
   return plan;
@@ -498,32 +511,10 @@ Plan case2(Context& ctx) {
     const std::vector<double>* comps[2] = {&run->comp_a, &run->comp_b};
     const char* label[2] = {"A", "B"};
     for (int s = 0; s < 2; ++s) {
-      const double sd = std::sqrt(run->T / masses[s]);
-      const stats::GofResult chi = stats::chi_square_normal(*comps[s], 0.0, sd, 40);
-      Row c{name, std::string("MB ") + label[s] + ": v components, χ²/dof (40 bins)"};
-      c.measured = chi.statistic / chi.dof;
-      c.error = std::sqrt(2.0 / chi.dof);
-      c.error_source = std::to_string(chi.n) + " values";
-      c.theory = 1.0;
-      c.check = gof();
-      c.p_value = chi.p_value;
-      if (s == 0) c.note = "variance T/m_a with T = 2E/3N, conserved after the switch (not fitted)";
-      rows.push_back(c);
-      const stats::GofResult ks = stats::ks_normal(*comps[s], 0.0, sd);
-      Row d{name, std::string("MB ") + label[s] + ": v components, KS √n·D"};
-      d.measured = ks.statistic;
-      d.error_source = std::to_string(ks.n) + " values";
-      d.theory = std::sqrt(kPi / 2.0) * std::log(2.0);
-      d.check = gof();
-      d.p_value = ks.p_value;
-      rows.push_back(d);
+      add_maxwell_boltzmann_rows(rows, name, std::string("MB ") + label[s], *comps[s], std::sqrt(run->T / masses[s]),
+                                 s == 0 ? "variance T/m_a with T = 2E/3N, conserved after the switch (not fitted)" : "");
     }
-    Row e{name, "energy drift after the switch"};
-    e.measured = run->drift;
-    e.error_source = "exact";
-    e.theory = 0.0;
-    e.check = upper_bound(1e-10);
-    rows.push_back(e);
+    rows.push_back(energy_drift_row(name, "energy drift after the switch", run->drift));
     return rows;
   };
   return plan;
