@@ -2,6 +2,11 @@
 // holding a doubly linked list of its particles. A particle can only touch
 // particles in its own and the 26 adjacent cells; when it crosses into a new
 // cell, only the 9 cells of the far face are new.
+//
+// A particle's cell is kept as packed coordinates (Cell), so that the hot
+// loop never divides to find a cell's neighbours: the neighbour of every
+// coordinate at offset -1, 0, +1 along each axis, with its periodic image
+// shift, is tabulated once (Step).
 #pragma once
 
 #include <algorithm>
@@ -14,9 +19,22 @@
 
 namespace granmix {
 
+// Cell coordinates packed in 32 bits: x in bits 0-10, y in 11-21, z in 22-31.
+using Cell = std::uint32_t;
+
 class CellGrid {
  public:
   static constexpr std::int32_t kEmpty = -1;
+  static constexpr std::array<int, 3> kMaxCount{2047, 2047, 1023};  // what the packing holds
+
+  // One neighbour coordinate along an axis: `part` is its contribution to the
+  // linear cell index (coordinate x stride), or -1 beyond a wall; `shift` the
+  // periodic image shift to add to positions of particles there.
+  struct Step {
+    std::int32_t part;
+    std::int32_t coord;
+    double shift;
+  };
 
   // `origin` is the lowest corner, `extent` the edges; `target` the wished
   // cell edge (cells are at least that wide). Periodic axes need 3 cells.
@@ -25,62 +43,60 @@ class CellGrid {
            double target, std::size_t particles)
       : origin_(origin), extent_(extent), periodic_(periodic) {
     for (int d = 0; d < 3; ++d) {
-      count_[d] = std::max(1, static_cast<int>(std::floor(extent[d] / target)));
+      count_[d] = std::clamp(static_cast<int>(std::floor(extent[d] / target)), 1, kMaxCount[d]);
       width_[d] = extent[d] / count_[d];
       inv_width_[d] = 1.0 / width_[d];
     }
+    stride_ = {1, count_[0], count_[0] * count_[1]};
+    for (int d = 0; d < 3; ++d) tabulate(d);
     head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], kEmpty);
     next_.assign(particles, kEmpty);
     prev_.assign(particles, kEmpty);
   }
 
-  std::uint32_t cell_of(const double* r) const {
-    std::array<int, 3> c;
+  static Cell pack(int x, int y, int z) {
+    return static_cast<Cell>(x) | (static_cast<Cell>(y) << 11) | (static_cast<Cell>(z) << 22);
+  }
+  static int coord(Cell c, int axis) {
+    return static_cast<int>((c >> (11 * axis)) & (axis == 2 ? 0x3ffu : 0x7ffu));
+  }
+  static Cell with_coord(Cell c, int axis, int value) {
+    const Cell mask = (axis == 2 ? 0x3ffu : 0x7ffu) << (11 * axis);
+    return (c & ~mask) | (static_cast<Cell>(value) << (11 * axis));
+  }
+  std::array<int, 3> coords(Cell c) const { return {coord(c, 0), coord(c, 1), coord(c, 2)}; }
+  std::uint32_t index(Cell c) const {
+    return static_cast<std::uint32_t>(coord(c, 0) + stride_[1] * coord(c, 1) + stride_[2] * coord(c, 2));
+  }
+
+  Cell cell_of(const double* r) const {
+    int c[3];
     for (int d = 0; d < 3; ++d) {
       c[d] = static_cast<int>(std::floor((r[d] - origin_[d]) * inv_width_[d]));
       c[d] = std::min(std::max(c[d], 0), count_[d] - 1);
     }
-    return index(c);
+    return pack(c[0], c[1], c[2]);
   }
-  std::uint32_t index(const std::array<int, 3>& c) const {
-    return static_cast<std::uint32_t>((c[2] * count_[1] + c[1]) * count_[0] + c[0]);
-  }
-  std::array<int, 3> coords(std::uint32_t cell) const {
-    const int x = static_cast<int>(cell % count_[0]);
-    const int rest = static_cast<int>(cell / count_[0]);
-    return {x, rest % count_[1], rest / count_[1]};
-  }
-  double lower(int axis, int c) const { return origin_[axis] + c * width_[axis]; }
-  double upper(int axis, int c) const { return c + 1 == count_[axis] ? origin_[axis] + extent_[axis] : lower(axis, c + 1); }
+  // Faces of the cells along an axis: cell c spans [face(c), face(c + 1)];
+  // the last face is the box edge exactly.
+  double lower(int axis, int c) const { return faces_[axis][c]; }
+  double upper(int axis, int c) const { return faces_[axis][c + 1]; }
+  // Neighbour of coordinate c along `axis` at offset -1, 0 or +1.
+  const Step& step(int axis, int c, int offset) const { return steps_[axis][3 * c + offset + 1]; }
+  // The three steps of coordinate c (offsets -1, 0, +1).
+  const Step* steps(int axis, int c) const { return &steps_[axis][3 * c]; }
 
-  // The neighbour of `c` along `axis` at `offset` (-1, 0, 1 or 2); false if it
-  // lies outside a wall. `shift` receives the periodic image shift to add to
-  // positions of particles in that cell.
-  bool neighbour(int axis, int c, int offset, int& out, double& shift) const {
-    out = c + offset;
-    shift = 0.0;
-    if (out < 0) {
-      if (!periodic_[axis]) return false;
-      out += count_[axis];
-      shift = -extent_[axis];
-    } else if (out >= count_[axis]) {
-      if (!periodic_[axis]) return false;
-      out -= count_[axis];
-      shift = extent_[axis];
-    }
-    return true;
-  }
-
-  void insert(std::uint32_t i, std::uint32_t cell) {
-    const std::int32_t first = head_[cell];
+  void insert(std::uint32_t i, Cell cell) {
+    const std::uint32_t at = index(cell);
+    const std::int32_t first = head_[at];
     next_[i] = first;
     prev_[i] = kEmpty;
     if (first != kEmpty) prev_[first] = static_cast<std::int32_t>(i);
-    head_[cell] = static_cast<std::int32_t>(i);
+    head_[at] = static_cast<std::int32_t>(i);
   }
-  void remove(std::uint32_t i, std::uint32_t cell) {
+  void remove(std::uint32_t i, Cell cell) {
     const std::int32_t p = prev_[i], n = next_[i];
-    if (p != kEmpty) next_[p] = n; else head_[cell] = n;
+    if (p != kEmpty) next_[p] = n; else head_[index(cell)] = n;
     if (n != kEmpty) prev_[n] = p;
   }
   void save(ArchiveWriter& out) const {
@@ -94,7 +110,7 @@ class CellGrid {
     in.get(prev_);
   }
   void clear() { std::fill(head_.begin(), head_.end(), kEmpty); }
-  std::int32_t first(std::uint32_t cell) const { return head_[cell]; }
+  std::int32_t first(std::uint32_t cell_index) const { return head_[cell_index]; }
   std::int32_t next(std::uint32_t i) const { return next_[i]; }
   void prefetch_next(std::uint32_t i) const { __builtin_prefetch(&next_[i]); }
 
@@ -109,9 +125,38 @@ class CellGrid {
   }
 
  private:
+  void tabulate(int axis) {
+    const int n = count_[axis];
+    faces_[axis].resize(static_cast<std::size_t>(n) + 1);
+    for (int c = 0; c < n; ++c) faces_[axis][c] = origin_[axis] + c * width_[axis];
+    faces_[axis][n] = origin_[axis] + extent_[axis];
+    steps_[axis].resize(3 * static_cast<std::size_t>(n));
+    for (int c = 0; c < n; ++c) {
+      for (int offset = -1; offset <= 1; ++offset) {
+        int out = c + offset;
+        double shift = 0.0;
+        bool inside = true;
+        if (out < 0) {
+          inside = periodic_[axis];
+          out += n;
+          shift = -extent_[axis];
+        } else if (out >= n) {
+          inside = periodic_[axis];
+          out -= n;
+          shift = extent_[axis];
+        }
+        steps_[axis][3 * c + offset + 1] =
+            inside ? Step{out * stride_[axis], out, shift} : Step{-1, -1, 0.0};
+      }
+    }
+  }
+
   std::array<double, 3> origin_{}, extent_{}, width_{}, inv_width_{};
   std::array<bool, 3> periodic_{};
   std::array<int, 3> count_{1, 1, 1};
+  std::array<int, 3> stride_{1, 1, 1};
+  std::array<std::vector<double>, 3> faces_;
+  std::array<std::vector<Step>, 3> steps_;
   std::vector<std::int32_t> head_, next_, prev_;
 };
 

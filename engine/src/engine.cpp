@@ -53,9 +53,7 @@ void Engine::set_up(const std::string& queue_kind) {
   kin_.resize(n);
   species_.assign(n, 0);
   last_collision_.assign(n, -kNever);
-  candidate_.assign(n, PairCandidate{});
-  kind_.assign(n, EventKind::none);
-  cross_axis_.assign(n, 0);
+  plan_.assign(n, Plan{});
   id_.resize(n);
   for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
   const std::size_t s = model.species;
@@ -71,10 +69,10 @@ void Engine::sort_by_cell() {
   for (std::uint32_t i = 0; i < n; ++i) bring_to_now(i);
   // counting sort by cell index: stable, so deterministic
   std::vector<std::uint32_t> start(grid_.cells() + 1, 0);
-  for (const Kinematics& k : kin_) ++start[k.cell + 1];
+  for (const Kinematics& k : kin_) ++start[grid_.index(k.cell) + 1];
   for (std::size_t c = 0; c < grid_.cells(); ++c) start[c + 1] += start[c];
   std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[start[kin_[i].cell]++] = i;
+  for (std::uint32_t i = 0; i < n; ++i) order[start[grid_.index(kin_[i].cell)]++] = i;
   auto permute = [&](auto& values) {
     auto old = values;
     for (std::size_t slot = 0; slot < n; ++slot) values[slot] = old[order[slot]];
@@ -118,9 +116,7 @@ void Engine::transfer_state(Archive& a) {
   a.field(species_);
   a.field(id_);
   a.field(last_collision_);
-  a.field(candidate_);
-  a.field(kind_);
-  a.field(cross_axis_);
+  a.field(plan_);
   transfer(a, counters_);
   a.field(plate_);
   a.field(elastic_);
@@ -163,7 +159,7 @@ std::uint64_t Engine::run_until(double t_stop, std::uint64_t budget) {
       schedule(i);
       continue;
     }
-    switch (kind_[i]) {
+    switch (plan_[i].kind) {
       case EventKind::pair: execute_pair(i); break;
       case EventKind::cross: execute_crossing(i); break;
       case EventKind::plate: execute_plate(i); break;
@@ -176,8 +172,8 @@ std::uint64_t Engine::run_until(double t_stop, std::uint64_t budget) {
 }
 
 bool Engine::is_stale(std::uint32_t i) const {
-  if (kind_[i] != EventKind::pair) return false;
-  const PairCandidate& c = candidate_[i];
+  if (plan_[i].kind != EventKind::pair) return false;
+  const PairCandidate& c = plan_[i].pair;
   return kin_[c.partner].counter != c.partner_counter;
 }
 
@@ -225,7 +221,7 @@ double Engine::wall_restitution(std::uint32_t i, double e) {
 }
 
 void Engine::execute_pair(std::uint32_t i) {
-  const std::uint32_t j = candidate_[i].partner;
+  const std::uint32_t j = plan_[i].pair.partner;
   bring_to_now(i);
   bring_to_now(j);
   Kinematics& ki = kin_[i];
@@ -264,21 +260,17 @@ void Engine::execute_pair(std::uint32_t i) {
 void Engine::execute_crossing(std::uint32_t i) {
   bring_to_now(i);
   Kinematics& k = kin_[i];
-  const int axis = cross_axis_[i] >> 1;
-  const int direction = (cross_axis_[i] & 1) ? 1 : -1;
-  std::array<int, 3> c = grid_.coords(k.cell);
+  const int axis = plan_[i].cross >> 1;
+  const int direction = (plan_[i].cross & 1) ? 1 : -1;
+  const int from = CellGrid::coord(k.cell, axis);
   grid_.remove(i, k.cell);
   // land exactly on the face, so round-off never leaves a particle outside its cell
-  k.r[axis] = direction > 0 ? grid_.upper(axis, c[axis]) : grid_.lower(axis, c[axis]);
-  c[axis] += direction;
-  if (c[axis] < 0) {
-    c[axis] += grid_.count()[axis];
-    k.r[axis] += model_.box[axis];
-  } else if (c[axis] >= grid_.count()[axis]) {
-    c[axis] -= grid_.count()[axis];
-    k.r[axis] -= model_.box[axis];
-  }
-  k.cell = grid_.index(c);
+  k.r[axis] = direction > 0 ? grid_.upper(axis, from) : grid_.lower(axis, from);
+  // crossings are never scheduled through a wall, so the step exists; through
+  // a periodic edge the particle takes the image inside the box
+  const CellGrid::Step& to = grid_.step(axis, from, direction);
+  k.r[axis] -= to.shift;
+  k.cell = CellGrid::with_coord(k.cell, axis, to.coord);
   grid_.insert(i, k.cell);
   ++counters_.cell_crossings;
   schedule_after_crossing(i, axis, direction);
@@ -326,7 +318,7 @@ void Engine::execute_lid(std::uint32_t i) {
 
 void Engine::schedule(std::uint32_t i) {
   bring_to_now(i);
-  PairCandidate& best = candidate_[i];
+  PairCandidate& best = plan_[i].pair;
   best = PairCandidate{};
   scan_neighbourhood(i, best);
   finish_schedule(i);
@@ -337,32 +329,30 @@ void Engine::schedule_after_crossing(std::uint32_t i, int axis, int direction) {
   // changed course: the later candidates behind it were not kept. "No
   // candidate" stays true: a neighbour that changed course since has looked
   // for i itself.
-  const PairCandidate& best = candidate_[i];
+  const PairCandidate& best = plan_[i].pair;
   const bool still_valid = best.time == kNever || kin_[best.partner].counter == best.partner_counter;
   if (!still_valid) {
     schedule(i);
     return;
   }
-  scan_face(i, axis, direction, candidate_[i]);
+  scan_face(i, axis, direction, plan_[i].pair);
   finish_schedule(i);
 }
 
 void Engine::scan_neighbourhood(std::uint32_t i, PairCandidate& best) const {
-  const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  const Cell cell = kin_[i].cell;
+  const CellGrid::Step* sx = grid_.steps(0, CellGrid::coord(cell, 0));
+  const CellGrid::Step* sy = grid_.steps(1, CellGrid::coord(cell, 1));
+  const CellGrid::Step* sz = grid_.steps(2, CellGrid::coord(cell, 2));
   CellBatch batch;
-  for (int oz = -1; oz <= 1; ++oz) {
-    int cz;
-    double sz;
-    if (!grid_.neighbour(2, c[2], oz, cz, sz)) continue;
-    for (int oy = -1; oy <= 1; ++oy) {
-      int cy;
-      double sy;
-      if (!grid_.neighbour(1, c[1], oy, cy, sy)) continue;
-      for (int ox = -1; ox <= 1; ++ox) {
-        int cx;
-        double sx;
-        if (!grid_.neighbour(0, c[0], ox, cx, sx)) continue;
-        batch.add(grid_.index({cx, cy, cz}), sx, sy, sz);
+  for (int oz = 0; oz < 3; ++oz) {
+    if (sz[oz].part < 0) continue;
+    for (int oy = 0; oy < 3; ++oy) {
+      if (sy[oy].part < 0) continue;
+      const std::int32_t zy = sz[oz].part + sy[oy].part;
+      for (int ox = 0; ox < 3; ++ox) {
+        if (sx[ox].part < 0) continue;
+        collect(batch, zy + sx[ox].part, sx[ox].shift, sy[oy].shift, sz[oz].shift);
       }
     }
   }
@@ -371,29 +361,22 @@ void Engine::scan_neighbourhood(std::uint32_t i, PairCandidate& best) const {
 
 // The 9 cells that became neighbours by a crossing along `axis`.
 void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& best) const {
-  const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  const Cell cell = kin_[i].cell;
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  int face;
-  double face_shift;
-  if (!grid_.neighbour(axis, c[axis], direction, face, face_shift)) return;
+  const CellGrid::Step& face = grid_.step(axis, CellGrid::coord(cell, axis), direction);
+  if (face.part < 0) return;
+  const CellGrid::Step* s1 = grid_.steps(a1, CellGrid::coord(cell, a1));
+  const CellGrid::Step* s2 = grid_.steps(a2, CellGrid::coord(cell, a2));
   CellBatch batch;
-  for (int o2 = -1; o2 <= 1; ++o2) {
-    int c2;
-    double s2;
-    if (!grid_.neighbour(a2, c[a2], o2, c2, s2)) continue;
-    for (int o1 = -1; o1 <= 1; ++o1) {
-      int c1;
-      double s1;
-      if (!grid_.neighbour(a1, c[a1], o1, c1, s1)) continue;
-      std::array<int, 3> cell{};
-      double shift[3];
-      cell[axis] = face;
-      shift[axis] = face_shift;
-      cell[a1] = c1;
-      shift[a1] = s1;
-      cell[a2] = c2;
-      shift[a2] = s2;
-      batch.add(grid_.index(cell), shift[0], shift[1], shift[2]);
+  double shift[3];
+  shift[axis] = face.shift;
+  for (int o2 = 0; o2 < 3; ++o2) {
+    if (s2[o2].part < 0) continue;
+    shift[a2] = s2[o2].shift;
+    for (int o1 = 0; o1 < 3; ++o1) {
+      if (s1[o1].part < 0) continue;
+      shift[a1] = s1[o1].shift;
+      collect(batch, face.part + s2[o2].part + s1[o1].part, shift[0], shift[1], shift[2]);
     }
   }
   scan_cells(i, batch, best);
@@ -401,19 +384,26 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
 
 // At low density most cells hold zero or one particle, so a scan is a chain
 // of cache misses: cell head, then the particle. Reading all the heads first
-// and prefetching their particles lets those misses overlap.
+// and prefetching their particles lets those misses overlap. Only non-empty
+// cells enter the batch (branch-free: the slot is written, kept if non-empty).
+void Engine::collect(CellBatch& batch, std::int32_t cell_index, double sx, double sy, double sz) const {
+  const std::int32_t head = grid_.first(static_cast<std::uint32_t>(cell_index));
+  const int k = batch.size;
+  batch.head[k] = head;
+  batch.shift[k][0] = sx;
+  batch.shift[k][1] = sy;
+  batch.shift[k][2] = sz;
+  batch.size += head != CellGrid::kEmpty;
+}
+
 void Engine::scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const {
   for (int k = 0; k < batch.size; ++k) {
-    const std::int32_t head = grid_.first(batch.cell[k]);
-    batch.head[k] = head;
-    if (head != CellGrid::kEmpty) {
-      __builtin_prefetch(&kin_[head]);
-      grid_.prefetch_next(static_cast<std::uint32_t>(head));
-    }
+    __builtin_prefetch(&kin_[batch.head[k]]);
+    grid_.prefetch_next(static_cast<std::uint32_t>(batch.head[k]));
   }
-  for (int k = 0; k < batch.size; ++k) {
-    if (batch.head[k] != CellGrid::kEmpty) scan_cell(i, batch.head[k], batch.shift[k], best);
-  }
+  PairCandidate found = best;  // a local copy: stores to it cannot alias the particle data
+  for (int k = 0; k < batch.size; ++k) scan_cell(i, batch.head[k], batch.shift[k], found);
+  best = found;
 }
 
 // The hot loop: test particle i (already at time now) against every particle
@@ -425,13 +415,13 @@ void Engine::scan_cell(std::uint32_t i, std::int32_t first, const double* shift,
   const std::size_t s = model_.species;
   const double* contact_row = &model_.contact[species_[i] * s];
   const double sigma_uniform = model_.contact[0];
+  const double ri[3] = {ki.r[0] - shift[0], ki.r[1] - shift[1], ki.r[2] - shift[2]};
   for (std::int32_t j = first; j != CellGrid::kEmpty; j = grid_.next(j)) {
     if (static_cast<std::uint32_t>(j) == i) continue;
     const Kinematics& kj = kin_[j];
     const double dt = now - kj.t;
-    const double dr[3] = {kj.r[0] + kj.v[0] * dt + shift[0] - ki.r[0],
-                          kj.r[1] + kj.v[1] * dt + shift[1] - ki.r[1],
-                          kj.r[2] + (kj.v[2] - 0.5 * g * dt) * dt + shift[2] - ki.r[2]};
+    const double dr[3] = {kj.r[0] + kj.v[0] * dt - ri[0], kj.r[1] + kj.v[1] * dt - ri[1],
+                          kj.r[2] + (kj.v[2] - 0.5 * g * dt) * dt - ri[2]};
     const double dv[3] = {kj.v[0] - ki.v[0], kj.v[1] - ki.v[1], kj.v[2] - g * dt - ki.v[2]};
     const double sigma = uniform_contact_ ? sigma_uniform : contact_row[species_[j]];
     const double when = now + motion::pair_contact_time(dr, dv, sigma);
@@ -473,13 +463,13 @@ void Engine::finish_schedule(std::uint32_t i) {
       cross_code = static_cast<std::uint8_t>(axis * 2);
     }
   }
-  const double pair = candidate_[i].time;
+  const double pair = plan_[i].pair.time;
   double when = pair;
   EventKind kind = pair == kNever ? EventKind::none : EventKind::pair;
   if (now_ + cross < when) {
     when = now_ + cross;
     kind = EventKind::cross;
-    cross_axis_[i] = cross_code;
+    plan_[i].cross = cross_code;
   }
   if (model_.vibrated) {
     EventKind wall_kind = EventKind::none;
@@ -489,14 +479,14 @@ void Engine::finish_schedule(std::uint32_t i) {
       kind = wall_kind;
     }
   }
-  kind_[i] = kind;
+  plan_[i].kind = kind;
   queue_->update(i, when);
 }
 
 // Time from now of the next plate or lid contact, if it comes within `horizon`.
 double Engine::wall_event(std::uint32_t i, double horizon, EventKind& kind) const {
   const Kinematics& k = kin_[i];
-  const int layer = grid_.coords(k.cell)[2];
+  const int layer = CellGrid::coord(k.cell, 2);
   const double half = 0.5 * model_.diameter[species_[i]];
   const double g = model_.gravity;
   const bool moving = model_.plate_model == PlateModel::moving;
@@ -593,13 +583,19 @@ double Engine::min_gap() const {
     for (int oz = -1; oz <= 1; ++oz) {
       for (int oy = -1; oy <= 1; ++oy) {
         for (int ox = -1; ox <= 1; ++ox) {
-          std::array<int, 3> nc;
-          double shift[3];
           const int off[3] = {ox, oy, oz};
+          std::int32_t cell_index = 0;
+          double shift[3];
           bool inside = true;
-          for (int d = 0; d < 3; ++d) inside = inside && grid_.neighbour(d, c[d], off[d], nc[d], shift[d]);
+          for (int d = 0; d < 3; ++d) {
+            const CellGrid::Step& step = grid_.step(d, c[d], off[d]);
+            inside = inside && step.part >= 0;
+            cell_index += step.part;
+            shift[d] = step.shift;
+          }
           if (!inside) continue;
-          for (std::int32_t j = grid_.first(grid_.index(nc)); j != CellGrid::kEmpty; j = grid_.next(j)) {
+          for (std::int32_t j = grid_.first(static_cast<std::uint32_t>(cell_index)); j != CellGrid::kEmpty;
+               j = grid_.next(j)) {
             if (static_cast<std::uint32_t>(j) <= i) continue;
             double rj[3], vj[3];
             state_at_unwrapped(static_cast<std::uint32_t>(j), now_, rj, vj);
@@ -627,7 +623,7 @@ double Engine::min_plate_gap() const {
 
 std::size_t Engine::memory_bytes() const {
   return kin_.capacity() * sizeof(Kinematics) + species_.capacity() + last_collision_.capacity() * sizeof(double) +
-         candidate_.capacity() * sizeof(PairCandidate) + kind_.capacity() + cross_axis_.capacity() +
+         plan_.capacity() * sizeof(Plan) +
          grid_.memory_bytes() + queue_->memory_bytes();
 }
 

@@ -35,7 +35,7 @@ struct alignas(64) Kinematics {
   double t;                // the particle's clock
   double v[3];             // velocity at time t
   std::uint32_t counter;   // incremented at every velocity change
-  std::uint32_t cell;      // index in the cell grid
+  Cell cell;               // packed coordinates in the cell grid
 };
 static_assert(sizeof(Kinematics) == 64);
 
@@ -46,6 +46,13 @@ struct PairCandidate {
   double time = motion::kNever;  // absolute
   std::uint32_t partner = 0;
   std::uint32_t partner_counter = 0;
+};
+
+// What a particle will do next: the queue holds its time, this the rest.
+struct Plan {
+  PairCandidate pair;          // the best pair collision found
+  EventKind kind = EventKind::none;
+  std::uint8_t cross = 0;      // for a crossing: axis * 2 + (direction > 0)
 };
 
 struct InitialState {
@@ -117,20 +124,13 @@ class Engine {
   void schedule(std::uint32_t i);                       // full neighbourhood scan
   void schedule_after_crossing(std::uint32_t i, int axis, int direction);
   void finish_schedule(std::uint32_t i);                // add crossing and wall events
-  // The cells of one scan with their periodic image shifts.
+  // The non-empty cells of one scan: first particle and periodic image shift.
   struct CellBatch {
-    std::uint32_t cell[27];
     std::int32_t head[27];
     double shift[27][3];
     int size = 0;
-    void add(std::uint32_t c, double sx, double sy, double sz) {
-      cell[size] = c;
-      shift[size][0] = sx;
-      shift[size][1] = sy;
-      shift[size][2] = sz;
-      ++size;
-    }
   };
+  void collect(CellBatch& batch, std::int32_t cell_index, double sx, double sy, double sz) const;
   void scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const;
   void scan_cell(std::uint32_t i, std::int32_t first, const double* shift, PairCandidate& best) const;
   void scan_neighbourhood(std::uint32_t i, PairCandidate& best) const;
@@ -148,9 +148,7 @@ class Engine {
   std::vector<std::uint8_t> species_;
   std::vector<std::uint32_t> id_;
   std::vector<double> last_collision_;   // TC model
-  std::vector<PairCandidate> candidate_;
-  std::vector<EventKind> kind_;
-  std::vector<std::uint8_t> cross_axis_;  // axis * 2 + (direction > 0)
+  std::vector<Plan> plan_;
   Counters counters_;
   motion::PlateMotion plate_;
   bool elastic_ = true;

@@ -78,12 +78,9 @@ void CalendarQueue::reset(std::size_t n) {
   std::size_t buckets = 16;
   while (buckets < n / 2) buckets *= 2;
   mask_ = buckets - 1;
-  time_.assign(n, kInf);
-  next_.assign(n, kNone);
-  prev_.assign(n, kNone);
-  list_.assign(n, kNone);
+  node_.assign(n, Node{kInf, kNone, kNone, kNone});
   head_.assign(buckets + 1, kNone);
-  width_ = 1.0;
+  set_width(1.0);
   day_ = 0;
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
   top_ = n ? 0 : kNone;
@@ -92,27 +89,28 @@ void CalendarQueue::reset(std::size_t n) {
   finite_ = 0;
 }
 
-void CalendarQueue::push(std::uint32_t id, std::int32_t list) {
+void CalendarQueue::push(std::uint32_t id, std::int32_t list) const {
   const std::int32_t first = head_[list];
-  next_[id] = first;
-  prev_[id] = kNone;
-  if (first != kNone) prev_[first] = static_cast<std::int32_t>(id);
+  Node& node = node_[id];
+  node.next = first;
+  node.prev = kNone;
+  node.list = list;
+  if (first != kNone) node_[first].prev = static_cast<std::int32_t>(id);
   head_[list] = static_cast<std::int32_t>(id);
-  list_[id] = list;
 }
 
 void CalendarQueue::remove(std::uint32_t id) {
-  const std::int32_t list = list_[id];
-  if (list == kNone) return;
-  const std::int32_t p = prev_[id], n = next_[id];
-  if (p != kNone) next_[p] = n; else head_[list] = n;
-  if (n != kNone) prev_[n] = p;
-  list_[id] = kNone;
+  Node& node = node_[id];
+  if (node.list == kNone) return;
+  const std::int32_t p = node.prev, n = node.next;
+  if (p != kNone) node_[p].next = n; else head_[node.list] = n;
+  if (n != kNone) node_[n].prev = p;
+  node.list = kNone;
   --finite_;
 }
 
 void CalendarQueue::insert(std::uint32_t id) {
-  const double t = time_[id];
+  const double t = node_[id].time;
   if (t == kInf) return;
   ++finite_;
   const std::int64_t d = day_of(t);
@@ -132,12 +130,12 @@ void CalendarQueue::insert(std::uint32_t id) {
 
 void CalendarQueue::update(std::uint32_t id, double time) {
   remove(id);
-  time_[id] = time;
+  node_[id].time = time;
   insert(id);
   if (!top_valid_) return;
   if (static_cast<std::int32_t>(id) == top_) {
     top_valid_ = false;
-  } else if (time < time_[top_]) {
+  } else if (time < node_[top_].time) {
     top_ = static_cast<std::int32_t>(id);
   }
 }
@@ -150,13 +148,12 @@ void CalendarQueue::pull_overflow() const {
   head_[overflow] = kNone;
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
   while (j != kNone) {
-    const std::int32_t after = next_[j];
-    const std::int64_t d = day_of(time_[j]);
-    auto* self = const_cast<CalendarQueue*>(this);
+    const std::int32_t after = node_[j].next;
+    const std::int64_t d = day_of(node_[j].time);
     if (d < day_ + buckets) {
-      self->push(static_cast<std::uint32_t>(j), static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
+      push(static_cast<std::uint32_t>(j), static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
     } else {
-      self->push(static_cast<std::uint32_t>(j), overflow);
+      push(static_cast<std::uint32_t>(j), overflow);
       overflow_min_day_ = std::min(overflow_min_day_, d);
     }
     j = after;
@@ -165,20 +162,20 @@ void CalendarQueue::pull_overflow() const {
 
 void CalendarQueue::rebuild(double width, double earliest) const {
   auto* self = const_cast<CalendarQueue*>(this);
-  width_ = width;
+  set_width(width);
   std::fill(head_.begin(), head_.end(), kNone);
-  std::fill(list_.begin(), list_.end(), kNone);
+  for (Node& node : node_) node.list = kNone;
   day_ = earliest == kInf ? 0 : day_of(earliest);
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
   self->finite_ = 0;
-  for (std::uint32_t id = 0; id < time_.size(); ++id) self->insert(id);
+  for (std::uint32_t id = 0; id < node_.size(); ++id) self->insert(id);
   top_valid_ = false;
 }
 
 void CalendarQueue::find_top() const {
   ++finds_;
   if (finite_ == 0) {
-    top_ = time_.empty() ? kNone : 0;
+    top_ = node_.empty() ? kNone : 0;
     top_valid_ = true;
     return;
   }
@@ -194,10 +191,14 @@ void CalendarQueue::find_top() const {
       if (first == kNone) continue;
       day_ = d;
       std::int32_t best = first;
+      double best_time = node_[first].time;
       std::uint64_t scanned = 0;
-      for (std::int32_t j = next_[first]; j != kNone; j = next_[j]) {
+      for (std::int32_t j = node_[first].next; j != kNone; j = node_[j].next) {
         ++scanned;
-        if (time_[j] < time_[best]) best = j;
+        if (node_[j].time < best_time) {
+          best = j;
+          best_time = node_[j].time;
+        }
       }
       scanned_ += scanned;
       top_ = best;
@@ -216,14 +217,14 @@ void CalendarQueue::find_top() const {
 // few operations per search), or at once when one scan was very long (after
 // a reset the width is a guess).
 void CalendarQueue::adapt(std::uint64_t scanned_now) const {
-  const std::uint64_t period = std::max<std::uint64_t>(4096, time_.size() / 8);
+  const std::uint64_t period = std::max<std::uint64_t>(4096, node_.size() / 8);
   const bool urgent = scanned_now > 256 && finds_ >= 16;
   if (!urgent && finds_ < period) return;
   const double scanned = static_cast<double>(scanned_) / static_cast<double>(finds_);
   const double walked = static_cast<double>(walked_) / static_cast<double>(finds_);
   finds_ = walked_ = scanned_ = 0;
   if (!urgent && scanned <= 4.0 && walked <= 8.0) return;
-  rebuild(estimated_width(), time_[top_]);
+  rebuild(estimated_width(), node_[top_].time);
   find_top();
 }
 
@@ -232,8 +233,8 @@ void CalendarQueue::adapt(std::uint64_t scanned_now) const {
 double CalendarQueue::estimated_width() const {
   std::vector<double> finite;
   finite.reserve(finite_);
-  for (double t : time_)
-    if (t != kInf) finite.push_back(t);
+  for (const Node& node : node_)
+    if (node.time != kInf) finite.push_back(node.time);
   if (finite.size() < 2) return width_;
   const std::size_t m = std::max<std::size_t>(1, std::min(finite.size() - 1, std::max<std::size_t>(16, finite.size() / 64)));
   std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(m), finite.end());
@@ -249,19 +250,15 @@ std::uint32_t CalendarQueue::top() const {
 
 double CalendarQueue::top_time() const {
   if (!top_valid_) find_top();
-  return top_ == kNone ? kInf : time_[top_];
+  return top_ == kNone ? kInf : node_[top_].time;
 }
 
 std::size_t CalendarQueue::memory_bytes() const {
-  return time_.capacity() * sizeof(double) +
-         (next_.capacity() + prev_.capacity() + list_.capacity() + head_.capacity()) * sizeof(std::int32_t);
+  return node_.capacity() * sizeof(Node) + head_.capacity() * sizeof(std::int32_t);
 }
 
 void CalendarQueue::save(ArchiveWriter& out) const {
-  out.put(time_);
-  out.put(next_);
-  out.put(prev_);
-  out.put(list_);
+  out.put(node_);
   out.put(head_);
   out.put(mask_);
   out.put(width_);
@@ -276,13 +273,11 @@ void CalendarQueue::save(ArchiveWriter& out) const {
 }
 
 void CalendarQueue::load(ArchiveReader& in) {
-  in.get(time_);
-  in.get(next_);
-  in.get(prev_);
-  in.get(list_);
+  in.get(node_);
   in.get(head_);
   in.get(mask_);
   in.get(width_);
+  set_width(width_);
   in.get(day_);
   in.get(overflow_min_day_);
   in.get(top_);

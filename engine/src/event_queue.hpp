@@ -86,17 +86,28 @@ class CalendarQueue final : public EventQueue {
   void update(std::uint32_t id, double time) override;
   std::uint32_t top() const override;
   double top_time() const override;
-  double time_of(std::uint32_t id) const override { return time_[id]; }
+  double time_of(std::uint32_t id) const override { return node_[id].time; }
   std::size_t memory_bytes() const override;
   void save(ArchiveWriter& out) const override;
   void load(ArchiveReader& in) override;
 
  private:
   static constexpr std::int32_t kNone = -1;
-  std::int64_t day_of(double t) const { return static_cast<std::int64_t>(std::floor(t / width_)); }
+  // One entry's time and links together: an update touches one cache line
+  // of its own (and one of each list neighbour).
+  struct Node {
+    double time;
+    std::int32_t next, prev;
+    std::int32_t list;  // bucket, overflow (= buckets), or kNone
+  };
+  std::int64_t day_of(double t) const { return static_cast<std::int64_t>(std::floor(t * inv_width_)); }
+  void set_width(double width) const {
+    width_ = width;
+    inv_width_ = 1.0 / width;
+  }
   void insert(std::uint32_t id);
   void remove(std::uint32_t id);
-  void push(std::uint32_t id, std::int32_t list);
+  void push(std::uint32_t id, std::int32_t list) const;
   void find_top() const;
   void pull_overflow() const;
   void rebuild(double width, double earliest) const;
@@ -105,11 +116,11 @@ class CalendarQueue final : public EventQueue {
 
   // Mutable: finding the minimum moves the current day and may re-spread
   // events over the buckets, which changes no time and no answer.
-  mutable std::vector<double> time_;
-  mutable std::vector<std::int32_t> next_, prev_, list_;  // list_: bucket, overflow (= buckets), or kNone
-  mutable std::vector<std::int32_t> head_;                // buckets + 1 (the overflow list last)
+  mutable std::vector<Node> node_;
+  mutable std::vector<std::int32_t> head_;  // buckets + 1 (the overflow list last)
   mutable std::size_t mask_ = 0;
   mutable double width_ = 1.0;
+  mutable double inv_width_ = 1.0;
   mutable std::int64_t day_ = 0;                 // the current day
   mutable std::int64_t overflow_min_day_ = 0;    // no overflow event is earlier
   mutable std::int32_t top_ = kNone;
