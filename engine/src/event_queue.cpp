@@ -76,12 +76,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void CalendarQueue::reset(std::size_t n) {
   std::size_t buckets = 16;
-  while (buckets < n / 2) buckets *= 2;
+  while (buckets < 2 * n) buckets *= 2;
   mask_ = buckets - 1;
   node_.assign(n, Node{kInf, kNone, kNone, kNone});
   head_.assign(buckets + 1, kNone);
   set_width(1.0);
   day_ = 0;
+  year_end_ = static_cast<std::int64_t>(buckets);
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
   top_ = n ? 0 : kNone;
   top_valid_ = false;
@@ -114,13 +115,12 @@ void CalendarQueue::insert(std::uint32_t id) {
   if (t == kInf) return;
   ++finite_;
   const std::int64_t d = day_of(t);
-  const auto buckets = static_cast<std::int64_t>(mask_ + 1);
   if (d < day_) {
     // earlier than the current day (never in the engine): start the year there
     rebuild(width_, t);
     return;
   }
-  if (d < day_ + buckets) {
+  if (d < year_end_) {
     push(id, static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
   } else {
     push(id, static_cast<std::int32_t>(mask_ + 1));
@@ -140,9 +140,10 @@ void CalendarQueue::update(std::uint32_t id, double time) {
   }
 }
 
-// Move the overflow events that now fall within the year into their buckets.
+// At the start of a year: move the overflow events that fall within it into
+// their buckets. Each overflow event is looked at once a year, not at every
+// step of the current day (which made the overflow list a hot spot).
 void CalendarQueue::pull_overflow() const {
-  const auto buckets = static_cast<std::int64_t>(mask_ + 1);
   const auto overflow = static_cast<std::int32_t>(mask_ + 1);
   std::int32_t j = head_[overflow];
   head_[overflow] = kNone;
@@ -150,7 +151,7 @@ void CalendarQueue::pull_overflow() const {
   while (j != kNone) {
     const std::int32_t after = node_[j].next;
     const std::int64_t d = day_of(node_[j].time);
-    if (d < day_ + buckets) {
+    if (d < year_end_) {
       push(static_cast<std::uint32_t>(j), static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
     } else {
       push(static_cast<std::uint32_t>(j), overflow);
@@ -166,6 +167,7 @@ void CalendarQueue::rebuild(double width, double earliest) const {
   std::fill(head_.begin(), head_.end(), kNone);
   for (Node& node : node_) node.list = kNone;
   day_ = earliest == kInf ? 0 : day_of(earliest);
+  year_end_ = day_ + static_cast<std::int64_t>(mask_ + 1);
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();
   self->finite_ = 0;
   for (std::uint32_t id = 0; id < node_.size(); ++id) self->insert(id);
@@ -181,11 +183,7 @@ void CalendarQueue::find_top() const {
   }
   const auto buckets = static_cast<std::int64_t>(mask_ + 1);
   for (;;) {
-    for (std::int64_t d = day_; d < day_ + buckets; ++d) {
-      if (d >= overflow_min_day_) {
-        day_ = d;
-        pull_overflow();
-      }
+    for (std::int64_t d = day_; d < year_end_; ++d) {
       const std::int32_t first = head_[d & static_cast<std::int64_t>(mask_)];
       ++walked_;
       if (first == kNone) continue;
@@ -206,8 +204,10 @@ void CalendarQueue::find_top() const {
       adapt(scanned);
       return;
     }
-    // a whole year empty: jump to the earliest overflow event
-    day_ = overflow_min_day_;
+    // the year is over and its buckets empty: the rest waits in the overflow
+    // list; start the next year (or skip empty ones) and pull it in
+    day_ = std::max(year_end_, overflow_min_day_);
+    year_end_ = day_ + buckets;
     pull_overflow();
   }
 }
@@ -263,6 +263,7 @@ void CalendarQueue::save(ArchiveWriter& out) const {
   out.put(mask_);
   out.put(width_);
   out.put(day_);
+  out.put(year_end_);
   out.put(overflow_min_day_);
   out.put(top_);
   out.put(top_valid_);
@@ -279,6 +280,7 @@ void CalendarQueue::load(ArchiveReader& in) {
   in.get(width_);
   set_width(width_);
   in.get(day_);
+  in.get(year_end_);
   in.get(overflow_min_day_);
   in.get(top_);
   in.get(top_valid_);

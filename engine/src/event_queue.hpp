@@ -122,6 +122,7 @@ class CalendarQueue final : public EventQueue {
   mutable double width_ = 1.0;
   mutable double inv_width_ = 1.0;
   mutable std::int64_t day_ = 0;                 // the current day
+  mutable std::int64_t year_end_ = 0;            // first day after the year the buckets hold
   mutable std::int64_t overflow_min_day_ = 0;    // no overflow event is earlier
   mutable std::int32_t top_ = kNone;
   mutable bool top_valid_ = false;
