@@ -161,13 +161,12 @@ int export_snapshots(const ExportOptions& o) {
     return kExitBadInput;
   }
   std::unique_ptr<SnapshotFile> file;
-  try {
-    file = std::make_unique<SnapshotFile>(o.input);
-    make_output_dir(o.out_dir);
-  } catch (const io::OutputError& e) {
-    print_error(e.what());
-    return kExitBadInput;
-  }
+  if (const int status = check_input([&] {
+        file = std::make_unique<SnapshotFile>(o.input);
+        make_output_dir(o.out_dir);
+      });
+      status != kExitOk)
+    return status;
   const Spec& spec = file->spec();
   const std::string stem = fs::path(o.input).stem().string();
   const fs::path dir = o.out_dir;

@@ -38,9 +38,10 @@ namespace {
 volatile std::sig_atomic_t g_render_interrupted = 0;
 extern "C" void on_render_signal(int) { g_render_interrupted = 1; }
 
-class BadInput : public std::runtime_error {
+// A bad option or input file; check_input() turns it into exit status 2.
+class BadInput : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -198,7 +199,7 @@ int render(const RenderOptions& o) {
   viewer::SceneOptions scene_options;
   viewer::CameraPreset preset = viewer::CameraPreset::front;
   bool orbit = false;
-  try {
+  if (const int status = check_input([&] {
     std::tie(width, height) = parse_size(o.size);
     scene_options.color = parse_color(o.color);
     const Slab slab = parse_slab(o.slab);
@@ -221,17 +222,15 @@ int render(const RenderOptions& o) {
     if (!o.mp4.empty() && !ends_with(o.mp4, ".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
     if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
     if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
-  } catch (const BadInput& e) {
-    print_error(e.what());
-    return kExitBadInput;
-  }
+  }); status != kExitOk)
+    return status;
 
   const bool from_config = ends_with(o.input, ".toml");
   std::unique_ptr<SnapshotFile> file;
   Spec spec;
   std::vector<double> frame_times;  // the tau of every frame drawn
   std::vector<std::size_t> file_frames;
-  try {
+  if (const int status = check_input([&] {
     if (from_config) {
       // The VACF is not drawn: no waiting times (so that a shortened
       // --set run.time needs no matching vacf.waiting_times); --set wins.
@@ -255,16 +254,8 @@ int render(const RenderOptions& o) {
       }
     }
     make_output_dir(o.out_dir);
-  } catch (const BadInput& e) {
-    print_error(e.what());
-    return kExitBadInput;
-  } catch (const io::ConfigError& e) {
-    print_error(e.what());
-    return kExitBadInput;
-  } catch (const io::OutputError& e) {
-    print_error(e.what());
-    return kExitBadInput;
-  }
+  }); status != kExitOk)
+    return status;
 
   std::signal(SIGINT, on_render_signal);
   std::signal(SIGTERM, on_render_signal);

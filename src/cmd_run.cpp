@@ -122,18 +122,33 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
 
 void print_error(const std::string& message) { std::cerr << "granmix: error: " << message << "\n"; }
 
-int run(const RunOptions& options) {
-  io::Config config;
+int check_input(const std::function<void()>& check) {
   try {
-    config = io::load_config(options.config, options.overrides);
-    io::check_output_writable(options.output);
+    check();
   } catch (const io::ConfigError& e) {
     print_error(e.what());
     return kExitBadInput;
   } catch (const io::OutputError& e) {
     print_error(e.what());
     return kExitBadInput;
+  } catch (const SpecError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    print_error(e.what());
+    return kExitBadInput;
   }
+  return kExitOk;
+}
+
+int run(const RunOptions& options) {
+  io::Config config;
+  if (const int status = check_input([&] {
+        config = io::load_config(options.config, options.overrides);
+        io::check_output_writable(options.output);
+      });
+      status != kExitOk)
+    return status;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

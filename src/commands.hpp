@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -83,5 +84,11 @@ void add_export_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEW
 
 // Prints "granmix: error: <message>" to stderr.
 void print_error(const std::string& message);
+
+// The input stage of a command: runs `check` (reading the config or input
+// file, checking options and the output path). Any bad input it reports (a
+// ConfigError, OutputError or SpecError, or std::invalid_argument for a bad
+// option) is printed and becomes kExitBadInput; otherwise kExitOk.
+int check_input(const std::function<void()>& check);
 
 }  // namespace granmix::cli

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "granmix/fit.hpp"
 #include "granmix/theory.hpp"
 #include "initial_state.hpp"
 
@@ -209,7 +210,6 @@ HeightProfiles Sampler::profiles() const {
   p.temperature.assign(bins_ * s, kNaN);
   p.temperature_total.assign(bins_, kNaN);
   // weighted least squares of ln T = ln T0 - lambda z, weight = particles in the bin
-  double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
   std::vector<double> fit_z, fit_y, fit_w;
   for (std::size_t b = 0; b < bins_; ++b) {
     p.z[b] = (static_cast<double>(b) + 0.5) * bin_width_;
@@ -230,26 +230,13 @@ HeightProfiles Sampler::profiles() const {
       }
     }
   }
-  for (std::size_t k = 0; k < fit_z.size(); ++k) {
-    sw += fit_w[k];
-    sz += fit_w[k] * fit_z[k];
-    sy += fit_w[k] * fit_y[k];
-    szz += fit_w[k] * fit_z[k] * fit_z[k];
-    szy += fit_w[k] * fit_z[k] * fit_y[k];
-  }
-  const double det = sw * szz - sz * sz;
-  if (fit_z.size() >= 3 && det > 0.0) {
-    const double slope = (sw * szy - sz * sy) / det;
-    const double intercept = (sy - slope * sz) / sw;
-    p.fit_lambda = -slope;
-    p.fit_t0 = std::exp(intercept);
-    double rss = 0.0;
-    for (std::size_t k = 0; k < fit_z.size(); ++k) {
-      const double res = fit_y[k] - (intercept + slope * fit_z[k]);
-      rss += fit_w[k] * res * res;
-    }
-    const double dof = static_cast<double>(fit_z.size()) - 2.0;
-    p.fit_lambda_stderr = std::sqrt(rss / dof * sw / det);
+  if (fit_z.size() >= 3) {
+    const LineFit f = fit_line(fit_z, fit_y, fit_w);  // distinct bin centres: never degenerate
+    p.fit_lambda = -f.slope;
+    p.fit_t0 = std::exp(f.intercept);
+    // the weights are counts, not inverse variances: scale by the residual variance
+    const double dof = static_cast<double>(f.points) - 2.0;
+    p.fit_lambda_stderr = std::sqrt(f.chi2 / dof) * f.slope_error;
   }
   return p;
 }

@@ -207,32 +207,6 @@ GofResult ks_normal(std::vector<double> x, double mean, double sd) {
   return r;
 }
 
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w) {
-  require(x.size() == y.size() && x.size() == w.size(), "fit_line needs equal sizes");
-  require(x.size() >= 2, "fit_line needs at least two points");
-  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sw += w[i];
-    sx += w[i] * x[i];
-    sy += w[i] * y[i];
-    sxx += w[i] * x[i] * x[i];
-    sxy += w[i] * x[i] * y[i];
-  }
-  const double det = sw * sxx - sx * sx;
-  require(det > 0.0, "fit_line: degenerate abscissae");
-  LineFit f;
-  f.points = x.size();
-  f.slope = (sw * sxy - sx * sy) / det;
-  f.intercept = (sxx * sy - sx * sxy) / det;
-  f.slope_error = std::sqrt(sw / det);
-  f.intercept_error = std::sqrt(sxx / det);
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double r = y[i] - f.intercept - f.slope * x[i];
-    f.chi2 += w[i] * r * r;
-  }
-  return f;
-}
-
 double fit_slope_through(double x0, double y0, const std::vector<double>& x, const std::vector<double>& y,
                          const std::vector<double>& w) {
   require(x.size() == y.size() && x.size() == w.size() && !x.empty(), "fit_slope_through needs equal sizes");

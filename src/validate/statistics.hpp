@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "granmix/fit.hpp"
+
 namespace granmix::validation::stats {
 
 // A mean and its standard error, with the number of independent pieces
@@ -84,16 +86,10 @@ GofResult ks_normal(std::vector<double> x, double mean, double sd);
 // Fits and integrals
 // ---------------------------------------------------------------------------
 
-struct LineFit {
-  double intercept = 0.0, slope = 0.0;
-  double intercept_error = 0.0, slope_error = 0.0;  // from the weights as 1/variance
-  double chi2 = 0.0;  // weighted residual sum of squares
-  std::size_t points = 0;
-};
-
-// Weighted least squares y = intercept + slope x; weights are 1/sigma_y^2
-// (pass all 1 for an unweighted fit; the errors then assume unit variance).
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w);
+// The straight-line fit is the engine's (granmix/fit.hpp), shared with the
+// T(z) profile fit.
+using granmix::LineFit;
+using granmix::fit_line;
 
 // Weighted least squares of a line through a fixed point (x0, y0):
 // y - y0 = slope (x - x0); returns the slope (weights as in fit_line).
