@@ -6,45 +6,15 @@
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
+#include "io/h5_support.hpp"
 #include "io/h5_writer.hpp"
 
 namespace granmix::cli {
 namespace fs = std::filesystem;
+namespace h5 = io::h5;
 
 namespace {
-
 constexpr const char* kRoot = "/particles/all";
-
-// HDF5 prints its error stack by default; we report our own messages.
-class Quiet {
- public:
-  Quiet() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-struct Id {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Id() {
-    if (id >= 0) close(id);
-  }
-};
-
-std::vector<hsize_t> dims_of(hid_t dset) {
-  Id space{H5Dget_space(dset), H5Sclose};
-  const int rank = H5Sget_simple_extent_ndims(space.id);
-  std::vector<hsize_t> d(rank > 0 ? static_cast<std::size_t>(rank) : 0);
-  if (rank > 0) H5Sget_simple_extent_dims(space.id, d.data(), nullptr);
-  return d;
-}
-
 }  // namespace
 
 SnapshotFile::SnapshotFile(const fs::path& file) : path_(file) {
@@ -57,45 +27,31 @@ SnapshotFile::SnapshotFile(const fs::path& file) : path_(file) {
   } catch (const io::ConfigError& e) {
     throw io::OutputError(where + "its config text does not load: " + e.what());
   }
-  Quiet quiet;
-  file_ = H5Fopen(file.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file_ < 0) throw io::OutputError(where + "not an HDF5 file");
-  try {
-    open_contents(where);
-  } catch (...) {
-    H5Fclose(file_);
-    file_ = -1;
-    throw;
-  }
+  h5::Scope scope(where);
+  h5::Handle opened = h5::open_for_reading(file);
+  open_contents(opened);  // on a throw, `opened` closes the file
+  file_ = opened.release();  // closed in the destructor
 }
 
-void SnapshotFile::open_contents(const std::string& where) {
-  if (H5Lexists(file_, "/particles", H5P_DEFAULT) <= 0 || H5Lexists(file_, kRoot, H5P_DEFAULT) <= 0) {
+void SnapshotFile::open_contents(long long file) {
+  if (!h5::exists(file, kRoot)) {
     throw io::OutputError("'" + path_.string() +
                           "' has no particle snapshots; run it with snapshots, e.g. "
                           "granmix run CONFIG.toml --set run.snapshot_interval=1 -o RUN.h5");
   }
-  auto read_doubles = [&](const std::string& name) {
-    Id d{H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose};
-    if (d.id < 0) throw io::OutputError(where + "no dataset " + name);
-    const auto dims = dims_of(d.id);
-    std::size_t n = 1;
-    for (hsize_t x : dims) n *= static_cast<std::size_t>(x);
-    std::vector<double> v(n);
-    if (n && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-      throw io::OutputError(where + "cannot read " + name);
-    return v;
-  };
-  times_ = read_doubles(std::string(kRoot) + "/position/time");
-  const auto edges = read_doubles(std::string(kRoot) + "/box/edges");
-  if (edges.size() != 3) throw io::OutputError(where + std::string(kRoot) + "/box/edges is not 3 numbers");
+  const std::string root = kRoot;
+  times_ = h5::read_dataset<double>(file, root + "/position/time");
+  const auto edges = h5::read_dataset<double>(file, root + "/box/edges");
+  if (edges.size() != 3) h5::fail(root + "/box/edges is not 3 numbers");
   box_ = {edges[0], edges[1], edges[2]};
   {
-    Id d{H5Dopen2(file_, (std::string(kRoot) + "/position/value").c_str(), H5P_DEFAULT), H5Dclose};
-    if (d.id < 0) throw io::OutputError(where + "no positions");
-    const auto dims = dims_of(d.id);
-    if (dims.size() != 3 || dims[2] != 3 || dims[0] != times_.size())
-      throw io::OutputError(where + "positions have an unexpected shape");
+    h5::Handle d(h5::check(H5Dopen2(file, (root + "/position/value").c_str(), H5P_DEFAULT), "no positions"),
+                 H5Dclose);
+    h5::Handle space(h5::check(H5Dget_space(d), "cannot read positions"), H5Sclose);
+    hsize_t dims[3] = {0, 0, 0};
+    if (H5Sget_simple_extent_ndims(space) != 3) h5::fail("positions have an unexpected shape");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    if (dims[2] != 3 || dims[0] != times_.size()) h5::fail("positions have an unexpected shape");
     particles_ = static_cast<std::size_t>(dims[1]);
   }
   periodic_ = spec_.system.boundary == Boundary::vibrated ? std::array<bool, 3>{true, true, false}
@@ -109,14 +65,13 @@ SnapshotFile::~SnapshotFile() {
 Snapshot SnapshotFile::read(std::size_t k) const {
   const std::string where = "cannot read '" + path_.string() + "' frame " + std::to_string(k) + ": ";
   if (k >= times_.size()) throw io::OutputError(where + "no such frame");
-  Quiet quiet;
+  h5::Scope scope(where);
   const std::size_t N = particles_;
   // Rows [k] of a dataset shaped [F][N][width] (width 0: [F][N]; -1: [F]).
   auto read_row = [&](const char* name, hid_t type, void* out, int width) {
     const std::string path = std::string(kRoot) + "/" + name + "/value";
-    Id d{H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose};
-    if (d.id < 0) throw io::OutputError(where + "no dataset " + path);
-    Id space{H5Dget_space(d.id), H5Sclose};
+    h5::Handle d(h5::check(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), "no dataset " + path), H5Dclose);
+    h5::Handle space(h5::check(H5Dget_space(d), "cannot read " + path), H5Sclose);
     std::vector<hsize_t> start{static_cast<hsize_t>(k)}, count{1};
     if (width >= 0) {
       start.push_back(0);
@@ -126,13 +81,13 @@ Snapshot SnapshotFile::read(std::size_t k) const {
       start.push_back(0);
       count.push_back(static_cast<hsize_t>(width));
     }
-    if (H5Sget_simple_extent_ndims(space.id) != static_cast<int>(start.size()))
-      throw io::OutputError(where + path + " has an unexpected shape");
-    if (H5Sselect_hyperslab(space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
-      throw io::OutputError(where + "cannot select in " + path);
-    Id mem{H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose};
-    if (H5Dread(d.id, type, mem.id, space.id, H5P_DEFAULT, out) < 0)
-      throw io::OutputError(where + "cannot read " + path);
+    if (H5Sget_simple_extent_ndims(space) != static_cast<int>(start.size())) h5::fail(path + " has an unexpected shape");
+    h5::check_status(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                     "cannot select in " + path);
+    h5::Handle mem(h5::check(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
+                             "cannot create dataspace"),
+                   H5Sclose);
+    h5::check_status(H5Dread(d, type, mem, space, H5P_DEFAULT, out), "cannot read " + path);
   };
   Snapshot s;
   s.tau = times_[k];

@@ -37,7 +37,7 @@ class SnapshotFile {
   Snapshot read(std::size_t k) const;
 
  private:
-  void open_contents(const std::string& where);
+  void open_contents(long long file);  // reads the frame times, box and particle count
   std::filesystem::path path_;
   long long file_ = -1;  // hid_t
   std::vector<double> times_;

@@ -121,6 +121,12 @@ class Handle {
   ~Handle() { reset(); }
   hid_t get() const { return id_; }
   operator hid_t() const { return id_; }
+  // Give up ownership: the caller closes the id.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
   void reset() {
     if (id_ >= 0 && close_) close_(id_);
     id_ = -1;
