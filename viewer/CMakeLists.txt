@@ -144,6 +144,12 @@ if(GRANMIX_BUILD_TESTS)
           $<TARGET_FILE:granmix-viewer> $<TARGET_FILE:viewer_scene_diff>
           ${PROJECT_SOURCE_DIR}/assets/viewer_small.toml ${CMAKE_CURRENT_BINARY_DIR}/viewer_mouse)
       set_tests_properties(viewer_mouse_orbit_and_zoom PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+      # middle-button pan and the keyboard shortcuts (3: top view, .: step)
+      add_test(NAME viewer_pan_and_keys
+        COMMAND ${XVFB_RUN} -a -s "-screen 0 1200x800x24" ${PROJECT_SOURCE_DIR}/tests/viewer_keys.sh
+          $<TARGET_FILE:granmix-viewer> $<TARGET_FILE:viewer_scene_diff>
+          ${PROJECT_SOURCE_DIR}/assets/viewer_small.toml ${CMAKE_CURRENT_BINARY_DIR}/viewer_keys)
+      set_tests_properties(viewer_pan_and_keys PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
     endif()
   else()
     message(STATUS "xvfb-run not found: the live viewer's screenshot test is not built (apt-get install xvfb xauth)")
