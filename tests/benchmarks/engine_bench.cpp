@@ -15,9 +15,10 @@ namespace granmix {
 namespace {
 
 // The engine's pattern: pop the earliest entry and move it later.
-void BM_HeapQueuePopAndReschedule(benchmark::State& state) {
+template <class Queue>
+void BM_QueuePopAndReschedule(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
-  HeapQueue q;
+  Queue q;
   q.reset(n);
   Random rng(1);
   for (std::uint32_t i = 0; i < n; ++i) q.update(i, rng.uniform() * 10.0);
@@ -27,7 +28,8 @@ void BM_HeapQueuePopAndReschedule(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_HeapQueuePopAndReschedule)->Arg(100000)->Arg(500000);
+BENCHMARK(BM_QueuePopAndReschedule<HeapQueue>)->Arg(100000)->Arg(500000);
+BENCHMARK(BM_QueuePopAndReschedule<CalendarQueue>)->Arg(100000)->Arg(500000);
 
 void BM_PairContactTime(benchmark::State& state) {
   Random rng(2);
