@@ -75,8 +75,8 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
               (unsigned long long)c.events, (unsigned long long)c.pair_collisions,
               (unsigned long long)c.cell_crossings, (unsigned long long)c.plate_contacts,
               (unsigned long long)c.lid_contacts, (unsigned long long)c.stale_events);
-  std::printf("  TC model    %llu collisions made elastic (tc = %g)\n", (unsigned long long)c.tc_activations,
-              spec.system.tc);
+  std::printf("  TC model    %llu collisions made elastic, %llu of them at the walls (tc = %g)\n",
+              (unsigned long long)c.tc_activations, (unsigned long long)c.tc_wall_activations, spec.system.tc);
   if (samples.empty()) return;
   const Sample& first = samples.front();
   const Sample& last = samples.back();

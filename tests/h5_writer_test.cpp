@@ -72,6 +72,7 @@ RunOutput synthetic_run() {
     s.counters.plate_contacts = 7u * i;
     s.counters.lid_contacts = 3u * i;
     s.counters.tc_activations = static_cast<std::uint64_t>(i);
+    s.counters.tc_wall_activations = static_cast<std::uint64_t>(i / 2);
     s.counters.kick_reversals = 0;
     s.counters.stale_events = 50u * i;
     s.counters.energy_injected = 0.3 * i;
@@ -197,7 +198,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   }
   for (const char* name :
        {"kinetic_energy_total", "temperature_ratio", "cooling_rate", "enskog_cooling_rate", "collisions",
-        "plate_contacts", "lid_contacts", "tc_activations", "kick_reversals", "cell_crossings", "events",
+        "plate_contacts", "lid_contacts", "tc_activations", "tc_wall_activations", "kick_reversals", "cell_crossings", "events",
         "energy_injected", "energy_dissipated", "pair_energy_dissipated", "virial", "potential_energy",
         "plate_height", "plate_velocity"})
     EXPECT_EQ(dims_of(f, (std::string("/observables/") + name + "/value").c_str()), (D{5})) << name;
@@ -281,6 +282,7 @@ TEST_F(H5WriterTest, RoundTrip) {
     EXPECT_EQ(y.counters.plate_contacts, x.counters.plate_contacts);
     EXPECT_EQ(y.counters.lid_contacts, x.counters.lid_contacts);
     EXPECT_EQ(y.counters.tc_activations, x.counters.tc_activations);
+    EXPECT_EQ(y.counters.tc_wall_activations, x.counters.tc_wall_activations);
     EXPECT_EQ(y.counters.kick_reversals, x.counters.kick_reversals);
     EXPECT_EQ(y.counters.stale_events, x.counters.stale_events);
     EXPECT_EQ(y.counters.energy_injected, x.counters.energy_injected);

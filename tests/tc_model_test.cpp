@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "granmix/simulation.hpp"
@@ -31,6 +32,19 @@ TEST(TcModel, KeepsAnInelasticRunMovingThroughSimulatedTime) {
   sim.advance_events(kBudget);
   EXPECT_TRUE(sim.finished()) << "stalled at tau = " << sim.tau();
   EXPECT_GT(sim.counters().tc_activations, 0u);
+}
+
+// The wall part of the count is a part: some activations at the plate or lid,
+// never more than all of them, and pairs make up the rest.
+TEST(TcModel, CountsWallActivationsAsAPartOfAll) {
+  Simulation sim(collapse_prone(1e-5));
+  sim.advance_events(kBudget);
+  const Counters& c = sim.counters();
+  EXPECT_GT(c.tc_wall_activations, 0u);
+  EXPECT_LT(c.tc_wall_activations, c.tc_activations);
+  std::printf("TC activations: %llu, of them at the walls %llu (plate contacts %llu, pair collisions %llu)\n",
+              static_cast<unsigned long long>(c.tc_activations), static_cast<unsigned long long>(c.tc_wall_activations),
+              static_cast<unsigned long long>(c.plate_contacts), static_cast<unsigned long long>(c.pair_collisions));
 }
 
 // The check above means something only if the same run without the TC model

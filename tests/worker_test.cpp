@@ -218,7 +218,10 @@ TEST(Worker, RestartWithANewSeedStartsAFreshRun) {
   const Frame& f = w.frame();
   EXPECT_EQ(f.spec.run.seed, 42u);
   EXPECT_EQ(f.spec.system.restitution[0], 0.7) << "steered values carry over";
-  EXPECT_LT(f.status.tau, 0.0) << "back in the relaxation";
+  // The fresh run starts over with its relaxation. (Not "tau < 0 now": the
+  // worker runs flat out and may be past the relaxation when the frame is read.)
+  ASSERT_FALSE(f.samples.empty());
+  EXPECT_EQ(f.samples.front().tau, -2.0) << "a fresh run's first sample is at -relax_time";
   for (const Sample& s : f.samples) EXPECT_LE(s.tau, f.status.tau);
   ASSERT_TRUE(pump(w, [](const Frame& g) { return g.status.run_id == 2 && g.status.tau > 1.0; }));
 

@@ -100,6 +100,7 @@ void transfer(Archive& a, Counters& c) {
   a.field(c.plate_contacts);
   a.field(c.lid_contacts);
   a.field(c.tc_activations);
+  a.field(c.tc_wall_activations);
   a.field(c.kick_reversals);
   a.field(c.stale_events);
   a.field(c.energy_injected);
@@ -213,7 +214,10 @@ double Engine::restitution(std::uint32_t i, std::uint32_t j) {
 double Engine::wall_restitution(std::uint32_t i, double e) {
   if (elastic_) return 1.0;
   if (model_.tc > 0.0 && now_ - last_collision_[i] < model_.tc) {
-    if (e < 1.0) ++counters_.tc_activations;
+    if (e < 1.0) {
+      ++counters_.tc_activations;
+      ++counters_.tc_wall_activations;
+    }
     e = 1.0;
   }
   last_collision_[i] = now_;

@@ -178,6 +178,7 @@ class RunWriter {
     count("plate_contacts", [](const Counters& c) { return c.plate_contacts; });
     count("lid_contacts", [](const Counters& c) { return c.lid_contacts; });
     count("tc_activations", [](const Counters& c) { return c.tc_activations; });
+    count("tc_wall_activations", [](const Counters& c) { return c.tc_wall_activations; });
     count("kick_reversals", [](const Counters& c) { return c.kick_reversals; });
     count("cell_crossings", [](const Counters& c) { return c.cell_crossings; });
     count("events", [](const Counters& c) { return c.events; });
@@ -355,6 +356,7 @@ class RunWriter {
     write_attr<std::uint64_t>(cg, "plate_contacts", c.plate_contacts);
     write_attr<std::uint64_t>(cg, "lid_contacts", c.lid_contacts);
     write_attr<std::uint64_t>(cg, "tc_activations", c.tc_activations);
+    write_attr<std::uint64_t>(cg, "tc_wall_activations", c.tc_wall_activations);
     write_attr<std::uint64_t>(cg, "kick_reversals", c.kick_reversals);
     write_attr<std::uint64_t>(cg, "stale_events", c.stale_events);
     write_attr<double>(cg, "energy_injected", c.energy_injected);
@@ -547,6 +549,8 @@ RunOutput read_run(const fs::path& file) {
   count("plate_contacts", &Counters::plate_contacts);
   count("lid_contacts", &Counters::lid_contacts);
   count("tc_activations", &Counters::tc_activations);
+  if (exists(f, "/observables/tc_wall_activations"))  // files written before it was split off
+    count("tc_wall_activations", &Counters::tc_wall_activations);
   count("kick_reversals", &Counters::kick_reversals);
   count("cell_crossings", &Counters::cell_crossings);
   count("events", &Counters::events);
@@ -577,6 +581,8 @@ RunOutput read_run(const fs::path& file) {
     c.plate_contacts = read_attr<std::uint64_t>(cg, "plate_contacts");
     c.lid_contacts = read_attr<std::uint64_t>(cg, "lid_contacts");
     c.tc_activations = read_attr<std::uint64_t>(cg, "tc_activations");
+    if (H5Aexists(cg, "tc_wall_activations") > 0)
+      c.tc_wall_activations = read_attr<std::uint64_t>(cg, "tc_wall_activations");
     c.kick_reversals = read_attr<std::uint64_t>(cg, "kick_reversals");
     c.stale_events = read_attr<std::uint64_t>(cg, "stale_events");
     c.energy_injected = read_attr<double>(cg, "energy_injected");

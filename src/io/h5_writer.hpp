@@ -12,6 +12,7 @@
 //     potential_energy [n], plate_height [n], plate_velocity [n], and the
 //     cumulative counts (uint64) collisions [n], collisions_by_pair [n][S*S]
 //     (row-major a*S+b), plate_contacts, lid_contacts, tc_activations,
+//     tc_wall_activations (the plate and lid part of tc_activations),
 //     kick_reversals, cell_crossings, events, stale_events [n].
 //     step is the sample index; every element's step and time are hard links
 //     to the same two datasets.

@@ -20,6 +20,7 @@ struct Counters {
   std::uint64_t plate_contacts = 0;
   std::uint64_t lid_contacts = 0;
   std::uint64_t tc_activations = 0;       // collisions made elastic by the TC model
+  std::uint64_t tc_wall_activations = 0;  // the part of them at the plate and the lid
   std::uint64_t kick_reversals = 0;       // velocity-kick contacts that would point into the plate
   std::uint64_t stale_events = 0;         // invalidated events discarded
   double energy_injected = 0.0;  // work done by the plate (impulse . v_b), net of wall losses below
