@@ -74,12 +74,13 @@ class HeapQueue final : public EventQueue {
 
 // A calendar queue (R. Brown, Commun. ACM 31, 1220 (1988); for event-driven
 // MD, G. Paul, J. Comput. Phys. 221, 615 (2007)): time is cut into "days" of
-// a fixed width, a ring of buckets holds one day each, and events beyond the
-// ring's "year" wait in an overflow list. Insert and remove are O(1) (doubly
-// linked lists); the minimum is found by walking from the current day to the
-// first non-empty bucket and scanning it. The day width adapts to keep about
-// two events per bucket: when scans get long the width halves, when many
-// empty days are walked it doubles (each a rebuild, O(N), rare).
+// a fixed width, a ring of at least 2N buckets holds one "year" of days, and events
+// beyond the year wait in an overflow list, pulled into the buckets once at
+// the start of each year. Insert and remove are O(1) (doubly linked lists);
+// the minimum is found by walking from the current day to the first non-empty
+// bucket and scanning it. When scans get long or many empty days are walked,
+// the day width is re-estimated from the head of the queue (about two events
+// per bucket) and the buckets rebuilt (O(N), rare).
 class CalendarQueue final : public EventQueue {
  public:
   void reset(std::size_t n) override;
