@@ -6,11 +6,13 @@
 // and the process's peak resident size).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "granmix/simulation.hpp"
@@ -44,6 +46,22 @@ Spec paper_state_point(std::size_t particles, const BenchOptions& o) {
 
 }  // namespace
 
+// One timed window of `events` events; the rates and what the window did.
+struct Window {
+  double seconds, collisions, events, crossings;
+};
+
+Window time_window(Simulation& sim, std::uint64_t events) {
+  const Counters before = sim.counters();
+  const auto start = std::chrono::steady_clock::now();
+  sim.advance_events(events);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Counters& after = sim.counters();
+  return {seconds, static_cast<double>(after.pair_collisions - before.pair_collisions),
+          static_cast<double>(after.events - before.events),
+          static_cast<double>(after.cell_crossings - before.cell_crossings)};
+}
+
 int bench(const BenchOptions& o) {
   std::printf("%10s %12s %12s %10s %12s %12s %10s\n", "particles", "collisions/s", "events/s", "cross/coll",
               "engine B/p", "peak RSS B/p", "seconds");
@@ -51,18 +69,20 @@ int bench(const BenchOptions& o) {
     Simulation sim(paper_state_point(n, o));
     sim.advance_to(0.0);                                   // elastic relaxation
     sim.advance_events(static_cast<std::uint64_t>(2.0 * n));  // inelastic warm-up
-    const Counters before = sim.counters();
-    const auto start = std::chrono::steady_clock::now();
-    sim.advance_events(static_cast<std::uint64_t>(o.events_per_particle * n));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const Counters& after = sim.counters();
-    const double collisions = static_cast<double>(after.pair_collisions - before.pair_collisions);
-    const double events = static_cast<double>(after.events - before.events);
-    const double crossings = static_cast<double>(after.cell_crossings - before.cell_crossings);
-    std::printf("%10zu %12.4g %12.4g %10.2f %12.0f %12.0f %10.2f\n", n, collisions / seconds, events / seconds,
-                crossings / collisions, static_cast<double>(sim.memory_bytes()) / n,
-                static_cast<double>(peak_resident_bytes()) / n, seconds);
-    std::fflush(stdout);
+    std::vector<double> rates;
+    for (int r = 0; r < o.repeat; ++r) {
+      const Window w = time_window(sim, static_cast<std::uint64_t>(o.events_per_particle * n));
+      rates.push_back(w.collisions / w.seconds);
+      std::printf("%10zu %12.4g %12.4g %10.2f %12.0f %12.0f %10.2f\n", n, w.collisions / w.seconds,
+                  w.events / w.seconds, w.crossings / w.collisions, static_cast<double>(sim.memory_bytes()) / n,
+                  static_cast<double>(peak_resident_bytes()) / n, w.seconds);
+      std::fflush(stdout);
+    }
+    if (rates.size() > 1) {
+      std::sort(rates.begin(), rates.end());
+      std::printf("%10zu collisions/s over %zu windows: best %.4g, median %.4g, lowest %.4g\n", n, rates.size(),
+                  rates.back(), rates[rates.size() / 2], rates.front());
+    }
   }
   return kExitOk;
 }
@@ -77,6 +97,9 @@ void add_bench_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--restitution", o->restitution, "Restitution of every pair")->check(CLI::Range(1e-9, 1.0));
   cmd->add_option("--cell-size", o->cell_size, "Cell edge in diameters (0: the engine's choice)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--repeat", o->repeat,
+                  "Timed windows per size, one after the other (a shared machine's noise: best, median, lowest)")
+      ->check(CLI::Range(1, 100));
   cmd->callback([o, &exit_status] { exit_status = bench(*o); });
 }
 

@@ -32,6 +32,7 @@ struct BenchOptions {
   double events_per_particle = 100.0;
   double restitution = 0.9;
   double cell_size = 0.0;  // 0: the engine's default
+  int repeat = 1;          // timed windows per size
 };
 int bench(const BenchOptions& options);
 
