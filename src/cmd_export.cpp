@@ -161,12 +161,11 @@ int export_snapshots(const ExportOptions& o) {
     return kExitBadInput;
   }
   std::unique_ptr<SnapshotFile> file;
-  if (const int status = check_input([&] {
-        file = std::make_unique<SnapshotFile>(o.input);
-        make_output_dir(o.out_dir);
-      });
-      status != kExitOk)
-    return status;
+  const auto open_input = [&] {
+    file = std::make_unique<SnapshotFile>(o.input);
+    make_output_dir(o.out_dir);
+  };
+  if (const int status = check_input(open_input); status != kExitOk) return status;
   const Spec& spec = file->spec();
   const std::string stem = fs::path(o.input).stem().string();
   const fs::path dir = o.out_dir;

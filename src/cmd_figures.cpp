@@ -383,16 +383,15 @@ std::vector<std::string> split_formats(const std::string& s) {
 int figures(const FiguresOptions& o) {
   std::vector<std::string> formats;
   std::vector<FigurePoint> points;
-  if (const int status = check_input([&] {
-        formats = split_formats(o.formats);
-        if (!(o.dpi >= 36.0 && o.dpi <= 1200.0)) throw std::invalid_argument("--dpi must be 36 ... 1200");
-        std::vector<fs::path> files(o.inputs.begin(), o.inputs.end());
-        points = load_figure_points(files);
-        if (points.empty()) throw io::OutputError("no data in the input files");
-        make_output_dir(o.out_dir);
-      });
-      status != kExitOk)
-    return status;
+  const auto load = [&] {
+    formats = split_formats(o.formats);
+    if (!(o.dpi >= 36.0 && o.dpi <= 1200.0)) throw std::invalid_argument("--dpi must be 36 ... 1200");
+    std::vector<fs::path> files(o.inputs.begin(), o.inputs.end());
+    points = load_figure_points(files);
+    if (points.empty()) throw io::OutputError("no data in the input files");
+    make_output_dir(o.out_dir);
+  };
+  if (const int status = check_input(load); status != kExitOk) return status;
   const Built built = build_figures(points, !o.no_titles);
   std::vector<std::string> written;
   try {

@@ -199,7 +199,7 @@ int render(const RenderOptions& o) {
   viewer::SceneOptions scene_options;
   viewer::CameraPreset preset = viewer::CameraPreset::front;
   bool orbit = false;
-  if (const int status = check_input([&] {
+  const auto parse_options = [&] {
     std::tie(width, height) = parse_size(o.size);
     scene_options.color = parse_color(o.color);
     const Slab slab = parse_slab(o.slab);
@@ -222,15 +222,15 @@ int render(const RenderOptions& o) {
     if (!o.mp4.empty() && !ends_with(o.mp4, ".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
     if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
     if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
-  }); status != kExitOk)
-    return status;
+  };
+  if (const int status = check_input(parse_options); status != kExitOk) return status;
 
   const bool from_config = ends_with(o.input, ".toml");
   std::unique_ptr<SnapshotFile> file;
   Spec spec;
   std::vector<double> frame_times;  // the tau of every frame drawn
   std::vector<std::size_t> file_frames;
-  if (const int status = check_input([&] {
+  const auto open_input = [&] {
     if (from_config) {
       // The VACF is not drawn: no waiting times (so that a shortened
       // --set run.time needs no matching vacf.waiting_times); --set wins.
@@ -254,8 +254,8 @@ int render(const RenderOptions& o) {
       }
     }
     make_output_dir(o.out_dir);
-  }); status != kExitOk)
-    return status;
+  };
+  if (const int status = check_input(open_input); status != kExitOk) return status;
 
   std::signal(SIGINT, on_render_signal);
   std::signal(SIGTERM, on_render_signal);

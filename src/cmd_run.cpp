@@ -143,12 +143,11 @@ int check_input(const std::function<void()>& check) {
 
 int run(const RunOptions& options) {
   io::Config config;
-  if (const int status = check_input([&] {
-        config = io::load_config(options.config, options.overrides);
-        io::check_output_writable(options.output);
-      });
-      status != kExitOk)
-    return status;
+  const auto load = [&] {
+    config = io::load_config(options.config, options.overrides);
+    io::check_output_writable(options.output);
+  };
+  if (const int status = check_input(load); status != kExitOk) return status;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
