@@ -2,6 +2,7 @@
 // collision frequency, determinism, and the run protocol.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "granmix/simulation.hpp"
@@ -239,6 +240,24 @@ TEST(Checkpoint, DamagedOrForeignCheckpointIsASpecError) {
   Spec other = spec;
   other.system.particles = 600;
   EXPECT_THROW(Simulation::restore(other, sim.checkpoint()), SpecError);
+}
+
+// A checkpoint of an older state layout is refused by name, never misread.
+TEST(Checkpoint, OlderFormatIsRefusedNamingItsVersion) {
+  Spec spec = test::vibrated_binary(500, 0.9, 34);
+  Simulation sim(spec);
+  std::vector<std::uint8_t> bytes = sim.checkpoint();
+  const std::string current = "granmix-checkpoint-v2";
+  auto at = std::search(bytes.begin(), bytes.end(), current.begin(), current.end());
+  ASSERT_NE(at, bytes.end());
+  at[current.size() - 1] = '1';
+  try {
+    Simulation::restore(spec, bytes);
+    FAIL() << "an older checkpoint was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("granmix-checkpoint-v1 is from another version"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -81,7 +81,10 @@ const Spec& checked(const Spec& spec) {
 }
 }  // namespace
 
-constexpr char kCheckpointMagic[] = "granmix-checkpoint-v1";
+// The version names the engine's state layout: bump it whenever the archived
+// fields change (v2: per-particle plan records, packed cells, calendar-queue
+// nodes and year, the wall part of the TC count).
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v2";
 
 class Driver {
  public:
@@ -270,6 +273,9 @@ class Driver {
   static Model read_header_and_model(Spec& spec, ArchiveReader& in) {
     std::string magic;
     in.get(magic);
+    if (magic.rfind("granmix-checkpoint-", 0) == 0 && magic != kCheckpointMagic)
+      throw std::runtime_error("checkpoint format " + magic + " is from another version of granmix (this one reads " +
+                               kCheckpointMagic + ")");
     if (magic != kCheckpointMagic) throw std::runtime_error("not a granmix checkpoint");
     std::uint64_t particles = 0;
     in.get(particles);
