@@ -101,8 +101,9 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
               last.enskog_cooling_rate);
   if (out.profiles.samples > 0) {
-    std::printf("  profile     T(z) = %.4g exp(-%.4g z), lambda +- %.2g (%llu samples)\n", out.profiles.fit_t0,
-                out.profiles.fit_lambda, out.profiles.fit_lambda_stderr, (unsigned long long)out.profiles.samples);
+    std::printf("  profile     T(z) = %.4g exp(-%.4g z), lambda +- %.2g (%llu samples; error from %zu time blocks)\n",
+                out.profiles.fit_t0, out.profiles.fit_lambda, out.profiles.fit_lambda_stderr,
+                (unsigned long long)out.profiles.samples, out.profiles.fit_lambda_blocks);
   }
   const VacfResult& v = out.vacf;
   for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {

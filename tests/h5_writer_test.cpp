@@ -107,6 +107,7 @@ RunOutput synthetic_run() {
   p.fit_t0 = 6.1;
   p.fit_lambda = 0.3;
   p.fit_lambda_stderr = 0.01;
+  p.fit_lambda_blocks = 10;
   for (int f = 0; f < 2; ++f) {
     Snapshot s;
     s.tau = 50.0 * f;
@@ -215,7 +216,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   EXPECT_EQ(dims_of(f, "/analysis/profiles/density"), (D{3, 2}));
   EXPECT_EQ(dims_of(f, "/analysis/profiles/temperature"), (D{3, 2}));
   EXPECT_EQ(dims_of(f, "/analysis/profiles/temperature_total"), (D{3}));
-  for (const char* a : {"fit_T0", "fit_lambda", "fit_lambda_stderr", "samples", "bin_width"})
+  for (const char* a : {"fit_T0", "fit_lambda", "fit_lambda_stderr", "fit_lambda_blocks", "samples", "bin_width"})
     EXPECT_GT(H5Aexists_by_name(f, "/analysis/profiles", a, H5P_DEFAULT), 0) << a;
 
   EXPECT_EQ(dims_of(f, "/particles/all/position/value"), (D{2, 4, 3}));
@@ -316,6 +317,7 @@ TEST_F(H5WriterTest, RoundTrip) {
   EXPECT_EQ(b.profiles.fit_t0, 6.1);
   EXPECT_EQ(b.profiles.fit_lambda, 0.3);
   EXPECT_EQ(b.profiles.fit_lambda_stderr, 0.01);
+  EXPECT_EQ(b.profiles.fit_lambda_blocks, 10u);
   ASSERT_EQ(b.snapshots.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(b.snapshots[k].tau, a.snapshots[k].tau);

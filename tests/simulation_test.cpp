@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "granmix/simulation.hpp"
 #include "granmix/theory.hpp"
@@ -304,6 +306,38 @@ TEST(HeightProfiles, DensityIntegratesToTheNumberDensityAndTheFitIsFinite) {
   EXPECT_NEAR(total / box[2], spec.system.number_density, 1e-12);
   EXPECT_TRUE(std::isfinite(p.fit_lambda));
   EXPECT_GT(p.fit_t0, 0.0);
+}
+
+// The error of lambda comes from 10 time blocks of the second half. It must
+// describe the scatter of lambda between independent runs: over 6 seeds the
+// run-to-run standard deviation and the mean block error agree within a
+// factor of 3 (a regression error over the correlated bins of one profile
+// would not have to).
+TEST(HeightProfiles, TheFitErrorFromTimeBlocksMatchesTheScatterBetweenRuns) {
+  std::vector<double> lambda, error;
+  for (std::uint64_t seed : {21, 22, 23, 24, 25, 26}) {
+    Spec spec = test::vibrated_binary(2000, 0.9, seed);
+    spec.run.time = 400.0;
+    spec.run.profile_bins = 16;
+    Simulation sim(spec);
+    sim.advance_to(1e9);
+    const HeightProfiles p = sim.height_profiles();
+    ASSERT_EQ(p.fit_lambda_blocks, 10u);
+    ASSERT_GT(p.fit_lambda_stderr, 0.0);
+    lambda.push_back(p.fit_lambda);
+    error.push_back(p.fit_lambda_stderr);
+  }
+  double mean = 0.0, mean_error = 0.0;
+  for (std::size_t k = 0; k < lambda.size(); ++k) {
+    mean += lambda[k] / lambda.size();
+    mean_error += error[k] / error.size();
+  }
+  double var = 0.0;
+  for (double x : lambda) var += (x - mean) * (x - mean) / (lambda.size() - 1);
+  const double scatter = std::sqrt(var);
+  std::printf("lambda over seeds: mean %.4g, run-to-run sd %.3g, mean block error %.3g\n", mean, scatter, mean_error);
+  EXPECT_LT(mean_error, 3.0 * scatter);
+  EXPECT_GT(mean_error, scatter / 3.0);
 }
 
 }  // namespace

@@ -38,6 +38,8 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
     bin_width_ = model.box[2] / static_cast<double>(bins_);
     profile_count_.assign(bins_ * s, 0.0);
     profile_mv2_.assign(bins_ * s, 0.0);
+    block_count_.assign(kProfileBlocks * bins_ * s, 0.0);
+    block_mv2_.assign(kProfileBlocks * bins_ * s, 0.0);
   }
 }
 
@@ -54,7 +56,7 @@ void Sampler::sample(const Engine& engine, double tau) {
   }
   samples_.push_back(std::move(sample));
   update_vacf(engine, tau);
-  if (model_.vibrated && tau >= 0.5 * run_.time) accumulate_profiles(engine);
+  if (model_.vibrated && tau >= 0.5 * run_.time) accumulate_profiles(engine, tau);
 }
 
 Sample Sampler::measure(const Engine& engine, double tau) const {
@@ -184,19 +186,54 @@ VacfResult Sampler::vacf() const {
   return out;
 }
 
-void Sampler::accumulate_profiles(const Engine& engine) {
+void Sampler::accumulate_profiles(const Engine& engine, double tau) {
   const std::size_t s = model_.species;
   const double t = engine.now();
+  const double half = 0.5 * run_.time;
+  const auto block = static_cast<std::size_t>(std::clamp(
+      std::floor((tau - half) / half * static_cast<double>(kProfileBlocks)), 0.0, kProfileBlocks - 1.0));
+  double* block_count = &block_count_[block * bins_ * s];
+  double* block_mv2 = &block_mv2_[block * bins_ * s];
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
     double r[3], v[3];
     engine.state_at(i, t, r, v);
     const long bin = std::clamp(static_cast<long>(std::floor(r[2] / bin_width_)), 0L, static_cast<long>(bins_) - 1);
     const std::uint8_t a = engine.species(i);
+    const double mv2 = model_.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     profile_count_[bin * s + a] += 1.0;
-    profile_mv2_[bin * s + a] += model_.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    profile_mv2_[bin * s + a] += mv2;
+    block_count[bin * s + a] += 1.0;
+    block_mv2[bin * s + a] += mv2;
   }
   ++profile_samples_;
 }
+
+namespace {
+
+// The fit of ln T(z) = ln T0 - lambda z to one accumulated profile (count and
+// sum of m v^2 per [bin][species]), weighted by the particles per bin, over
+// the bins with particles; false with fewer than three such bins.
+bool fit_temperature_profile(const double* count, const double* mv2, std::size_t bins, std::size_t species,
+                             double bin_width, LineFit& fit) {
+  std::vector<double> z, log_t, weight;
+  for (std::size_t b = 0; b < bins; ++b) {
+    double n = 0.0, sum = 0.0;
+    for (std::size_t a = 0; a < species; ++a) {
+      n += count[b * species + a];
+      sum += mv2[b * species + a];
+    }
+    if (n > 0.0 && sum > 0.0) {
+      z.push_back((static_cast<double>(b) + 0.5) * bin_width);
+      log_t.push_back(std::log(sum / (3.0 * n)));
+      weight.push_back(n);
+    }
+  }
+  if (z.size() < 3) return false;
+  fit = fit_line(z, log_t, weight);  // distinct bin centres: never degenerate
+  return true;
+}
+
+}  // namespace
 
 HeightProfiles Sampler::profiles() const {
   const std::size_t s = model_.species;
@@ -209,8 +246,6 @@ HeightProfiles Sampler::profiles() const {
   p.density.assign(bins_ * s, 0.0);
   p.temperature.assign(bins_ * s, kNaN);
   p.temperature_total.assign(bins_, kNaN);
-  // weighted least squares of ln T = ln T0 - lambda z, weight = particles in the bin
-  std::vector<double> fit_z, fit_y, fit_w;
   for (std::size_t b = 0; b < bins_; ++b) {
     p.z[b] = (static_cast<double>(b) + 0.5) * bin_width_;
     double count = 0.0, mv2 = 0.0;
@@ -221,22 +256,30 @@ HeightProfiles Sampler::profiles() const {
       count += c;
       mv2 += profile_mv2_[b * s + a];
     }
-    if (count > 0) {
-      p.temperature_total[b] = mv2 / (3.0 * count);
-      if (p.temperature_total[b] > 0.0) {
-        fit_z.push_back(p.z[b]);
-        fit_y.push_back(std::log(p.temperature_total[b]));
-        fit_w.push_back(count);
-      }
-    }
+    if (count > 0) p.temperature_total[b] = mv2 / (3.0 * count);
   }
-  if (fit_z.size() >= 3) {
-    const LineFit f = fit_line(fit_z, fit_y, fit_w);  // distinct bin centres: never degenerate
-    p.fit_lambda = -f.slope;
-    p.fit_t0 = std::exp(f.intercept);
-    // the weights are counts, not inverse variances: scale by the residual variance
-    const double dof = static_cast<double>(f.points) - 2.0;
-    p.fit_lambda_stderr = std::sqrt(f.chi2 / dof) * f.slope_error;
+  LineFit fit;
+  if (fit_temperature_profile(profile_count_.data(), profile_mv2_.data(), bins_, s, bin_width_, fit)) {
+    p.fit_lambda = -fit.slope;
+    p.fit_t0 = std::exp(fit.intercept);
+  }
+  // the error from the spread of the blocks' own fits
+  std::vector<double> lambdas;
+  for (std::size_t k = 0; k < kProfileBlocks; ++k) {
+    const std::size_t at = k * bins_ * s;
+    if (fit_temperature_profile(&block_count_[at], &block_mv2_[at], bins_, s, bin_width_, fit))
+      lambdas.push_back(-fit.slope);
+  }
+  p.fit_lambda_stderr = kNaN;
+  p.fit_lambda_blocks = lambdas.size();
+  if (lambdas.size() >= 2) {
+    double mean = 0.0;
+    for (double x : lambdas) mean += x;
+    mean /= static_cast<double>(lambdas.size());
+    double var = 0.0;
+    for (double x : lambdas) var += (x - mean) * (x - mean);
+    var /= static_cast<double>(lambdas.size() - 1);
+    p.fit_lambda_stderr = std::sqrt(var / static_cast<double>(lambdas.size()));
   }
   return p;
 }
@@ -271,6 +314,8 @@ void Sampler::transfer_state(Archive& a) {
   a.field(profile_count_);
   a.field(profile_mv2_);
   a.field(profile_samples_);
+  a.field(block_count_);
+  a.field(block_mv2_);
 }
 
 void Sampler::save(ArchiveWriter& out) const { const_cast<Sampler*>(this)->transfer_state(out); }

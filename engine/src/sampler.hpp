@@ -34,7 +34,7 @@ class Sampler {
   void transfer_state(Archive& a);
   Sample measure(const Engine& engine, double tau) const;
   void update_vacf(const Engine& engine, double tau);
-  void accumulate_profiles(const Engine& engine);
+  void accumulate_profiles(const Engine& engine, double tau);
 
   // One time origin of the VACF: velocities at tau_origin, kept as float
   // (12 bytes a particle; the correlation is an average over many particles).
@@ -59,6 +59,12 @@ class Sampler {
   std::vector<double> profile_count_;  // [bin][a]
   std::vector<double> profile_mv2_;    // [bin][a]
   std::uint64_t profile_samples_ = 0;
+  // The error of the T(z) fit: the second half is cut into time blocks, each
+  // accumulated and fitted on its own; the error is their spread / sqrt(blocks)
+  // (bins of one profile are correlated, so a regression error would not do).
+  static constexpr std::size_t kProfileBlocks = 10;
+  std::vector<double> block_count_;    // [block][bin][a]
+  std::vector<double> block_mv2_;      // [block][bin][a]
 };
 
 

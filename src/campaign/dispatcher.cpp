@@ -91,9 +91,10 @@ void Dispatcher::finished_on(std::size_t run, const RunResult& result, int rank)
       ++summary_.done;
       summary_.run_seconds += result.wall_seconds;
       std::snprintf(buf, sizeof buf, "%.3g", result.collisions_per_second);
-      std::string line = "[" + std::to_string(summary_.done) + "/" + std::to_string(summary_.total) + "] " + name +
-                         " done in " + cli::format_duration(result.wall_seconds) + ", " + buf + " collisions/s" +
-                         where;
+      // (starting from a std::string: GCC 12 gives a false -Wrestrict for a literal + string)
+      std::string line = std::string("[") + std::to_string(summary_.done) + "/" + std::to_string(summary_.total) +
+                         "] " + name + " done in " + cli::format_duration(result.wall_seconds) + ", " + buf +
+                         " collisions/s" + where;
       if (result.resumed) {
         std::snprintf(buf, sizeof buf, "%g", result.resumed_at_tau);
         line += std::string(", resumed from its checkpoint at tau = ") + buf;

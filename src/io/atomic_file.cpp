@@ -19,7 +19,9 @@ fs::path directory_of(const fs::path& p) {
   return dir.empty() ? fs::path(".") : dir;
 }
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+// (Appending to a std::string, not prepending a literal: GCC 12 warns about
+// the latter with a false -Wrestrict, GCC bug 105329.)
+std::string quoted(const fs::path& p) { return std::string("'").append(p.string()).append("'"); }
 
 }  // namespace
 

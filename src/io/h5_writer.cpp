@@ -245,6 +245,7 @@ class RunWriter {
     write_attr<double>(g, "fit_T0", p.fit_t0);
     write_attr<double>(g, "fit_lambda", p.fit_lambda);
     write_attr<double>(g, "fit_lambda_stderr", p.fit_lambda_stderr);
+    write_attr<std::uint64_t>(g, "fit_lambda_blocks", p.fit_lambda_blocks);
   }
 
   std::vector<std::string> boundary_names() const {
@@ -468,6 +469,8 @@ HeightProfiles read_profiles(const fs::path& file) {
   p.fit_t0 = read_attr<double>(g, "fit_T0");
   p.fit_lambda = read_attr<double>(g, "fit_lambda");
   p.fit_lambda_stderr = read_attr<double>(g, "fit_lambda_stderr");
+  if (H5Aexists(g, "fit_lambda_blocks") > 0)  // files of the first session: a regression error, no blocks
+    p.fit_lambda_blocks = read_attr<std::uint64_t>(g, "fit_lambda_blocks");
   return p;
 }
 

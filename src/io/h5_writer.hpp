@@ -20,7 +20,7 @@
 //     normalized [W][K][S], origins [W], paper_form [W][K][S] when computed}
 //   /analysis/profiles/{z [B], density [B][S], temperature [B][S],
 //     temperature_total [B]}; attrs bin_width, samples, fit_T0, fit_lambda,
-//     fit_lambda_stderr
+//     fit_lambda_stderr (from fit_lambda_blocks time blocks), fit_lambda_blocks
 //   /particles/all (only with snapshots)
 //     box                      attrs dimension = 3, boundary = ["periodic",
 //                              "periodic", "none"] (vibrated) or all

@@ -1144,7 +1144,7 @@ std::vector<Row> case6_rows(const VibratedSet& vib, const Params& P) {
     b.check = info();
     b.note = "decay length 1/λ = " + fmt("%.3g", 1.0 / l.mean) + " σ (box height " +
              fmt("%.3g", std::cbrt(static_cast<double>(P.vib_particles) / 0.02)) + "); engine's own fit λ = " +
-             fmt("%.4g ± %.2g", r09->engine_lambda, r09->engine_lambda_err) + " (regression error), T0 = " +
+             fmt("%.4g ± %.2g", r09->engine_lambda, r09->engine_lambda_err) + " (its block error), T0 = " +
              fmt("%.4g", r09->T_bottom) + "; " + std::to_string(r09->bins_used) + " bins fitted";
     rows.push_back(b);
   }

@@ -62,10 +62,15 @@ struct HeightProfiles {
   std::vector<double> temperature;  // [bin * S + species], T_a(z), time average
   std::vector<double> temperature_total;  // [bin], number-weighted mean of T_a
   std::uint64_t samples = 0;
-  // Least-squares fit of ln T(z) = ln T0 - lambda z over the populated bins.
+  // Least-squares fit of ln T(z) = ln T0 - lambda z over the populated bins
+  // (weights: particles per bin). The error is the standard error of lambda
+  // over fit_lambda_blocks time blocks of the second half, each fitted on its
+  // own (NaN with fewer than two); blocks shorter than the profile's
+  // correlation time underestimate it (docs/model.md).
   double fit_t0 = 0.0;
   double fit_lambda = 0.0;
   double fit_lambda_stderr = 0.0;
+  std::size_t fit_lambda_blocks = 0;
 };
 
 // Two-time velocity autocorrelation per species.
