@@ -7,7 +7,7 @@ add_library(granmix_engine
   src/sampler.cpp
   src/event_queue.cpp
   src/theory.cpp
-  src/fit.cpp
+  src/statistics.cpp
 )
 target_include_directories(granmix_engine
   PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include

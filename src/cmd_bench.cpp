@@ -46,7 +46,7 @@ Spec paper_state_point(std::size_t particles, const BenchOptions& o) {
 
 }  // namespace
 
-// One timed window of `events` events; the rates and what the window did.
+// One timed window of `events` events: how long it took and what it did.
 struct Window {
   double seconds, collisions, events, crossings;
 };

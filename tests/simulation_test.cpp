@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "granmix/simulation.hpp"
+#include "granmix/statistics.hpp"
 #include "granmix/theory.hpp"
 #include "test_support.hpp"
 
@@ -327,15 +328,11 @@ TEST(HeightProfiles, TheFitErrorFromTimeBlocksMatchesTheScatterBetweenRuns) {
     lambda.push_back(p.fit_lambda);
     error.push_back(p.fit_lambda_stderr);
   }
-  double mean = 0.0, mean_error = 0.0;
-  for (std::size_t k = 0; k < lambda.size(); ++k) {
-    mean += lambda[k] / lambda.size();
-    mean_error += error[k] / error.size();
-  }
-  double var = 0.0;
-  for (double x : lambda) var += (x - mean) * (x - mean) / (lambda.size() - 1);
-  const double scatter = std::sqrt(var);
-  std::printf("lambda over seeds: mean %.4g, run-to-run sd %.3g, mean block error %.3g\n", mean, scatter, mean_error);
+  const Estimate over_seeds = mean_and_error(lambda);
+  const double scatter = over_seeds.error * std::sqrt(static_cast<double>(lambda.size()));  // run-to-run sd
+  const double mean_error = mean_and_error(error).mean;
+  std::printf("lambda over seeds: mean %.4g, run-to-run sd %.3g, mean block error %.3g\n", over_seeds.mean, scatter,
+              mean_error);
   EXPECT_LT(mean_error, 3.0 * scatter);
   EXPECT_GT(mean_error, scatter / 3.0);
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "granmix/simulation.hpp"
+#include "granmix/statistics.hpp"
 #include "test_support.hpp"
 
 namespace granmix {
@@ -61,20 +62,6 @@ TEST(TcModel, WithoutItTheSameRunStallsInInelasticCollapse) {
 // measured physics. One run is chaotic, so each tc is run over several seeds
 // and the means (energy and temperature ratio over the second half) must agree
 // within three combined standard errors, which are themselves small.
-struct MeanAndError {
-  double mean, error;
-};
-
-MeanAndError over_seeds(const std::vector<double>& values) {
-  double mean = 0.0;
-  for (double v : values) mean += v;
-  mean /= static_cast<double>(values.size());
-  double var = 0.0;
-  for (double v : values) var += (v - mean) * (v - mean);
-  var /= static_cast<double>(values.size() - 1);
-  return {mean, std::sqrt(var / static_cast<double>(values.size()))};
-}
-
 TEST(TcModel, HalvingTcDoesNotChangeTheObservables) {
   auto run = [](double tc, std::uint64_t seed) {
     Spec spec = test::vibrated_binary(3000, 0.85, seed);
@@ -101,8 +88,8 @@ TEST(TcModel, HalvingTcDoesNotChangeTheObservables) {
       ratio[k].push_back(r);
     }
   }
-  const MeanAndError e1 = over_seeds(energy[0]), e2 = over_seeds(energy[1]);
-  const MeanAndError r1 = over_seeds(ratio[0]), r2 = over_seeds(ratio[1]);
+  const Estimate e1 = mean_and_error(energy[0]), e2 = mean_and_error(energy[1]);
+  const Estimate r1 = mean_and_error(ratio[0]), r2 = mean_and_error(ratio[1]);
   EXPECT_LT(std::abs(e1.mean - e2.mean), 3.0 * std::hypot(e1.error, e2.error));
   EXPECT_LT(std::abs(r1.mean - r2.mean), 3.0 * std::hypot(r1.error, r2.error));
   EXPECT_LT(r1.error / r1.mean, 0.02);  // the comparison is sharp enough to mean something

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "granmix/fit.hpp"
+#include "granmix/statistics.hpp"
 #include "granmix/theory.hpp"
 #include "initial_state.hpp"
 
@@ -270,17 +270,8 @@ HeightProfiles Sampler::profiles() const {
     if (fit_temperature_profile(&block_count_[at], &block_mv2_[at], bins_, s, bin_width_, fit))
       lambdas.push_back(-fit.slope);
   }
-  p.fit_lambda_stderr = kNaN;
+  p.fit_lambda_stderr = mean_and_error(lambdas).error;  // NaN with fewer than two blocks
   p.fit_lambda_blocks = lambdas.size();
-  if (lambdas.size() >= 2) {
-    double mean = 0.0;
-    for (double x : lambdas) mean += x;
-    mean /= static_cast<double>(lambdas.size());
-    double var = 0.0;
-    for (double x : lambdas) var += (x - mean) * (x - mean);
-    var /= static_cast<double>(lambdas.size() - 1);
-    p.fit_lambda_stderr = std::sqrt(var / static_cast<double>(lambdas.size()));
-  }
   return p;
 }
 

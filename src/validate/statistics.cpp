@@ -17,27 +17,6 @@ void require(bool ok, const char* what) {
 }
 }  // namespace
 
-Estimate mean_and_error(const std::vector<double>& values) {
-  Estimate e;
-  e.pieces = values.size();
-  if (values.empty()) {
-    e.mean = e.error = kNaN;
-    return e;
-  }
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  e.mean = sum / static_cast<double>(values.size());
-  if (values.size() < 2) {
-    e.error = kNaN;
-    return e;
-  }
-  double ss = 0.0;
-  for (double v : values) ss += (v - e.mean) * (v - e.mean);
-  const double n = static_cast<double>(values.size());
-  e.error = std::sqrt(ss / (n - 1.0) / n);
-  return e;
-}
-
 Estimate block_average(const std::vector<double>& series, std::size_t blocks) {
   require(blocks >= 2, "block_average needs at least 2 blocks");
   require(series.size() >= blocks, "block_average needs at least one value per block");

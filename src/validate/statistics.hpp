@@ -7,21 +7,14 @@
 #include <cstddef>
 #include <vector>
 
-#include "granmix/fit.hpp"
+#include "granmix/statistics.hpp"
 
 namespace granmix::validation::stats {
 
-// A mean and its standard error, with the number of independent pieces
-// (blocks or replicas) the error was estimated from.
-struct Estimate {
-  double mean = 0.0;
-  double error = 0.0;  // standard error of the mean; NaN with fewer than 2 pieces
-  std::size_t pieces = 0;
-};
-
-// Mean and standard error sd/sqrt(n) of values taken as independent
-// (replicas with different seeds, or blocks longer than the correlation time).
-Estimate mean_and_error(const std::vector<double>& values);
+// The mean with its standard error and the straight-line fit are the
+// engine's (granmix/statistics.hpp), shared with its observables.
+using granmix::Estimate;
+using granmix::mean_and_error;
 
 // Splits a time series into `blocks` contiguous blocks of equal length (the
 // last n % blocks points are dropped), averages each, and returns the mean of
@@ -86,8 +79,6 @@ GofResult ks_normal(std::vector<double> x, double mean, double sd);
 // Fits and integrals
 // ---------------------------------------------------------------------------
 
-// The straight-line fit is the engine's (granmix/fit.hpp), shared with the
-// T(z) profile fit.
 using granmix::LineFit;
 using granmix::fit_line;
 

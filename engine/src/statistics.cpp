@@ -1,6 +1,7 @@
-#include "granmix/fit.hpp"
+#include "granmix/statistics.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,29 @@ namespace {
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("granmix::fit_line: ") + what);
 }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
+
+Estimate mean_and_error(const std::vector<double>& values) {
+  Estimate e;
+  e.pieces = values.size();
+  if (values.empty()) {
+    e.mean = e.error = kNaN;
+    return e;
+  }
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  e.mean = sum / static_cast<double>(values.size());
+  if (values.size() < 2) {
+    e.error = kNaN;
+    return e;
+  }
+  double ss = 0.0;
+  for (double v : values) ss += (v - e.mean) * (v - e.mean);
+  const double n = static_cast<double>(values.size());
+  e.error = std::sqrt(ss / (n - 1.0) / n);
+  return e;
+}
 
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w) {
   require(x.size() == y.size() && x.size() == w.size(), "needs equal sizes");
