@@ -13,6 +13,7 @@ granmix_test(engine_tests
   collision_rules_test.cpp
   motion_test.cpp
   event_queue_test.cpp
+  cell_grid_test.cpp
   simulation_test.cpp
   plate_test.cpp
   tc_model_test.cpp

@@ -283,10 +283,10 @@ TEST(Checkpoint, OlderFormatIsRefusedNamingItsVersion) {
   Spec spec = test::vibrated_binary(500, 0.9, 34);
   Simulation sim(spec);
   std::vector<std::uint8_t> bytes = sim.checkpoint();
-  const std::string current = "granmix-checkpoint-v3";
+  const std::string current = "granmix-checkpoint-v4";
   auto at = std::search(bytes.begin(), bytes.end(), current.begin(), current.end());
   ASSERT_NE(at, bytes.end());
-  for (char older : {'1', '2'}) {
+  for (char older : {'1', '2', '3'}) {
     at[current.size() - 1] = older;
     try {
       Simulation::restore(spec, bytes);

@@ -1,5 +1,5 @@
 // The neighbour grid: the box cut into cells at least one diameter wide, each
-// holding a doubly linked list of its particles. A particle can only touch
+// holding a singly linked list of its particles. A particle can only touch
 // particles in its own and the 26 adjacent cells; when it crosses into a new
 // cell, only the 9 cells of the far face are new.
 //
@@ -51,7 +51,6 @@ class CellGrid {
     for (int d = 0; d < 3; ++d) tabulate(d);
     head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], kEmpty);
     next_.assign(particles, kEmpty);
-    prev_.assign(particles, kEmpty);
   }
 
   static Cell pack(int x, int y, int z) {
@@ -88,26 +87,24 @@ class CellGrid {
 
   void insert(std::uint32_t i, Cell cell) {
     const std::uint32_t at = index(cell);
-    const std::int32_t first = head_[at];
-    next_[i] = first;
-    prev_[i] = kEmpty;
-    if (first != kEmpty) prev_[first] = static_cast<std::int32_t>(i);
+    next_[i] = head_[at];
     head_[at] = static_cast<std::int32_t>(i);
   }
+  // A cell holds about one particle at the default edge, so finding the
+  // predecessor by walking from the head touches fewer cache lines than a
+  // back link would (the back links of both list neighbours).
   void remove(std::uint32_t i, Cell cell) {
-    const std::int32_t p = prev_[i], n = next_[i];
-    if (p != kEmpty) next_[p] = n; else head_[index(cell)] = n;
-    if (n != kEmpty) prev_[n] = p;
+    std::int32_t* link = &head_[index(cell)];
+    while (*link != static_cast<std::int32_t>(i)) link = &next_[static_cast<std::uint32_t>(*link)];
+    *link = next_[i];
   }
   void save(ArchiveWriter& out) const {
     out.put(head_);
     out.put(next_);
-    out.put(prev_);
   }
   void load(ArchiveReader& in) {
     in.get(head_);
     in.get(next_);
-    in.get(prev_);
   }
   void clear() { std::fill(head_.begin(), head_.end(), kEmpty); }
   std::int32_t first(std::uint32_t cell_index) const { return head_[cell_index]; }
@@ -121,7 +118,7 @@ class CellGrid {
   bool periodic(int axis) const { return periodic_[axis]; }
   std::size_t cells() const { return head_.size(); }
   std::size_t memory_bytes() const {
-    return (head_.capacity() + next_.capacity() + prev_.capacity()) * sizeof(std::int32_t);
+    return (head_.capacity() + next_.capacity()) * sizeof(std::int32_t);
   }
 
  private:
@@ -157,7 +154,7 @@ class CellGrid {
   std::array<int, 3> stride_{1, 1, 1};
   std::array<std::vector<double>, 3> faces_;
   std::array<std::vector<Step>, 3> steps_;
-  std::vector<std::int32_t> head_, next_, prev_;
+  std::vector<std::int32_t> head_, next_;
 };
 
 }  // namespace granmix

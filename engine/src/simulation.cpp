@@ -84,8 +84,9 @@ const Spec& checked(const Spec& spec) {
 // The version names the engine's state layout: bump it whenever the archived
 // fields change (v2: per-particle plan records, packed cells, calendar-queue
 // nodes and year, the wall part of the TC count; v3: the event kind in the
-// queue entry's tag, the plan record reduced to the pair candidate).
-constexpr char kCheckpointMagic[] = "granmix-checkpoint-v3";
+// queue entry's tag, the plan record reduced to the pair candidate; v4: the
+// cell lists singly linked).
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v4";
 
 class Driver {
  public:
