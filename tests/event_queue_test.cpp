@@ -33,6 +33,29 @@ TEST_P(EventQueueTest, TopIsTheMinimumAfterRandomUpdates) {
   }
 }
 
+// Entries far beyond the calendar's year (a fifth of them, 1000 times
+// later than the rest) wait in its overflow list; moving them from there,
+// earlier or later, must keep the minimum right.
+TEST_P(EventQueueTest, TopIsTheMinimumWithFarFutureEntriesMoved) {
+  auto q = make_event_queue(GetParam());
+  const std::size_t n = 1000;
+  q->reset(n);
+  std::vector<double> times(n, std::numeric_limits<double>::infinity());
+  Random rng(5);
+  double now = 0.0;
+  for (int step = 0; step < 20000; ++step) {
+    const std::uint32_t top = q->top();
+    now = q->top_time() == std::numeric_limits<double>::infinity() ? now : q->top_time();
+    const std::uint32_t id = step % 2 == 0 ? static_cast<std::uint32_t>(rng.uniform() * n) : top;
+    const double scale = rng.uniform() < 0.2 ? 1e4 : 10.0;
+    times[id] = now + rng.uniform() * scale;
+    q->update(id, times[id]);
+    const double expected = *std::min_element(times.begin(), times.end());
+    ASSERT_EQ(q->top_time(), expected) << "step " << step;
+    ASSERT_EQ(times[q->top()], expected);
+  }
+}
+
 TEST_P(EventQueueTest, TheTopEntryCarriesTheTagItWasGivenLast) {
   auto q = make_event_queue(GetParam());
   q->reset(100);

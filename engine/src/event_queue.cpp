@@ -92,21 +92,29 @@ void CalendarQueue::reset(std::size_t n) {
 }
 
 void CalendarQueue::push(std::uint32_t id, std::int32_t list) const {
-  const std::int32_t first = head_[list];
   Node& node = node_[id];
+  const std::int32_t first = head_[list];
   node.next = first;
-  node.prev = kNone;
   node.list = list;
-  if (first != kNone) node_[first].prev = static_cast<std::int32_t>(id);
+  if (list == overflow_list()) {
+    node.prev = kNone;
+    if (first != kNone) node_[first].prev = static_cast<std::int32_t>(id);
+  }
   head_[list] = static_cast<std::int32_t>(id);
 }
 
 void CalendarQueue::remove(std::uint32_t id) {
   Node& node = node_[id];
   if (node.list == kNone) return;
-  const std::int32_t p = node.prev, n = node.next;
-  if (p != kNone) node_[p].next = n; else head_[node.list] = n;
-  if (n != kNone) node_[n].prev = p;
+  if (node.list == overflow_list()) {
+    const std::int32_t p = node.prev, n = node.next;
+    if (p != kNone) node_[p].next = n; else head_[node.list] = n;
+    if (n != kNone) node_[n].prev = p;
+  } else {
+    std::int32_t* link = &head_[node.list];
+    while (*link != static_cast<std::int32_t>(id)) link = &node_[*link].next;
+    *link = node.next;
+  }
   node.list = kNone;
   --finite_;
 }
@@ -124,7 +132,7 @@ void CalendarQueue::insert(std::uint32_t id) {
   if (d < year_end_) {
     push(id, static_cast<std::int32_t>(d & static_cast<std::int64_t>(mask_)));
   } else {
-    push(id, static_cast<std::int32_t>(mask_ + 1));
+    push(id, overflow_list());
     overflow_min_day_ = std::min(overflow_min_day_, d);
   }
 }
@@ -146,7 +154,7 @@ void CalendarQueue::update(std::uint32_t id, double time, std::uint8_t tag) {
 // their buckets. Each overflow event is looked at once a year, not at every
 // step of the current day (which made the overflow list a hot spot).
 void CalendarQueue::pull_overflow() const {
-  const auto overflow = static_cast<std::int32_t>(mask_ + 1);
+  const std::int32_t overflow = overflow_list();
   std::int32_t j = head_[overflow];
   head_[overflow] = kNone;
   overflow_min_day_ = std::numeric_limits<std::int64_t>::max();

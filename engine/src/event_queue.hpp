@@ -85,7 +85,10 @@ class HeapQueue final : public EventQueue {
 // MD, G. Paul, J. Comput. Phys. 221, 615 (2007)): time is cut into "days" of
 // a fixed width, a ring of at least 2N buckets holds one "year" of days, and events
 // beyond the year wait in an overflow list, pulled into the buckets once at
-// the start of each year. Insert and remove are O(1) (doubly linked lists);
+// the start of each year. Insert is O(1); remove walks its bucket's short
+// list from the head (a bucket holds about two events, so this touches fewer
+// cache lines than back links, which cost a write to each list neighbour),
+// and unlinks from the overflow list, which can be long, by its back links;
 // the minimum is found by walking from the current day to the first non-empty
 // bucket and scanning it. When scans get long or many empty days are walked,
 // the day width is re-estimated from the head of the queue (about two events
@@ -106,10 +109,11 @@ class CalendarQueue final : public EventQueue {
  private:
   static constexpr std::int32_t kNone = -1;
   // One entry's time and links together: an update touches one cache line
-  // of its own (and one of each list neighbour).
+  // of its own (and those of the entries before it in its bucket).
   struct Node {
     double time;
-    std::int32_t next, prev;
+    std::int32_t next;
+    std::int32_t prev;  // kept in the overflow list only
     std::int32_t list;  // bucket, overflow (= buckets), or kNone
     std::uint8_t tag;
   };
@@ -127,6 +131,7 @@ class CalendarQueue final : public EventQueue {
   void insert(std::uint32_t id);
   void remove(std::uint32_t id);
   void push(std::uint32_t id, std::int32_t list) const;
+  std::int32_t overflow_list() const { return static_cast<std::int32_t>(mask_ + 1); }
   void find_top() const;
   void pull_overflow() const;
   void rebuild(double width, double earliest) const;
