@@ -11,16 +11,17 @@
 
 namespace granmix {
 
-namespace {
-
-// Shortest text that reads back as the same double ("0.9", "1e-05").
-std::string num(double x) {
+std::string shortest_text(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, res.ptr);
 }
+
+namespace {
+
+std::string num(double x) { return shortest_text(x); }
 
 // Rounded to 12 significant digits: for derived values such as sums, where
 // 0.30000000000000004 would only distract.

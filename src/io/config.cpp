@@ -125,13 +125,7 @@ std::string suggest_section(std::string_view name) {
 // ---------------------------------------------------------------------------
 // Text helpers.
 
-std::string num(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+std::string num(double x) { return shortest_text(x); }
 
 // A TOML float literal: shortest round-trip digits, always with '.' or 'e'.
 std::string toml_float(double x) {

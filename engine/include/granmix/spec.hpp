@@ -87,6 +87,10 @@ Spec default_binary_spec();
 // (the paper's rule for unlike pairs).
 std::vector<double> restitution_from_like(const std::vector<double>& like);
 
+// The shortest text that reads back as the same double ("0.9", "1e-05",
+// "nan", "inf"): for messages that quote a value and for written configs.
+std::string shortest_text(double x);
+
 // Every problem with the spec, one readable sentence each, naming the field
 // ("system.particles must be at least 1, got 0"). Empty when the spec is valid.
 std::vector<std::string> validate(const Spec& spec);
