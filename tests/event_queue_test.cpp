@@ -12,48 +12,40 @@ namespace {
 
 class EventQueueTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(EventQueueTest, TopIsTheMinimumAfterRandomUpdates) {
-  auto q = make_event_queue(GetParam());
+// As in the engine: pop the earliest and move it later; every
+// `other_every`-th step move a random entry instead (earlier or later). A
+// fraction `far` of the new times is drawn 1000 times wider. After every
+// update the top must be the brute-force minimum.
+void expect_minimum_under_random_updates(EventQueue& q, std::uint64_t seed, int other_every, double far) {
   const std::size_t n = 1000;
-  q->reset(n);
+  q.reset(n);
   std::vector<double> times(n, std::numeric_limits<double>::infinity());
-  Random rng(3);
+  Random rng(seed);
   double now = 0.0;
   for (int step = 0; step < 20000; ++step) {
-    // as in the engine: pop the earliest, move it later; now and then move another earlier
-    const std::uint32_t top = q->top();
-    now = q->top_time() == std::numeric_limits<double>::infinity() ? now : q->top_time();
-    const std::uint32_t id = step % 3 == 0 ? static_cast<std::uint32_t>(rng.uniform() * n) : top;
-    times[id] = now + rng.uniform() * 10.0;
-    q->update(id, times[id]);
+    const std::uint32_t top = q.top();
+    now = q.top_time() == std::numeric_limits<double>::infinity() ? now : q.top_time();
+    const std::uint32_t id = step % other_every == 0 ? static_cast<std::uint32_t>(rng.uniform() * n) : top;
+    const double width = rng.uniform() < far ? 1e4 : 10.0;
+    times[id] = now + rng.uniform() * width;
+    q.update(id, times[id]);
     const double expected = *std::min_element(times.begin(), times.end());
-    ASSERT_EQ(q->top_time(), expected) << "step " << step;
-    ASSERT_EQ(times[q->top()], expected);
-    ASSERT_EQ(q->time_of(id), times[id]);
+    ASSERT_EQ(q.top_time(), expected) << "step " << step;
+    ASSERT_EQ(times[q.top()], expected);
+    ASSERT_EQ(q.time_of(id), times[id]);
   }
 }
 
-// Entries far beyond the calendar's year (a fifth of them, 1000 times
-// later than the rest) wait in its overflow list; moving them from there,
-// earlier or later, must keep the minimum right.
+TEST_P(EventQueueTest, TopIsTheMinimumAfterRandomUpdates) {
+  auto q = make_event_queue(GetParam());
+  expect_minimum_under_random_updates(*q, 3, 3, 0.0);
+}
+
+// Entries far beyond the calendar's year wait in its overflow list; moving
+// them from there, earlier or later, must keep the minimum right.
 TEST_P(EventQueueTest, TopIsTheMinimumWithFarFutureEntriesMoved) {
   auto q = make_event_queue(GetParam());
-  const std::size_t n = 1000;
-  q->reset(n);
-  std::vector<double> times(n, std::numeric_limits<double>::infinity());
-  Random rng(5);
-  double now = 0.0;
-  for (int step = 0; step < 20000; ++step) {
-    const std::uint32_t top = q->top();
-    now = q->top_time() == std::numeric_limits<double>::infinity() ? now : q->top_time();
-    const std::uint32_t id = step % 2 == 0 ? static_cast<std::uint32_t>(rng.uniform() * n) : top;
-    const double scale = rng.uniform() < 0.2 ? 1e4 : 10.0;
-    times[id] = now + rng.uniform() * scale;
-    q->update(id, times[id]);
-    const double expected = *std::min_element(times.begin(), times.end());
-    ASSERT_EQ(q->top_time(), expected) << "step " << step;
-    ASSERT_EQ(times[q->top()], expected);
-  }
+  expect_minimum_under_random_updates(*q, 5, 2, 0.2);
 }
 
 TEST_P(EventQueueTest, TheTopEntryCarriesTheTagItWasGivenLast) {
