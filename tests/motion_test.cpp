@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "motion.hpp"
 #include "random.hpp"
@@ -36,6 +37,46 @@ TEST(PairContact, GrazingContactIsAccurate) {
   const double b = 0.999;
   const double dr[3] = {10.0, b, 0.0}, dv[3] = {-1.0, 0.0, 0.0};
   EXPECT_NEAR(motion::pair_contact_time(dr, dv, 1.0), 10.0 - std::sqrt(1 - b * b), 1e-12);
+}
+
+TEST(PairContact, SeparatingSpheresThatOverlapNeverMeet) {
+  // overlap by round-off but moving apart: not a collision (it was one)
+  const double dr[3] = {1.0 - 1e-14, 0.0, 0.0}, dv[3] = {1.0, 0.0, 0.0};
+  EXPECT_EQ(motion::pair_contact_time(dr, dv, 1.0), kNever);
+}
+
+// The engine's branch-free form selects among the same expressions as the
+// plain one below, so it must agree bit for bit on every kind of pair:
+// separating, missing, hitting, touching, at rest relative to each other.
+double contact_time_with_branches(const double* dr, const double* dv, double sigma) {
+  const double b = dr[0] * dv[0] + dr[1] * dv[1] + dr[2] * dv[2];
+  if (b >= 0.0) return kNever;
+  const double c = dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2] - sigma * sigma;
+  if (c <= 0.0) return 0.0;
+  const double a = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
+  const double disc = b * b - a * c;
+  if (disc <= 0.0) return kNever;
+  return c / (-b + std::sqrt(disc));
+}
+
+TEST(PairContact, BranchFreeFormAgreesBitForBitWithTheBranchingOne) {
+  Random rng(21);
+  int hits = 0, touching = 0;
+  for (int k = 0; k < 200000; ++k) {
+    double dr[3], dv[3];
+    const double reach = k % 4 == 0 ? 1.2 : 6.0;  // a quarter of the pairs at touching distance
+    for (int d = 0; d < 3; ++d) {
+      dr[d] = reach * (2.0 * rng.uniform() - 1.0);
+      dv[d] = k % 50 == 0 ? 0.0 : 2.0 * rng.uniform() - 1.0;  // some at relative rest
+    }
+    const double expected = contact_time_with_branches(dr, dv, 1.0);
+    const double got = motion::pair_contact_time(dr, dv, 1.0);
+    ASSERT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << "pair " << k << ": " << got << " vs " << expected;
+    hits += expected > 0.0 && expected != kNever;
+    touching += expected == 0.0;
+  }
+  EXPECT_GT(hits, 1000);  // every branch was taken many times
+  EXPECT_GT(touching, 1000);
 }
 
 TEST(Ballistic, UpTimeIsTheFirstCrossingOfTheLevel) {

@@ -3,6 +3,7 @@
 // live in collision_rules.hpp; nothing here changes a velocity.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -16,15 +17,21 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // Approaching spheres that already touch or overlap by round-off collide now.
 // The root is taken in the form c / (-b + sqrt(b^2 - a c)), which does not
 // cancel catastrophically for grazing contacts.
+//
+// Written without branches: whether a neighbour approaches is a coin toss
+// the processor cannot predict, and a mispredicted branch costs more than
+// the root. The root is computed always (from a clamped discriminant; a
+// meaningless value where it is not used) and the answer selected, so the
+// result is bit for bit that of the branching form.
 inline double pair_contact_time(const double* dr, const double* dv, double sigma) {
   const double b = dr[0] * dv[0] + dr[1] * dv[1] + dr[2] * dv[2];
-  if (b >= 0.0) return kNever;  // separating
   const double c = dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2] - sigma * sigma;
-  if (c <= 0.0) return 0.0;
   const double a = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
   const double disc = b * b - a * c;
-  if (disc <= 0.0) return kNever;
-  return c / (-b + std::sqrt(disc));
+  const double root = c / (-b + std::sqrt(std::max(disc, 0.0)));
+  double t = disc > 0.0 ? root : kNever;  // misses
+  t = c <= 0.0 ? 0.0 : t;                 // touching or overlapping by round-off: now
+  return b >= 0.0 ? kNever : t;           // separating
 }
 
 // Under gravity g > 0: the first time z reaches `hi` going up (kNever if
