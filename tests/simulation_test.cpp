@@ -136,6 +136,25 @@ TEST(Determinism, BatchSizesDoNotChangeTheTrajectory) {
   EXPECT_EQ(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
 }
 
+// advance(target, budget) stops at whichever bound comes first: short of the
+// target when the budget runs out, exactly at it otherwise, and the same
+// trajectory as one call to advance_to.
+TEST(Determinism, AdvanceStopsAtTheTargetOrTheBudgetWhicheverComesFirst) {
+  Spec spec = test::vibrated_binary(1000, 0.9, 5);
+  Simulation a(spec), b(spec);
+  a.advance_to(3.0);
+  const std::uint64_t needed = a.counters().events;
+  EXPECT_EQ(b.advance(3.0, needed / 2), needed / 2);
+  EXPECT_LT(b.tau(), 3.0);
+  std::uint64_t more = 0, got = 0;
+  while ((got = b.advance(3.0, 1000)) == 1000) more += got;  // a batch cut short: there
+  more += got;
+  EXPECT_EQ(needed / 2 + more, needed);
+  EXPECT_NEAR(b.tau(), 3.0, 1e-12);
+  EXPECT_EQ(b.advance(3.0, 1000), 0u) << "never past the target";
+  EXPECT_EQ(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
+}
+
 TEST(InitialState, HasZeroMomentumAndExactlyTheInitialTemperature) {
   Spec spec = test::vibrated_binary(5000, 0.9, 8);
   spec.run.initial_temperature = 2.5;

@@ -77,8 +77,6 @@ struct Worker::State {
   // Speed control: tau should follow ref_tau + speed * (wall - ref_wall).
   Clock::time_point ref_wall{};
   double ref_tau = 0.0;
-  double events_per_tau = 0.0;  // running estimate, 0 = unknown
-  double probe_tau = 1e-4;      // next probe while the estimate is unknown
 
   // Rates over windows of about half a second.
   Clock::time_point rate_wall{};
@@ -159,8 +157,6 @@ void Worker::build(const Spec& spec, std::string config_text, std::string source
   }
   s.max_amplitude = max_amplitude_for(spec);
   s.samples_at_last_analysis = std::numeric_limits<std::size_t>::max();
-  s.events_per_tau = 0.0;
-  s.probe_tau = 1e-4;
   s.advancing_seconds = 0.0;
   s.step_target = std::numeric_limits<double>::quiet_NaN();
   s.state = s.sim->finished() ? RunState::finished : (s.want_playing ? RunState::playing : RunState::paused);
@@ -294,31 +290,17 @@ void Worker::advance_once() {
   Simulation& sim = *s.sim;
   const auto t0 = Clock::now();
   const double tau0 = sim.tau();
-  const std::uint64_t events0 = sim.counters().events;
   const std::uint64_t batch = s.options.batch_events;
-
-  // Run toward a simulated time: one call to advance_to when the estimate says
-  // it is at most a batch away, else one batch of events.
-  // With no estimate yet, probe with short, growing steps of simulated time,
-  // so a step never overshoots its target.
-  auto toward = [&](double target) {
-    if (s.events_per_tau <= 0.0) {
-      sim.advance_to(std::min(target, sim.tau() + s.probe_tau));
-      s.probe_tau *= 4.0;
-    } else if ((target - sim.tau()) * s.events_per_tau <= static_cast<double>(batch)) {
-      sim.advance_to(target);
-    } else {
-      sim.advance_events(batch);
-    }
-  };
 
   if (s.state == RunState::stepping) {
     if (std::isnan(s.step_target)) {
       sim.advance_events(batch);
       s.state = RunState::paused;
     } else {
-      toward(s.step_target);
-      if (sim.tau() >= s.step_target) s.state = RunState::paused;
+      // Toward the target one batch at a time (never past it, and the
+      // commands are looked at between batches); a batch cut short by the
+      // target means it was reached.
+      if (sim.advance(s.step_target, batch) < batch) s.state = RunState::paused;
     }
     s.dirty = true;  // show the end of every step
   } else if (s.options.flat_out) {
@@ -335,7 +317,7 @@ void Worker::advance_once() {
       target = s.ref_tau;
     }
     if (tau0 < target) {
-      toward(target);
+      sim.advance(target, batch);  // a batch at the most, never past the clock
     } else {
       // Ahead of the clock: sleep a little (commands still wake the thread).
       const double ahead = (tau0 - target) / speed;
@@ -349,12 +331,6 @@ void Worker::advance_once() {
   const auto t1 = Clock::now();
   s.last_batch_seconds = seconds_between(t0, t1);
   s.advancing_seconds += s.last_batch_seconds;
-  const double dtau = sim.tau() - tau0;
-  const std::uint64_t devents = sim.counters().events - events0;
-  if (dtau > 0.0 && devents >= 20) {
-    const double estimate = static_cast<double>(devents) / dtau;
-    s.events_per_tau = s.events_per_tau > 0.0 ? 0.7 * s.events_per_tau + 0.3 * estimate : estimate;
-  }
   if (sim.finished()) {
     s.state = RunState::finished;
     s.dirty = true;

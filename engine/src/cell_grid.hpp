@@ -80,6 +80,8 @@ class CellGrid {
   // the last face is the box edge exactly.
   double lower(int axis, int c) const { return faces_[axis][c]; }
   double upper(int axis, int c) const { return faces_[axis][c + 1]; }
+  // upper(axis, c) when `up`, else lower(axis, c): an index, not a branch.
+  double face_ahead(int axis, int c, bool up) const { return faces_[axis][c + up]; }
   // Neighbour of coordinate c along `axis` at offset -1, 0 or +1.
   const Step& step(int axis, int c, int offset) const { return steps_[axis][3 * c + offset + 1]; }
   // The three steps of coordinate c (offsets -1, 0, +1).

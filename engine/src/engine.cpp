@@ -270,7 +270,7 @@ void Engine::execute_crossing(std::uint32_t i, int face) {
   const int from = CellGrid::coord(k.cell, axis);
   grid_.remove(i, k.cell);
   // land exactly on the face, so round-off never leaves a particle outside its cell
-  k.r[axis] = direction > 0 ? grid_.upper(axis, from) : grid_.lower(axis, from);
+  k.r[axis] = grid_.face_ahead(axis, from, direction > 0);
   // crossings are never scheduled through a wall, so the step exists; through
   // a periodic edge the particle takes the image inside the box
   const CellGrid::Step& to = grid_.step(axis, from, direction);
@@ -382,6 +382,7 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
       if (s1[o1].part < 0) continue;
       const int at = batch.size;
       batch.head[at] = grid_.first(static_cast<std::uint32_t>(face.part + s2[o2].part + s1[o1].part));
+      prefetch_first(batch.head[at]);
       batch.origin[at][axis] = along;
       batch.origin[at][a1] = k.r[a1] - s1[o1].shift;
       batch.origin[at][a2] = across2;
@@ -398,6 +399,7 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
 void Engine::collect(CellBatch& batch, std::int32_t cell_index, const double* r, double sx, double sy,
                      double sz) const {
   const std::int32_t head = grid_.first(static_cast<std::uint32_t>(cell_index));
+  prefetch_first(head);
   const int k = batch.size;
   batch.head[k] = head;
   batch.origin[k][0] = r[0] - sx;
@@ -406,11 +408,15 @@ void Engine::collect(CellBatch& batch, std::int32_t cell_index, const double* r,
   batch.size += head != CellGrid::kEmpty;
 }
 
+// The first particle of a cell, as soon as its head is read: no branch on an
+// empty cell (whose "first particle" is then particle 0, prefetched for nothing).
+void Engine::prefetch_first(std::int32_t head) const {
+  const auto j = static_cast<std::uint32_t>(head < 0 ? 0 : head);
+  __builtin_prefetch(&kin_[j]);
+  grid_.prefetch_next(j);
+}
+
 void Engine::scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const {
-  for (int k = 0; k < batch.size; ++k) {
-    __builtin_prefetch(&kin_[batch.head[k]]);
-    grid_.prefetch_next(static_cast<std::uint32_t>(batch.head[k]));
-  }
   const bool gravity = model_.gravity != 0.0;
   if (gravity && uniform_contact_) scan_cells_of<true, true>(i, batch, best);
   else if (gravity) scan_cells_of<true, false>(i, batch, best);
@@ -490,7 +496,7 @@ void Engine::finish_schedule(std::uint32_t i) {
     // straight flight: only the face ahead can be reached
     const double v = k.v[axis];
     const bool up = v > 0.0;
-    const double face = up ? grid_.upper(axis, c[axis]) : grid_.lower(axis, c[axis]);
+    const double face = grid_.face_ahead(axis, c[axis], up);
     const bool blocked = v == 0.0 || (up ? wall_above : wall_below);
     consider(blocked ? kNever : std::max(0.0, (face - k.r[axis]) / v), axis * 2 + (up ? 1 : 0));
   }

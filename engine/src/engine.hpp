@@ -136,6 +136,7 @@ class Engine {
     int size = 0;
   };
   void collect(CellBatch& batch, std::int32_t cell_index, const double* r, double sx, double sy, double sz) const;
+  void prefetch_first(std::int32_t head) const;
   void scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const;
   template <bool kGravity, bool kUniformContact>
   void scan_cells_of(std::uint32_t i, const CellBatch& batch, PairCandidate& best) const;

@@ -364,6 +364,9 @@ void Simulation::advance_to(double tau_target) {
 std::uint64_t Simulation::advance_events(std::uint64_t budget) {
   return driver_->advance(motion::kNever, budget);
 }
+std::uint64_t Simulation::advance(double tau_target, std::uint64_t budget) {
+  return driver_->advance(tau_target + spec().run.relax_time, budget);
+}
 void Simulation::set_restitution(const std::vector<double>& matrix) { driver_->set_restitution(matrix); }
 void Simulation::set_plate(double amplitude, double frequency) { driver_->set_plate(amplitude, frequency); }
 const std::vector<Simulation::ParameterChange>& Simulation::parameter_log() const { return driver_->parameter_log(); }

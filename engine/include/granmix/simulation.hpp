@@ -60,6 +60,10 @@ class Simulation {
   // Run at most `event_budget` events, never past the end of the run. Returns
   // the number of events run.
   std::uint64_t advance_events(std::uint64_t event_budget);
+  // Both bounds: run until tau reaches `tau_target` (clamped to the end of the
+  // run) or `event_budget` events have run, whichever comes first; never past
+  // the target. Returns the number of events run.
+  std::uint64_t advance(double tau_target, std::uint64_t event_budget);
 
   // Checkpoints: the complete state as bytes, and a Simulation that goes on
   // from it bit for bit as the original would have. `spec` must be the spec
