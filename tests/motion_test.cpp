@@ -40,7 +40,8 @@ TEST(PairContact, GrazingContactIsAccurate) {
 }
 
 TEST(PairContact, SeparatingSpheresThatOverlapNeverMeet) {
-  // overlap by round-off but moving apart: not a collision (it was one)
+  // overlap by round-off but moving apart: not a collision (the order of the
+  // selects in the branch-free form decides this)
   const double dr[3] = {1.0 - 1e-14, 0.0, 0.0}, dv[3] = {1.0, 0.0, 0.0};
   EXPECT_EQ(motion::pair_contact_time(dr, dv, 1.0), kNever);
 }
@@ -61,7 +62,7 @@ double contact_time_with_branches(const double* dr, const double* dv, double sig
 
 TEST(PairContact, BranchFreeFormAgreesBitForBitWithTheBranchingOne) {
   Random rng(21);
-  int hits = 0, touching = 0;
+  int hits = 0, touching = 0, never = 0;
   for (int k = 0; k < 200000; ++k) {
     double dr[3], dv[3];
     const double reach = k % 4 == 0 ? 1.2 : 6.0;  // a quarter of the pairs at touching distance
@@ -74,9 +75,12 @@ TEST(PairContact, BranchFreeFormAgreesBitForBitWithTheBranchingOne) {
     ASSERT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << "pair " << k << ": " << got << " vs " << expected;
     hits += expected > 0.0 && expected != kNever;
     touching += expected == 0.0;
+    never += expected == kNever;
   }
-  EXPECT_GT(hits, 1000);  // every branch was taken many times
+  // every outcome many times (never: separating pairs and misses)
+  EXPECT_GT(hits, 1000);
   EXPECT_GT(touching, 1000);
+  EXPECT_GT(never, 1000);
 }
 
 TEST(Ballistic, UpTimeIsTheFirstCrossingOfTheLevel) {

@@ -150,9 +150,28 @@ TEST(Determinism, AdvanceStopsAtTheTargetOrTheBudgetWhicheverComesFirst) {
   while ((got = b.advance(3.0, 1000)) == 1000) more += got;  // a batch cut short: there
   more += got;
   EXPECT_EQ(needed / 2 + more, needed);
+  EXPECT_EQ(b.tau(), a.tau()) << "the same clock as advance_to";
   EXPECT_NEAR(b.tau(), 3.0, 1e-12);
   EXPECT_EQ(b.advance(3.0, 1000), 0u) << "never past the target";
   EXPECT_EQ(test::state_hash(a.snapshot()), test::state_hash(b.snapshot()));
+}
+
+TEST(Determinism, AdvanceWithNoBudgetATargetInThePastOrAfterTheEndDoesNothing) {
+  Spec spec = test::vibrated_binary(500, 0.9, 6);
+  spec.run.time = 2.0;
+  spec.run.vacf_waiting_times.clear();
+  Simulation sim(spec);
+  sim.advance_to(1.0);
+  const std::uint64_t events = sim.counters().events;
+  const double tau = sim.tau();
+  EXPECT_EQ(sim.advance(2.0, 0), 0u);
+  EXPECT_EQ(sim.advance(0.5, 1000), 0u);
+  EXPECT_EQ(sim.counters().events, events);
+  EXPECT_EQ(sim.tau(), tau);
+  while (sim.advance(1e9, 100000) == 100000) {
+  }
+  EXPECT_TRUE(sim.finished());
+  EXPECT_EQ(sim.advance(1e9, 1000), 0u);
 }
 
 TEST(InitialState, HasZeroMomentumAndExactlyTheInitialTemperature) {

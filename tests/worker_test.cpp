@@ -189,6 +189,20 @@ TEST(Worker, PauseStopsTheClockAndStepAdvancesIt) {
   ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.tau > before + 1.0; }));
 }
 
+TEST(Worker, AZeroBatchLengthStillLetsAStepFinish) {
+  Worker::Options o = flat_out(0);  // taken as one event per batch
+  o.start_playing = false;
+  Worker w(small_spec(), "", "test", o);
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
+  const double start = w.frame().status.tau;
+  w.send(Step{0.01});
+  ASSERT_TRUE(pump(w, [&](const Frame& f) {
+    return f.status.state == RunState::paused && f.status.tau > start;
+  })) << "the step never ended";
+  EXPECT_NEAR(w.frame().status.tau, start + 0.01, 1e-9);
+  EXPECT_EQ(w.frame().status.batch_events, 1u);
+}
+
 TEST(Worker, SteeringIsAppliedBetweenBatchesAndLogged) {
   Worker w(small_spec(), "", "test", flat_out());
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 0.5; }));

@@ -102,6 +102,7 @@ struct Worker::State {
 Worker::Worker(Spec spec, std::string config_text, std::string source, Options options)
     : s_(std::make_unique<State>()) {
   s_->options = options;
+  s_->options.batch_events = std::max<std::uint64_t>(1, options.batch_events);  // a step must make progress
   s_->want_playing = options.start_playing;
   thread_ = std::thread([this, spec = std::move(spec), text = std::move(config_text), src = std::move(source)]() mutable {
     build(spec, std::move(text), std::move(src));

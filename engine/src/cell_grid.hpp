@@ -11,8 +11,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "serialize.hpp"
@@ -92,21 +94,29 @@ class CellGrid {
     next_[i] = head_[at];
     head_[at] = static_cast<std::int32_t>(i);
   }
-  // A cell holds about one particle at the default edge, so finding the
+  // A cell holds about 0.4 particles at the default edge, so finding the
   // predecessor by walking from the head touches fewer cache lines than a
-  // back link would (the back links of both list neighbours).
+  // back link would (the back links of both list neighbours). i must be in
+  // the cell's list.
   void remove(std::uint32_t i, Cell cell) {
     std::int32_t* link = &head_[index(cell)];
-    while (*link != static_cast<std::int32_t>(i)) link = &next_[static_cast<std::uint32_t>(*link)];
+    while (*link != static_cast<std::int32_t>(i)) {
+      assert(*link != kEmpty && "CellGrid::remove: particle not in its cell's list");
+      link = &next_[static_cast<std::uint32_t>(*link)];
+    }
     *link = next_[i];
   }
   void save(ArchiveWriter& out) const {
     out.put(head_);
     out.put(next_);
   }
+  // The grid's shape comes from the model; the archive must fit it.
   void load(ArchiveReader& in) {
+    const std::size_t cells = head_.size(), particles = next_.size();
     in.get(head_);
     in.get(next_);
+    if (head_.size() != cells || next_.size() != particles)
+      throw std::runtime_error("checkpoint's cell grid does not fit the model (cells or particles differ)");
   }
   void clear() { std::fill(head_.begin(), head_.end(), kEmpty); }
   std::int32_t first(std::uint32_t cell_index) const { return head_[cell_index]; }

@@ -393,9 +393,10 @@ void Engine::scan_face(std::uint32_t i, int axis, int direction, PairCandidate& 
 }
 
 // At low density most cells hold zero or one particle, so a scan is a chain
-// of cache misses: cell head, then the particle. Reading all the heads first
-// and prefetching their particles lets those misses overlap. Only non-empty
-// cells enter the batch (branch-free: the slot is written, kept if non-empty).
+// of cache misses: cell head, then the particle. Each cell's first particle
+// is prefetched as soon as its head is read, and all heads are read before
+// any pair is tested, so those misses overlap. Only non-empty cells enter
+// the batch (branch-free: the slot is written, kept if non-empty).
 void Engine::collect(CellBatch& batch, std::int32_t cell_index, const double* r, double sx, double sy,
                      double sz) const {
   const std::int32_t head = grid_.first(static_cast<std::uint32_t>(cell_index));

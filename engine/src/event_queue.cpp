@@ -1,6 +1,7 @@
 #include "event_queue.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
 #include <stdexcept>
 
@@ -112,7 +113,10 @@ void CalendarQueue::remove(std::uint32_t id) {
     if (n != kNone) node_[n].prev = p;
   } else {
     std::int32_t* link = &head_[node.list];
-    while (*link != static_cast<std::int32_t>(id)) link = &node_[*link].next;
+    while (*link != static_cast<std::int32_t>(id)) {
+      assert(*link != kNone && "CalendarQueue::remove: entry not in its bucket");
+      link = &node_[*link].next;
+    }
     *link = node.next;
   }
   node.list = kNone;
