@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "granmix/simulation.hpp"
 
@@ -90,15 +91,41 @@ Window time_window(Simulation& sim, std::uint64_t events) {
           static_cast<double>(after.cell_crossings - before.cell_crossings)};
 }
 
+std::string fixed2(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", x);
+  return text;
+}
+
+// Every size's spec is checked before anything is measured: a bad size is
+// bad input, named, with nothing run.
+bool sizes_are_valid(const BenchOptions& o) {
+  for (std::size_t n : o.particles) {
+    const std::vector<std::string> problems = validate(paper_state_point(n, o));
+    if (!problems.empty()) {
+      print_error("bench with " + std::to_string(n) + " particles: " + problems.front());
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int bench(const BenchOptions& o) {
+  if (!sizes_are_valid(o)) return kExitBadInput;
   std::printf("%s; engine single-threaded\n", machine_line().c_str());
   std::printf("%10s %12s %12s %10s %12s %12s %10s\n", "particles", "collisions/s", "events/s", "cross/coll",
               "engine B/p", "peak RSS B/p", "seconds");
   for (std::size_t n : o.particles) {
     const Spec spec = paper_state_point(n, o);
-    auto sim = std::make_unique<Simulation>(spec);
+    std::unique_ptr<Simulation> sim;
+    try {
+      sim = std::make_unique<Simulation>(spec);
+    } catch (const SpecError& e) {  // the grid cannot be laid out (a tiny box)
+      print_error("bench with " + std::to_string(n) + " particles: " + e.what());
+      return kExitBadInput;
+    }
     sim->advance_to(0.0);                                      // elastic relaxation
     sim->advance_events(static_cast<std::uint64_t>(2.0 * n));  // inelastic warm-up
     // Every window starts from this state (restored bit for bit), so that
@@ -115,8 +142,9 @@ int bench(const BenchOptions& o) {
       }
       const Window w = time_window(*sim, static_cast<std::uint64_t>(o.events_per_particle * n));
       rates.push_back(w.collisions / w.seconds);
-      std::printf("%10zu %12.4g %12.4g %10.2f %12.0f %12.0f %10.2f\n", n, w.collisions / w.seconds,
-                  w.events / w.seconds, w.crossings / w.collisions, engine_bytes, peak_bytes, w.seconds);
+      const std::string per_collision = w.collisions > 0 ? fixed2(w.crossings / w.collisions) : "-";
+      std::printf("%10zu %12.4g %12.4g %10s %12.0f %12.0f %10.2f\n", n, w.collisions / w.seconds,
+                  w.events / w.seconds, per_collision.c_str(), engine_bytes, peak_bytes, w.seconds);
       std::fflush(stdout);
     }
     if (rates.size() > 1) {
@@ -132,9 +160,9 @@ void add_bench_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<BenchOptions>();
   auto* cmd = app.add_subcommand(
       "bench", "Measure collisions/s at the paper's state point (binary, n = 0.02, e = 0.9, vibrated)");
-  cmd->add_option("--particles", o->particles, "System sizes")->delimiter(',');
+  cmd->add_option("--particles", o->particles, "System sizes")->delimiter(',')->check(positive_number());
   cmd->add_option("--events-per-particle", o->events_per_particle, "Measured events per particle")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--restitution", o->restitution, "Restitution of every pair")->check(CLI::Range(1e-9, 1.0));
   cmd->add_option("--cell-size", o->cell_size, "Cell edge in diameters (0: the engine's choice)")
       ->check(CLI::NonNegativeNumber);

@@ -18,6 +18,7 @@
 #include <limits>
 #include <thread>
 
+#include "cli_checks.hpp"
 #include "io/config.hpp"
 #include "ui.hpp"
 #include "window_context.hpp"
@@ -65,12 +66,12 @@ int main(int argc, char** argv) {
   double orbit = 0.0;
   app.add_option("config", config_file, "TOML config (see assets/quick.toml); none: the built-in default");
   app.add_option("--set", overrides, "Override a config value: section.key=value (repeatable)");
-  app.add_option("--frames", frames, "Scripted mode: draw this many frames once the run is set up, then exit")->check(CLI::PositiveNumber);
+  app.add_option("--frames", frames, "Scripted mode: draw this many frames once the run is set up, then exit")->check(granmix::cli::positive_number());
   app.add_option("--screenshot", screenshot, "Scripted mode: PNG of the window after the last frame");
   app.add_option("--min-tau", min_tau, "Scripted mode: also wait until the simulated time reaches this");
   app.add_option("--timeout", timeout, "Scripted mode: give up after this many seconds (exit status 1)");
   app.add_option("--speed", speed, "Simulated time per second, or 'max' (flat out)");
-  app.add_option("--batch", batch, "Events per engine batch")->check(CLI::PositiveNumber);
+  app.add_option("--batch", batch, "Events per engine batch")->check(granmix::cli::positive_number());
   app.add_option("--size", size, "Window size WIDTHxHEIGHT");
   app.add_option("--camera", camera, "front, side, top or reset")
       ->check(CLI::IsMember({"front", "side", "top", "reset"}));

@@ -17,6 +17,15 @@ std::vector<std::uint32_t> members(const CellGrid& grid, Cell cell) {
   return out;
 }
 
+TEST(CellGrid, APeriodicAxisGetsAtLeastThreeCellsAWalledOneMayHaveFewer) {
+  // edge 7.9 with a wished cell edge of 2.7: floor gives 2 cells
+  const CellGrid grid({0.0, 0.0, 0.0}, {7.9, 7.9, 7.9}, {true, true, false}, 2.7, 10);
+  EXPECT_EQ(grid.count()[0], 3);
+  EXPECT_EQ(grid.count()[1], 3);
+  EXPECT_EQ(grid.count()[2], 2);
+  EXPECT_DOUBLE_EQ(grid.width()[0], 7.9 / 3);
+}
+
 TEST(CellGrid, ListsHoldExactlyTheirParticlesAfterRandomMoves) {
   const std::size_t n = 200;
   // 4 x 4 x 4 cells of edge 2.5

@@ -48,6 +48,24 @@ TEST(ElasticGas, NoTwoSpheresEverOverlapAtAnySample) {
   }
 }
 
+TEST(ElasticGas, ABoxOfFewCellsConservesEnergyWithoutOverlaps) {
+  // 20 particles at packing fraction 0.05: a periodic edge of 5.85 diameters,
+  // where the wished cell edge of 3 diameters fits once; the grid takes three
+  // cells per axis instead (the fewest that hold each neighbour once)
+  Spec spec = periodic_gas(20, 0.1, 1.0, 9);
+  spec.system.cell_size = 3.0;
+  spec.run.time = 200.0;
+  spec.run.sample_interval = 1.0;
+  Simulation sim(spec);
+  const double e0 = sim.kinetic_energy();
+  while (!sim.finished()) {
+    sim.advance_to(sim.tau() + 1.0);
+    ASSERT_GT(sim.min_gap(), -1e-9) << "at tau = " << sim.tau();
+  }
+  EXPECT_GT(sim.counters().pair_collisions, 1000u);
+  EXPECT_NEAR(total_kinetic(sim.samples().back()) / e0, 1.0, 1e-12);
+}
+
 // Collision frequency per particle against Enskog's nu = 4 sqrt(pi) n sigma^2
 // g(sigma) sqrt(T/m) with the Carnahan-Starling contact value (exact for hard
 // spheres given the true g(sigma); CS is within 1% of it up to phi ~ 0.3).

@@ -39,13 +39,15 @@ class CellGrid {
   };
 
   // `origin` is the lowest corner, `extent` the edges; `target` the wished
-  // cell edge (cells are at least that wide). Periodic axes need 3 cells.
+  // cell edge (cells are at least that wide, except that a periodic axis
+  // always gets 3 or more: fewer would put one cell twice into a
+  // neighbourhood; the caller checks that they are still wide enough).
   CellGrid() = default;
   CellGrid(std::array<double, 3> origin, std::array<double, 3> extent, std::array<bool, 3> periodic,
            double target, std::size_t particles)
       : origin_(origin), extent_(extent), periodic_(periodic) {
     for (int d = 0; d < 3; ++d) {
-      count_[d] = std::clamp(static_cast<int>(std::floor(extent[d] / target)), 1, kMaxCount[d]);
+      count_[d] = std::clamp(static_cast<int>(std::floor(extent[d] / target)), periodic[d] ? 3 : 1, kMaxCount[d]);
       width_[d] = extent[d] / count_[d];
       inv_width_[d] = 1.0 / width_[d];
     }

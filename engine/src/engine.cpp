@@ -41,13 +41,13 @@ void Engine::set_up(const std::string& queue_kind) {
   const std::array<double, 3> extent{model.box[0], model.box[1], model.box[2] - bottom};
   grid_ = CellGrid(origin, extent, model.periodic, model.cell_target, n);
   for (int d = 0; d < 3; ++d) {
+    if (model.periodic[d] && grid_.width()[d] < model.max_diameter) {
+      throw SpecError("the box is too small: a periodic edge must be at least 3 diameters long (edge " +
+                      std::to_string(extent[d]) + " along axis " + std::to_string(d) + ")");
+    }
     if (grid_.width()[d] < model.max_diameter) {
       throw SpecError("the box is too small for the neighbour grid: edge " + std::to_string(extent[d]) +
                       " along axis " + std::to_string(d) + " is less than one diameter");
-    }
-    if (model.periodic[d] && grid_.count()[d] < 3) {
-      throw SpecError("the box is too small: a periodic edge must be at least 3 diameters long (edge " +
-                      std::to_string(extent[d]) + " along axis " + std::to_string(d) + ")");
     }
   }
   kin_.resize(n);
