@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <filesystem>
 #include <memory>
 #include <chrono>
 #include <cmath>
@@ -101,8 +102,9 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
               last.enskog_cooling_rate);
   if (out.profiles.samples > 0) {
-    std::printf("  profile     T(z) = %.4g exp(-%.4g z), lambda +- %.2g (%llu samples; error from %zu time blocks)\n",
-                out.profiles.fit_t0, out.profiles.fit_lambda, out.profiles.fit_lambda_stderr,
+    const double lambda = out.profiles.fit_lambda;  // negative when T grows with height
+    std::printf("  profile     T(z) = %.4g exp(%c%.4g z), lambda = %.4g +- %.2g (%llu samples; error from %zu time blocks)\n",
+                out.profiles.fit_t0, lambda < 0.0 ? '+' : '-', std::abs(lambda), lambda, out.profiles.fit_lambda_stderr,
                 (unsigned long long)out.profiles.samples, out.profiles.fit_lambda_blocks);
   }
   const VacfResult& v = out.vacf;
@@ -147,6 +149,9 @@ int run(const RunOptions& options) {
   const auto load = [&] {
     config = io::load_config(options.config, options.overrides);
     io::check_output_writable(options.output);
+    std::error_code ec;  // false when the output does not exist yet
+    if (std::filesystem::equivalent(options.config, options.output, ec))
+      throw io::OutputError("cannot write output '" + options.output + "': it is the config file itself");
   };
   if (const int status = check_input(load); status != kExitOk) return status;
   std::signal(SIGINT, on_signal);

@@ -2,7 +2,10 @@
 // Every subcommand lives in its own cmd_<name>.cpp and registers itself here.
 #include <CLI/CLI.hpp>
 
+#include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "commands.hpp"
 
@@ -29,6 +32,13 @@ int main(int argc, char** argv) {
     granmix::cli::print_error(e.what());
     std::cerr << "run 'granmix --help' for usage\n";
     return granmix::cli::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    granmix::cli::print_error("out of memory");
+    return granmix::cli::kExitFailure;
+  } catch (const std::exception& e) {
+    // a failure no command foresaw: said, not an abort
+    granmix::cli::print_error(std::string("unexpected failure: ") + e.what());
+    return granmix::cli::kExitFailure;
   }
   return exit_status;
 }

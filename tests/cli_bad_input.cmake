@@ -156,6 +156,16 @@ run_case(NAME missing_config EXPECT "does_not_exist.toml"
 run_case(NAME unwritable_output EXPECT "nonexistent_dir"
          ARGS "${ASSETS}/paper.toml" -o "nonexistent_dir/x.h5")
 
+# The output named as the config itself: refused, the config left as it was.
+file(WRITE "${WORK}/self.toml" "[system]\nparticles = 100\n")
+run_case(NAME output_is_the_config EXPECT "it is the config file itself"
+         ARGS "${WORK}/self.toml" -o "${WORK}/self.toml")
+file(READ "${WORK}/self.toml" self_text)
+if(NOT self_text STREQUAL "[system]\nparticles = 100\n")
+  message(STATUS "FAIL output_is_the_config: the config was overwritten")
+  list(APPEND failures output_is_the_config)
+endif()
+
 if(failures)
   string(REPLACE ";" " " names "${failures}")
   message(FATAL_ERROR "cli_bad_input: failed cases:${names}")

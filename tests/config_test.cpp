@@ -170,6 +170,26 @@ TEST(Spec, ValidateNamesEveryBadField) {
               }),
               HasSubstr("vacf.waiting_times: the last time origin for 95"));
   EXPECT_THAT(problems([](Spec& s) { s.run.profile_bins = 0; }), HasSubstr("profiles.bins"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.number_density = 1e-310; }),
+              HasSubstr("system.number_density must be at least 1e-9"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.sample_interval = 150; }),
+              HasSubstr("run.sample_interval = 150 is longer than run.time = 100"));
+  EXPECT_THAT(problems([](Spec& s) { s.run.vacf_waiting_times = {10.5}; }),
+              HasSubstr("vacf.waiting_times: 10.5 is not a multiple of run.sample_interval = 1"));
+  EXPECT_THAT(problems([](Spec& s) {
+                s.run.vacf_origins = 3;
+                s.run.vacf_origin_spacing = 0.3;
+              }),
+              HasSubstr("vacf.origin_spacing = 0.3 is not a multiple of run.sample_interval = 1"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.box_aspect = {1e-12, 1, 1}; }),
+              HasSubstr("system.box_aspect[0] (x) must be in [1e-4, 1e4] (got 1e-12)"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.box_aspect = {1e-3, 1, 1}; }),
+              HasSubstr("the box is too small: its x edge"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.box_aspect = {1000, 1000, 1}; }),
+              HasSubstr("the box is too low"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.base.amplitude = 1e6; }), HasSubstr("the box is too low"));
+  EXPECT_THAT(problems([](Spec& s) { s.system.species[1].mass = 1e-40; }),
+              HasSubstr("species masses may differ by at most a factor of 1e6"));
   EXPECT_THAT(problems([](Spec& s) { s.system.restitution[2] = std::nan(""); }),
               HasSubstr("collisions.restitution[1][0]"));
 }
@@ -551,7 +571,7 @@ TEST(Config, ResolvedConfigRoundTrips) {
   const Config a = load_config_string(
       "[[species]]\nname = \"x\\\"y\"\nmass = 3\nfraction = 0.3\n[[species]]\nmass = 0.1\nfraction = 0.7\n"
       "[collisions]\nrestitution = [0.8, 0.95]\ntc = 1e-6\n[base]\nrestitution = [0.5, 0.6]\n",
-      {"run.seed=11", "vacf.waiting_times=[1, 2.5]", "system.boundary=periodic"});
+      {"run.seed=11", "run.sample_interval=0.5", "vacf.waiting_times=[1, 2.5]", "system.boundary=periodic"});
   EXPECT_THAT(a.resolved_toml, AllOf(HasSubstr("[system]"), HasSubstr("[[species]]"), HasSubstr("[run]"),
                                      HasSubstr("# --set run.seed=11"), HasSubstr("seed = 11")));
   const Config b = load_config_string(a.resolved_toml);

@@ -31,6 +31,13 @@ std::string approx(double x) {
   return buf;
 }
 
+// Four significant digits: for lengths derived from the config.
+std::string brief(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
 // Largest allowed sizes: past these a run would exhaust memory (a crash), not
 // produce a result.
 constexpr std::size_t kMaxParticles = 100'000'000;
@@ -38,6 +45,15 @@ constexpr double kMaxSamples = 1e7;
 constexpr double kMaxSnapshotParticleFrames = 1e8;  // frames x N, ~5 GB
 constexpr std::size_t kMaxSpecies = 256;             // species index is a byte
 constexpr int kMaxProfileBins = 1'000'000;
+constexpr double kMinDensity = 1e-9;    // a mean free path of 10^8 diameters
+constexpr double kMaxAspect = 1e4;      // each box_aspect entry within [1/kMaxAspect, kMaxAspect]
+constexpr double kMaxMassRatio = 1e6;   // heaviest / lightest species: beyond, the light ones'
+                                        // speeds outrun the clock's resolution
+
+// Is t on the sampling grid tau = k * interval (to the sampler's tolerance)?
+bool on_sampling_grid(double t, double interval) {
+  return std::abs(t - std::round(t / interval) * interval) <= 1e-9 * interval;
+}
 
 // Close packing of equal spheres, pi / (3 sqrt 2) = 0.74048...
 const double kClosePacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
@@ -94,16 +110,25 @@ std::vector<std::string> validate(const Spec& spec) {
     add("system.particles must be at most " + std::to_string(kMaxParticles) + " (got " +
         std::to_string(sys.particles) + ")");
 
-  const bool density_ok = std::isfinite(sys.number_density) && sys.number_density > 0.0;
-  if (!density_ok)
+  const bool density_ok = std::isfinite(sys.number_density) && sys.number_density >= kMinDensity;
+  if (!(std::isfinite(sys.number_density) && sys.number_density > 0.0))
     add("system.number_density must be positive (got " + num(sys.number_density) + ")");
+  else if (!density_ok)
+    add("system.number_density must be at least 1e-9 (got " + num(sys.number_density) + ")");
 
   static const char* axis[3] = {"x", "y", "z"};
+  bool aspect_ok = true;
   for (int d = 0; d < 3; ++d) {
     const double a = sys.box_aspect[static_cast<std::size_t>(d)];
-    if (!(std::isfinite(a) && a > 0.0))
+    if (!(std::isfinite(a) && a > 0.0)) {
       add("system.box_aspect[" + std::to_string(d) + "] (" + axis[d] + ") must be positive (got " +
           num(a) + ")");
+      aspect_ok = false;
+    } else if (a < 1.0 / kMaxAspect || a > kMaxAspect) {
+      add("system.box_aspect[" + std::to_string(d) + "] (" + axis[d] + ") must be in [1e-4, 1e4] (got " +
+          num(a) + ")");
+      aspect_ok = false;
+    }
   }
 
   if (!std::isfinite(sys.gravity) || sys.gravity < 0.0)
@@ -162,6 +187,41 @@ std::vector<std::string> validate(const Spec& spec) {
           " with these species diameters gives a packing fraction of " +
           approx(phi) + ", at or above close packing (" + approx(kClosePacking) +
           "): the spheres cannot be placed");
+  }
+
+  // The box's edges, as the simulation will make them (volume N / n with the
+  // aspect's proportions), against the largest diameter: a periodic edge
+  // needs three cells at least one diameter wide, and a vibrated box room
+  // above the plate's highest point.
+  double max_diameter = 0.0, min_mass = 0.0, max_mass = 0.0;
+  bool species_ok = S > 0;
+  for (const SpeciesSpec& sp : sys.species) {
+    if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0 && std::isfinite(sp.mass) && sp.mass > 0.0))
+      species_ok = false;
+    max_diameter = std::max(max_diameter, sp.diameter);
+    min_mass = min_mass == 0.0 ? sp.mass : std::min(min_mass, sp.mass);
+    max_mass = std::max(max_mass, sp.mass);
+  }
+  if (species_ok && max_mass / min_mass > kMaxMassRatio)
+    add("species masses may differ by at most a factor of 1e6 (got " + approx(max_mass / min_mass) + ")");
+  const bool base_amplitude_ok = std::isfinite(sys.base.amplitude) && sys.base.amplitude >= 0.0;
+  if (density_ok && aspect_ok && species_ok && sys.particles >= 1 && base_amplitude_ok) {
+    const auto& a = sys.box_aspect;
+    const double volume = static_cast<double>(sys.particles) / sys.number_density;
+    const double scale = std::cbrt(volume / a[0]) / std::cbrt(a[1]) / std::cbrt(a[2]);
+    const bool vibrated = sys.boundary == Boundary::vibrated;
+    for (int d = 0; d < 3; ++d) {
+      const double edge = a[static_cast<std::size_t>(d)] * scale;
+      const bool periodic = d < 2 || !vibrated;
+      if (periodic && edge < 3.0 * max_diameter)
+        add(std::string("the box is too small: its ") + axis[d] + " edge (" + brief(edge) +
+            ", from system.particles, number_density and box_aspect) is periodic and must be at least 3 "
+            "diameters long");
+      if (!periodic && edge < sys.base.amplitude + 2.0 * max_diameter)
+        add("the box is too low: its height (" + brief(edge) +
+            ", from system.particles, number_density and box_aspect) must be at least base.amplitude + 2 "
+            "diameters");
+    }
   }
 
   // ---- collisions ---------------------------------------------------------
@@ -224,6 +284,9 @@ std::vector<std::string> validate(const Spec& spec) {
   const bool sample_ok = std::isfinite(run.sample_interval) && run.sample_interval > 0.0;
   if (!sample_ok) {
     add("run.sample_interval must be positive (got " + num(run.sample_interval) + ")");
+  } else if (time_ok && run.sample_interval > run.time) {
+    add("run.sample_interval = " + num(run.sample_interval) + " is longer than run.time = " + num(run.time) +
+        ": there would be no sample after the start");
   } else if (time_ok && std::isfinite(run.relax_time) &&
              (run.time + std::max(run.relax_time, 0.0)) / run.sample_interval > kMaxSamples) {
     add("run.sample_interval = " + num(run.sample_interval) + " gives " +
@@ -249,6 +312,9 @@ std::vector<std::string> validate(const Spec& spec) {
   const bool spacing_ok = std::isfinite(run.vacf_origin_spacing) && run.vacf_origin_spacing > 0.0;
   if (!spacing_ok)
     add("vacf.origin_spacing must be positive (got " + num(run.vacf_origin_spacing) + ")");
+  else if (run.vacf_origins > 1 && sample_ok && !on_sampling_grid(run.vacf_origin_spacing, run.sample_interval))
+    add("vacf.origin_spacing = " + num(run.vacf_origin_spacing) + " is not a multiple of run.sample_interval = " +
+        num(run.sample_interval) + " (the origins must be samples)");
   std::set<double> seen;
   for (double tw : run.vacf_waiting_times) {
     if (!(std::isfinite(tw) && tw >= 0.0)) {
@@ -258,6 +324,9 @@ std::vector<std::string> validate(const Spec& spec) {
     if (!seen.insert(tw).second) add("vacf.waiting_times: " + num(tw) + " appears twice");
     if (time_ok && tw > run.time) {
       add("vacf.waiting_times: " + num(tw) + " is beyond run.time = " + num(run.time));
+    } else if (sample_ok && !on_sampling_grid(tw, run.sample_interval)) {
+      add("vacf.waiting_times: " + num(tw) + " is not a multiple of run.sample_interval = " +
+          num(run.sample_interval) + " (the velocities are correlated at the samples)");
     } else if (time_ok && spacing_ok && run.vacf_origins > 1) {
       const double last = tw + (run.vacf_origins - 1) * run.vacf_origin_spacing;
       if (last > run.time)
