@@ -20,4 +20,16 @@ inline CLI::Validator positive_number() {
       "POSITIVE");
 }
 
+// A number >= 0 ("must be zero or a positive number (got '-1')").
+inline CLI::Validator non_negative_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !(value >= 0.0))
+          return "must be zero or a positive number (got '" + text + "')";
+        return {};
+      },
+      "NONNEGATIVE");
+}
+
 }  // namespace granmix::cli

@@ -165,7 +165,7 @@ void add_bench_command(CLI::App& app, int& exit_status) {
       ->check(positive_number());
   cmd->add_option("--restitution", o->restitution, "Restitution of every pair")->check(CLI::Range(1e-9, 1.0));
   cmd->add_option("--cell-size", o->cell_size, "Cell edge in diameters (0: the engine's choice)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--repeat", o->repeat,
                   "Timed windows per size, each from the same state (a shared machine's noise: best, median, lowest)")
       ->check(CLI::Range(1, 100));

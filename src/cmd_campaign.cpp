@@ -23,7 +23,7 @@ void add_campaign_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--set", options->overrides,
                   "Override a config value: section.key=value (repeatable; ensemble.replicas=8 works too)");
   cmd->add_option("-j,--jobs", options->jobs,
-                  "Runs at once: threads (default: all cores), or per MPI rank (default 1)");
+                  "Runs at once: threads (default or 0: all cores), or per MPI rank (default or 0: 1)");
   cmd->add_option("--checkpoint-every", options->checkpoint_every,
                   "Seconds between checkpoints of a run in progress (default 600; 0: only when interrupted)");
   cmd->add_flag("--dry-run", options->dry_run, "List the runs, their seeds and what is done; run nothing");

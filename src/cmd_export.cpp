@@ -20,6 +20,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "io/atomic_file.hpp"
 #include "render_common.hpp"
@@ -234,7 +235,7 @@ void add_export_command(CLI::App& app, int& exit_status) {
   cmd->add_option("input", o->input, "RUN.h5 with particle snapshots")->required();
   cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();
   cmd->add_option("--format", o->format, "vtp (VTK XML PolyData + .pvd, ParaView) or xyz (extended XYZ, OVITO); default vtp");
-  cmd->add_option("--every", o->every, "Export every K-th snapshot (default 1)");
+  cmd->add_option("--every", o->every, "Export every K-th snapshot (default 1)")->check(positive_number());
   cmd->add_flag("-q,--quiet", o->quiet, "No summary");
   cmd->callback([o, &exit_status] { exit_status = export_snapshots(*o); });
 }

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "granmix/simulation.hpp"
 #include "io/atomic_file.hpp"
@@ -347,7 +348,7 @@ void add_render_command(CLI::App& app, int& exit_status) {
                 "simulating a config as it draws");
   cmd->add_option("input", o->input, "RUN.h5 (with snapshots) or CONFIG.toml")->required();
   cmd->add_option("-o,--out", o->out_dir, "Directory for frame_00000.png, ...")->required();
-  cmd->add_option("--every", o->every, "Draw every K-th snapshot (default 1)");
+  cmd->add_option("--every", o->every, "Draw every K-th snapshot (default 1)")->check(positive_number());
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default 1280x720)");
   cmd->add_option("--color", o->color, "Colour by species, speed, height or energy (default species)");
   cmd->add_option("--camera", o->camera, "front, side, top (parallel views), perspective, or orbit (a full turn over the frames); default front");

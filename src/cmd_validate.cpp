@@ -80,7 +80,7 @@ void add_validate_command(CLI::App& app, int& exit_status) {
   auto options = std::make_shared<ValidateOptions>();
   auto* cmd = app.add_subcommand(
       "validate", "Compare the engine with kinetic theory on reference cases; exit 1 if any check fails");
-  cmd->add_flag("--quick", options->quick, "Small systems, looser statistics (a few minutes; run by ctest)");
+  cmd->add_flag("--quick", options->quick, "Small systems, looser statistics (under a minute; run by ctest)");
   cmd->add_option("--markdown", options->markdown, "Also write the table as Markdown to this file");
   cmd->add_option("--seed", options->seed, "Base seed; every simulation's seed derives from it")
       ->capture_default_str();

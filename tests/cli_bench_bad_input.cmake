@@ -9,11 +9,12 @@ if(NOT DEFINED GRANMIX OR NOT EXISTS "${GRANMIX}")
   message(FATAL_ERROR "cli_bench_bad_input.cmake: pass -DGRANMIX=<granmix binary>")
 endif()
 
-foreach(args "--particles;0" "--particles;-5" "--events-per-particle;0" "--cell-size;0.5;--particles;1000")
+foreach(args "--particles;0" "--particles;-5" "--events-per-particle;0" "--cell-size;-1" "--cell-size;0.5;--particles;1000")
   execute_process(COMMAND "${GRANMIX}" bench ${args}
     RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
   list(GET args 0 option)
-  if(option STREQUAL "--cell-size")
+  list(LENGTH args n)
+  if(n GREATER 2)  # the spec's check: names the config key
     set(option "cell_size")
   endif()
   if(NOT status EQUAL 2 OR NOT err MATCHES "granmix: error: " OR err MATCHES "terminate")

@@ -235,6 +235,9 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --color rainbow").status, 2);
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --camera fisheye").status, 2);
   EXPECT_EQ(granmix("render missing.h5 --out x").status, 2);
+  r = granmix("render '" + tiny_run(0.9).string() + "' --out x --every -1");  // once wrapped to 2^64 - 1
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
 }
 
 // ---- figures ----------------------------------------------------------------------
@@ -422,6 +425,7 @@ TEST(ExportCommand, ExtendedXyzForOvito) {
 TEST(ExportCommand, BadInput) {
   EXPECT_EQ(granmix("export '" + tiny_run(0.9).string() + "' --format csv --out e").status, 2);
   EXPECT_EQ(granmix("export missing.h5 --out e").status, 2);
+  EXPECT_EQ(granmix("export '" + tiny_run(0.9).string() + "' --format xyz --out e --every -1").status, 2);
 }
 
 }  // namespace
