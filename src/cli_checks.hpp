@@ -8,28 +8,25 @@
 
 namespace granmix::cli {
 
-// A number > 0 ("must be a positive number (got '0')").
-inline CLI::Validator positive_number() {
+// A number for which accept(value) holds, else "must be <what> (got '...')".
+template <class Accept>
+CLI::Validator number_check(Accept accept, const std::string& what, const std::string& name) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [accept, what](std::string& text) -> std::string {
         double value = 0.0;
-        if (!CLI::detail::lexical_cast(text, value) || !(value > 0.0))
-          return "must be a positive number (got '" + text + "')";
+        if (!CLI::detail::lexical_cast(text, value) || !accept(value))
+          return "must be " + what + " (got '" + text + "')";
         return {};
       },
-      "POSITIVE");
+      name);
 }
 
-// A number >= 0 ("must be zero or a positive number (got '-1')").
+inline CLI::Validator positive_number() {
+  return number_check([](double x) { return x > 0.0; }, "a positive number", "POSITIVE");
+}
+
 inline CLI::Validator non_negative_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        if (!CLI::detail::lexical_cast(text, value) || !(value >= 0.0))
-          return "must be zero or a positive number (got '" + text + "')";
-        return {};
-      },
-      "NONNEGATIVE");
+  return number_check([](double x) { return x >= 0.0; }, "zero or a positive number", "NONNEGATIVE");
 }
 
 }  // namespace granmix::cli
