@@ -1,6 +1,7 @@
 // granmix: event-driven molecular dynamics of vibrated granular mixtures.
 // Every subcommand lives in its own cmd_<name>.cpp and registers itself here.
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 
 #include <exception>
 #include <iostream>
@@ -10,6 +11,10 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // Every file is closed by its writer or reader. A file whose write failed
+  // (a full disk) cannot be closed: HDF5's own clean-up at exit would try to
+  // flush it again and crash, so it is left out. Must precede any HDF5 call.
+  H5dont_atexit();
   CLI::App app{"granmix: event-driven MD of vibrated granular mixtures"};
   app.require_subcommand(1);
   int exit_status = granmix::cli::kExitOk;

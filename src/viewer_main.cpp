@@ -9,6 +9,7 @@
 // "key value" line each (tau, frames, frame times, where the scene and the
 // plots are on the screenshot), for tests and benchmarks.
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <chrono>
@@ -48,6 +49,7 @@ double percentile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   using namespace granmix;
   using namespace granmix::viewer;
+  H5dont_atexit();  // as in granmix's main: a file whose write failed is not flushed again at exit
 
   CLI::App app{"granmix-viewer: watch and steer a vibrated granular mixture while it runs"};
   std::string config_file;

@@ -47,6 +47,9 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
 # `granmix bench --repeat`: the windows start from the same state.
 add_test(NAME cli_bench_repeats_the_same_work COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.cmake)
+add_test(NAME cli_full_disk COMMAND ${CMAKE_COMMAND}
+  -DGRANMIX=$<TARGET_FILE:granmix> -DASSETS=${PROJECT_SOURCE_DIR}/assets
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/full_disk_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_full_disk.cmake)
 add_test(NAME cli_bench_bad_input COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_bad_input.cmake)
 
