@@ -122,13 +122,39 @@ Image OffscreenWindow::capture() {
 
 void OffscreenWindow::write_png(const fs::path& file) { viewer::write_png(capture(), file); }
 
+namespace {
+// Does a GL2PS file end as its format requires? A full disk leaves a file
+// cut short, which must not pass for a figure.
+bool looks_complete(const std::string& ext, const std::string& text) {
+  const std::size_t end = text.find_last_not_of(" \t\r\n");
+  if (end == std::string::npos) return false;
+  const std::string tail = text.substr(0, end + 1);
+  auto ends_with = [&](const std::string& s) { return tail.size() >= s.size() && tail.compare(tail.size() - s.size(), s.size(), s) == 0; };
+  if (ext == ".svg") return ends_with("</svg>");
+  return ends_with("%%EOF");  // PDF, EPS, PS
+}
+
+// Removes a file on scope exit unless released (a temporary that failed).
+struct RemoveUnlessKept {
+  fs::path path;
+  ~RemoveUnlessKept() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove(path, ec);
+  }
+};
+}  // namespace
+
+// Written under a temporary name in the same directory, checked, then renamed:
+// an interrupted or failed export never leaves a file that looks finished.
 void OffscreenWindow::write_vector(const fs::path& file) {
   const std::string ext = lower(file.extension().string());
+  const fs::path temp = file.parent_path() / (".partial-" + std::to_string(::getpid()) + "-" + file.filename().string());
+  RemoveUnlessKept cleanup{temp};
   vtkSmartPointer<vtkGL2PSExporter> exporter = vtkSmartPointer<vtkGL2PSExporter>::New();
   if (!exporter)  // an object factory override that was not registered
     throw std::runtime_error("cannot write '" + file.string() + "': VTK's GL2PS exporter is not available");
   exporter->SetRenderWindow(impl_->window);
-  fs::path prefix = file;
+  fs::path prefix = temp;
   prefix.replace_extension();
   exporter->SetFilePrefix(prefix.string().c_str());
   exporter->SetTitle(file.stem().string().c_str());
@@ -151,8 +177,6 @@ void OffscreenWindow::write_vector(const fs::path& file) {
     throw std::runtime_error("cannot write '" + file.string() + "': vector formats are .pdf, .svg, .eps and .ps");
   }
   impl_->context.make_current();
-  std::error_code ec;
-  fs::remove(file, ec);
   if (ext == ".svg") {
     // GL2PS writes the 3-D layer (here just the white page) as an image, which
     // Debian's GL2PS cannot embed in SVG (no PNG support), and says so on
@@ -171,26 +195,25 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   } else {
     exporter->Write();
   }
-  if (!fs::exists(file) || fs::file_size(file) == 0)
-    throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed)");
+  std::string text;
+  {
+    std::ifstream in(temp, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (!looks_complete(ext, text))
+    throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed or the disk is full)");
   if (ext == ".pdf") {
     // Debian's GL2PS writes raw streams; deflate them (about ten times smaller).
-    std::string pdf;
-    {
-      std::ifstream in(file, std::ios::binary);
-      pdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    const std::string packed = deflate_pdf_streams(pdf);
-    if (packed.size() < pdf.size()) {
-      const fs::path tmp = file.string() + ".deflate";
-      {
-        std::ofstream out(tmp, std::ios::binary);
-        out.write(packed.data(), static_cast<std::streamsize>(packed.size()));
-        if (!out) throw std::runtime_error("cannot write '" + file.string() + "'");
-      }
-      fs::rename(tmp, file);
+    const std::string packed = deflate_pdf_streams(text);
+    if (packed.size() < text.size()) {
+      std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+      out.write(packed.data(), static_cast<std::streamsize>(packed.size()));
+      out.close();
+      if (!out) throw std::runtime_error("cannot write '" + file.string() + "' (the disk may be full)");
     }
   }
+  fs::rename(temp, file);
+  cleanup.path.clear();
   // The exporter leaves the window in its own state; draw once normally.
   render();
 }
