@@ -247,6 +247,9 @@ int render(const RenderOptions& o) {
       spec.run.snapshot_interval = 0.0;  // the engine stores nothing; frames are drawn as they come
     } else {
       if (!o.overrides.empty()) throw BadInput("--set applies to a config (.toml), not to a run's file");
+      if (o.interval > 0.0)
+        throw BadInput("--interval applies to a config (.toml); a run's file is drawn at its stored snapshots "
+                       "(use --every to skip some)");
       file = std::make_unique<SnapshotFile>(o.input);
       spec = file->spec();
       for (std::size_t k = 0; k < file->frames(); k += o.every) {
@@ -255,6 +258,7 @@ int render(const RenderOptions& o) {
       }
     }
     make_output_dir(o.out_dir);
+    if (!o.mp4.empty()) io::check_output_writable(o.mp4);  // before the frames, not after
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
 

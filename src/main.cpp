@@ -27,6 +27,18 @@ int main(int argc, char** argv) {
   granmix::cli::add_figures_command(app, exit_status);
   granmix::cli::add_export_command(app, exit_status);
 #endif
+  if (argc > 1 && argv[1][0] != '-') {  // "granmix foo": name the commands there are
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      found = found || sub->get_name() == argv[1];
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!found) {
+      granmix::cli::print_error("unknown command '" + std::string(argv[1]) + "' (the commands: " + known + ")");
+      return granmix::cli::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);  // runs the chosen subcommand's callback
   } catch (const CLI::CallForHelp& e) {

@@ -166,6 +166,13 @@ if(NOT self_text STREQUAL "[system]\nparticles = 100\n")
   list(APPEND failures output_is_the_config)
 endif()
 
+# An unknown command: named, with the commands there are.
+execute_process(COMMAND "${GRANMIX}" runn RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc STREQUAL "2" OR NOT err MATCHES "unknown command 'runn' \\(the commands: run, bench")
+  message(STATUS "FAIL unknown_command: exit status '${rc}':\n${err}")
+  list(APPEND failures unknown_command)
+endif()
+
 if(failures)
   string(REPLACE ";" " " names "${failures}")
   message(FATAL_ERROR "cli_bad_input: failed cases:${names}")

@@ -235,6 +235,13 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --color rainbow").status, 2);
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --camera fisheye").status, 2);
   EXPECT_EQ(granmix("render missing.h5 --out x").status, 2);
+  r = granmix("render '" + tiny_run(0.9).string() + "' --out x --interval 0.5");  // a config's option
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--interval applies to a config"), std::string::npos) << r.output;
+  r = granmix("render '" + tiny_run(0.9).string() + "' --out mp4_dir_missing --mp4 /nonexistent/m.mp4");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("/nonexistent"), std::string::npos) << r.output;
+  EXPECT_EQ(count_files(work() / "mp4_dir_missing", ".png"), 0u) << "refused before drawing";
   r = granmix("render '" + tiny_run(0.9).string() + "' --out x --every -1");  // once wrapped to 2^64 - 1
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
