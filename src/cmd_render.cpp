@@ -242,6 +242,10 @@ int render(const RenderOptions& o) {
       if (!(dt > 0.0))
         throw BadInput("rendering " + o.input + " needs a frame interval: set run.snapshot_interval in the config "
                        "(or --set run.snapshot_interval=0.5) or give --interval");
+      constexpr double kMaxFrames = 1e6;
+      if (spec.run.time / dt > kMaxFrames)
+        throw BadInput("a frame every " + num(dt, "%g") + " over run.time = " + num(spec.run.time, "%g") +
+                       " is more than 10^6 frames: choose a larger --interval (or run.snapshot_interval)");
       const auto K = static_cast<std::size_t>(std::floor(spec.run.time / dt + 1e-9));
       for (std::size_t k = 0; k <= K; k += o.every) frame_times.push_back(static_cast<double>(k) * dt);
       spec.run.snapshot_interval = 0.0;  // the engine stores nothing; frames are drawn as they come

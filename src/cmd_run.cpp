@@ -88,9 +88,14 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   const double balance = (total_energy(last) + last.potential_energy) - (total_energy(first) + first.potential_energy) -
                          (last.counters.energy_injected - first.counters.energy_injected) +
                          (last.counters.energy_dissipated - first.counters.energy_dissipated);
-  std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
-              total_energy(last) / e0, last.counters.energy_injected, last.counters.energy_dissipated,
-              balance / std::max(e0, 1e-300));
+  if (e0 > 0.0) {
+    std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
+                total_energy(last) / e0, last.counters.energy_injected, last.counters.energy_dissipated,
+                balance / e0);
+  } else {  // e.g. one particle, at rest by zero total momentum
+    std::printf("  energy      E(0) = 0 (no motion at tau = 0); E(tau_end) = %.4g, injected %.4g, dissipated %.4g\n",
+                total_energy(last), last.counters.energy_injected, last.counters.energy_dissipated);
+  }
   for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
     std::printf("  species %-3s m = %-5g T(tau_end) = %.4g  <v^2>/3 = %.4g\n", spec.system.species[a].name.c_str(),
                 spec.system.species[a].mass, last.temperature[a], last.mean_square_velocity[a]);

@@ -226,6 +226,8 @@ TEST(CampaignPlan, BadEnsembleSectionsAreClearErrors) {
               AllOf(HasSubstr("c.toml:17"), HasSubstr("unknown key 'ensemble.replica'"),
                     HasSubstr("did you mean 'ensemble.replicas'")));
   EXPECT_THAT(message_of("[ensemble]\nreplicas = 0\n"), HasSubstr("ensemble.replicas must be at least 1 (got 0)"));
+  EXPECT_THAT(message_of("[ensemble]\nreplicas = 100000000\n"),
+              HasSubstr("ensemble.replicas must be at most 100000 (got 100000000)"));
   EXPECT_THAT(message_of("[ensemble]\nreplicas = 2.5\n"), HasSubstr("ensemble.replicas must be a whole number"));
   EXPECT_THAT(message_of("[ensemble]\nreplicas = 2\nsweep = { \"collisions.restitution\" = [] }\n"),
               HasSubstr("ensemble.sweep \"collisions.restitution\" is an empty list"));

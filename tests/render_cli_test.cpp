@@ -235,6 +235,10 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --color rainbow").status, 2);
   EXPECT_EQ(granmix("render '" + tiny_run(0.9).string() + "' --out x --camera fisheye").status, 2);
   EXPECT_EQ(granmix("render missing.h5 --out x").status, 2);
+  std::ofstream(work() / "frames.toml") << tiny_config(0.9);
+  r = granmix("render frames.toml --out x --interval 1e-9");  // 10^9 frames
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("more than 10^6 frames"), std::string::npos) << r.output;
   r = granmix("render '" + tiny_run(0.9).string() + "' --out x --interval 0.5");  // a config's option
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--interval applies to a config"), std::string::npos) << r.output;

@@ -19,6 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// More replicas than this is a typo, not a campaign (the plan lists every run).
+constexpr std::int64_t kMaxReplicas = 100000;
+
 std::string join_lines(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
@@ -199,6 +202,9 @@ Ensemble parse_ensemble_located(std::string_view text, const Locator& where) {
     } else if (i->get() < 1) {
       problems.push_back(where("replicas") + ": ensemble.replicas must be at least 1 (got " +
                          std::to_string(i->get()) + ")");
+    } else if (i->get() > kMaxReplicas) {
+      problems.push_back(where("replicas") + ": ensemble.replicas must be at most " + std::to_string(kMaxReplicas) +
+                         " (got " + std::to_string(i->get()) + ")");
     } else {
       ens.replicas = static_cast<std::size_t>(i->get());
     }
