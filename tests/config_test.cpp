@@ -363,6 +363,15 @@ TEST(Config, MissingFileRejected) {
   }
 }
 
+TEST(Config, AFileTooLargeToBeAConfigIsRefusedUnread) {
+  try {
+    load_config("/dev/zero");  // endless: read to the limit, then refused
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("larger than 1 MB"));
+  }
+}
+
 TEST(Config, ErrorsInAFileNameTheFile) {
   const auto path = std::filesystem::temp_directory_path() /
                     ("granmix_config_test_" + std::to_string(::getpid()) + ".toml");

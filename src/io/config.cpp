@@ -803,10 +803,16 @@ Config load_config(const std::filesystem::path& file, const std::vector<std::str
     throw ConfigError({"cannot read config '" + name + "': it is a directory"});
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError({"cannot read config '" + name + "': permission denied or unreadable"});
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read at most a little more than the largest sensible config, so that
+  // /dev/zero or a data file given by mistake is refused, not read forever.
+  constexpr std::size_t kMaxConfigBytes = 1 << 20;
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ConfigError({"cannot read config '" + name + "': read error"});
-  return load_config_string(ss.str(), overrides, name);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError({"cannot read config '" + name + "': larger than 1 MB, so not a config file"});
+  return load_config_string(text, overrides, name);
 }
 
 std::string to_toml(const Spec& spec, std::string_view header) {
