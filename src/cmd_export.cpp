@@ -113,16 +113,6 @@ void write_vtp(const Snapshot& s, const Spec& spec, const fs::path& out) {
   file.commit();
 }
 
-void write_text_atomically(const fs::path& out, const std::string& text) {
-  io::AtomicFile file(out);
-  {
-    std::ofstream f(file.temp_path(), std::ios::binary);
-    f << text;
-    if (!f) throw io::OutputError("cannot write '" + out.string() + "'");
-  }
-  file.commit();
-}
-
 std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -187,7 +177,7 @@ int export_snapshots(const ExportOptions& o) {
         ++frames;
       }
       pvd += "  </Collection>\n</VTKFile>\n";
-      write_text_atomically(dir / (stem + ".pvd"), pvd);
+      io::write_text_atomically(dir / (stem + ".pvd"), pvd);
       if (!o.quiet)
         std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView\n", frames,
                     grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),

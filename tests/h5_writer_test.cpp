@@ -438,6 +438,17 @@ TEST_F(H5WriterTest, FailedWriteKeepsTheExistingFile) {
   EXPECT_TRUE(is_complete(out));
 }
 
+TEST_F(H5WriterTest, TextWrittenAtomicallyReplacesTheFileOnlyWhenComplete) {
+  const fs::path out = dir_ / "saved.toml";
+  write_text_atomically(out, "[system]\nparticles = 10\n");
+  std::ifstream in(out);
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(content, "[system]\nparticles = 10\n");
+  EXPECT_TRUE(stray_files("saved.toml").empty());
+  EXPECT_THROW(write_text_atomically(dir_ / "missing_dir" / "x.toml", "x"), OutputError);
+  EXPECT_TRUE(stray_files("saved.toml").empty());
+}
+
 TEST_F(H5WriterTest, UnwritableOutputRejectedUpFront) {
   const fs::path out = dir_ / "nonexistent_dir" / "x.h5";
   try {

@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "charts.hpp"
+#include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "style.hpp"
 
@@ -517,11 +518,15 @@ bool Ui::run_frame() {
     ImGui::SameLine();
     ImGui::BeginDisabled(!have);
     if (ImGui::Button("Save config")) {
-      std::ofstream out(m.save_config_path);
-      out << io::to_toml(spec, "# saved by granmix-viewer at tau = " + format("%.6g", f.status.tau) +
-                                   " (current parameters)");
-      log_.push_back(out ? Message{Message::Kind::info, "saved " + m.save_config_path}
-                         : Message{Message::Kind::error, "cannot write " + m.save_config_path});
+      try {  // under a temporary name, then renamed: never half a config
+        io::check_output_writable(m.save_config_path);
+        io::write_text_atomically(m.save_config_path,
+                                  io::to_toml(spec, "# saved by granmix-viewer at tau = " +
+                                                        format("%.6g", f.status.tau) + " (current parameters)"));
+        log_.push_back({Message::Kind::info, "saved " + m.save_config_path});
+      } catch (const io::OutputError& e) {
+        log_.push_back({Message::Kind::error, e.what()});
+      }
     }
     ImGui::EndDisabled();
     help("The current spec as TOML, steered values included; granmix run and this viewer read it back.");

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <system_error>
 
 namespace granmix::io {
@@ -94,6 +95,15 @@ void AtomicFile::commit() {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+void write_text_atomically(const fs::path& out, const std::string& text) {
+  AtomicFile file(out);
+  std::ofstream f(file.temp_path(), std::ios::binary);
+  f << text;
+  f.close();  // a full disk shows here
+  if (!f) throw OutputError("cannot write '" + out.string() + "'");
+  file.commit();
 }
 
 }  // namespace granmix::io

@@ -26,6 +26,10 @@ class OutputError : public std::runtime_error {
 //   "cannot write output 'x/y.h5': directory 'x' does not exist".
 void check_output_writable(const std::filesystem::path& out);
 
+// A small text file (a config, an index), written through an AtomicFile.
+// Throws OutputError naming `out` when it cannot be written in full.
+void write_text_atomically(const std::filesystem::path& out, const std::string& text);
+
 class AtomicFile {
  public:
   // Chooses the temporary path; creates nothing yet (the writer creates the
