@@ -119,13 +119,7 @@ int bench(const BenchOptions& o) {
               "engine B/p", "peak RSS B/p", "seconds");
   for (std::size_t n : o.particles) {
     const Spec spec = paper_state_point(n, o);
-    std::unique_ptr<Simulation> sim;
-    try {
-      sim = std::make_unique<Simulation>(spec);
-    } catch (const SpecError& e) {  // the grid cannot be laid out (a tiny box)
-      print_error("bench with " + std::to_string(n) + " particles: " + e.what());
-      return kExitBadInput;
-    }
+    auto sim = std::make_unique<Simulation>(spec);
     sim->advance_to(0.0);                                      // elastic relaxation
     sim->advance_events(static_cast<std::uint64_t>(2.0 * n));  // inelastic warm-up
     // Every window starts from this state (restored bit for bit), so that

@@ -110,8 +110,9 @@ std::vector<std::string> validate(const Spec& spec) {
     add("system.particles must be at most " + std::to_string(kMaxParticles) + " (got " +
         std::to_string(sys.particles) + ")");
 
-  const bool density_ok = std::isfinite(sys.number_density) && sys.number_density >= kMinDensity;
-  if (!(std::isfinite(sys.number_density) && sys.number_density > 0.0))
+  const bool density_positive = std::isfinite(sys.number_density) && sys.number_density > 0.0;
+  const bool density_ok = density_positive && sys.number_density >= kMinDensity;
+  if (!density_positive)
     add("system.number_density must be positive (got " + num(sys.number_density) + ")");
   else if (!density_ok)
     add("system.number_density must be at least 1e-9 (got " + num(sys.number_density) + ")");
@@ -151,6 +152,9 @@ std::vector<std::string> validate(const Spec& spec) {
   }
   double fraction_sum = 0.0;
   bool fractions_finite = true;
+  // for the box and mass checks below: every mass and diameter usable
+  bool species_ok = S > 0;
+  double max_diameter = 0.0, min_mass = 0.0, max_mass = 0.0;
   std::set<std::string> names;
   for (std::size_t a = 0; a < S; ++a) {
     const SpeciesSpec& sp = sys.species[a];
@@ -159,10 +163,17 @@ std::vector<std::string> validate(const Spec& spec) {
       add(f + ".name must not be empty");
     else if (!names.insert(sp.name).second)
       add(f + ".name \"" + sp.name + "\" is used by another species");
-    if (!(std::isfinite(sp.mass) && sp.mass > 0.0))
+    if (!(std::isfinite(sp.mass) && sp.mass > 0.0)) {
       add(f + ".mass must be positive (got " + num(sp.mass) + ")");
-    if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0))
+      species_ok = false;
+    }
+    if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0)) {
       add(f + ".diameter must be positive (got " + num(sp.diameter) + ")");
+      species_ok = false;
+    }
+    max_diameter = std::max(max_diameter, sp.diameter);
+    min_mass = a == 0 ? sp.mass : std::min(min_mass, sp.mass);
+    max_mass = std::max(max_mass, sp.mass);
     if (!(std::isfinite(sp.fraction) && sp.fraction > 0.0 && sp.fraction <= 1.0)) {
       add(f + ".fraction must be in (0, 1] (got " + num(sp.fraction) + ")");
       fractions_finite = fractions_finite && std::isfinite(sp.fraction);
@@ -189,21 +200,13 @@ std::vector<std::string> validate(const Spec& spec) {
           "): the spheres cannot be placed");
   }
 
+  if (species_ok && max_mass / min_mass > kMaxMassRatio)
+    add("species masses may differ by at most a factor of 1e6 (got " + approx(max_mass / min_mass) + ")");
+
   // The box's edges, as the simulation will make them (volume N / n with the
   // aspect's proportions), against the largest diameter: a periodic edge
   // needs three cells at least one diameter wide, and a vibrated box room
   // above the plate's highest point.
-  double max_diameter = 0.0, min_mass = 0.0, max_mass = 0.0;
-  bool species_ok = S > 0;
-  for (const SpeciesSpec& sp : sys.species) {
-    if (!(std::isfinite(sp.diameter) && sp.diameter > 0.0 && std::isfinite(sp.mass) && sp.mass > 0.0))
-      species_ok = false;
-    max_diameter = std::max(max_diameter, sp.diameter);
-    min_mass = min_mass == 0.0 ? sp.mass : std::min(min_mass, sp.mass);
-    max_mass = std::max(max_mass, sp.mass);
-  }
-  if (species_ok && max_mass / min_mass > kMaxMassRatio)
-    add("species masses may differ by at most a factor of 1e6 (got " + approx(max_mass / min_mass) + ")");
   const bool base_amplitude_ok = std::isfinite(sys.base.amplitude) && sys.base.amplitude >= 0.0;
   if (density_ok && aspect_ok && species_ok && sys.particles >= 1 && base_amplitude_ok) {
     const auto& a = sys.box_aspect;
