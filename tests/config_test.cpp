@@ -439,6 +439,20 @@ TEST(Config, OverrideIsValidatedAndNamed) {
   EXPECT_THAT(error_of("", {"run.seed=abc"}), HasSubstr("run.seed must be an integer, got string \"abc\""));
 }
 
+TEST(Config, OverrideKeyMustBeSpelledExactly) {
+  // empty parts used to be skipped, so these set system.particles
+  for (const char* key : {"system..particles=3", ".system.particles=3", "species[01].mass=2"})
+    EXPECT_THAT(error_of("", {key}), HasSubstr("expected the form section.key=value")) << key;
+}
+
+TEST(Config, AnErrorInsideAnOverriddenArrayNamesTheOverride) {
+  // the element's node carries line 1 of the --set's own document, which was
+  // reported as line 1 of the config file
+  const std::string msg = error_of("[run]\nseed = 3\n", {"vacf.waiting_times=[10,\"a\"]"});
+  EXPECT_THAT(msg, HasSubstr("--set vacf.waiting_times=[10,\"a\"]: vacf.waiting_times[1] must be a number"));
+  EXPECT_THAT(msg, Not(HasSubstr(":1:")));
+}
+
 // ---- good input ----------------------------------------------------------------
 
 TEST(Config, EmptyConfigGivesDefaults) { expect_same(spec_of(""), default_binary_spec()); }

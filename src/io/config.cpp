@@ -306,13 +306,14 @@ class Loader {
 };
 
 Loader::Location Loader::where(const std::string& path) const {
-  std::string p = path;
-  while (!p.empty()) {
-    if (auto it = overridden_.find(p); it != overridden_.end())
-      return {"--set " + it->second, kOverrideOrder};
+  // An override first, at any depth: the nodes of a --set value carry line
+  // numbers of their own one-line document, not of the file.
+  for (std::string p = path; !p.empty(); p = parent_path(p)) {
+    if (auto it = overridden_.find(p); it != overridden_.end()) return {"--set " + it->second, kOverrideOrder};
+  }
+  for (std::string p = path; !p.empty(); p = parent_path(p)) {
     if (const toml::node* n = lookup(root_, p); n && n->source().begin.line > 0)
       return {source_ + ":" + std::to_string(n->source().begin.line), n->source().begin.line};
-    p = parent_path(p);
   }
   return {source_, kFileOrder};
 }
@@ -349,7 +350,12 @@ void Loader::apply_override(const std::string& text) {
     const bool indexed = parts.size() == 3 && !parts[0].key.empty() && parts[1].key.empty() &&
                          !parts[2].key.empty();
     const bool plain = parts.size() == 2 && !parts[0].key.empty() && !parts[1].key.empty();
-    if (!plain && !indexed) {
+    // the parts must spell the key exactly: "system..particles" or
+    // ".system.particles" split into the same parts as "system.particles"
+    const std::string spelled = !plain && !indexed ? std::string()
+                                : plain ? parts[0].key + "." + parts[1].key
+                                        : parts[0].key + "[" + std::to_string(parts[1].index) + "]." + parts[2].key;
+    if (spelled.empty() || spelled != key) {
       fail("expected the form section.key=value (or species[i].key=value), got key '" + key + "'");
       return;
     }
