@@ -7,16 +7,12 @@
 #include "granmix/statistics.hpp"
 #include "granmix/theory.hpp"
 #include "initial_state.hpp"
+#include "sampling_grid.hpp"
 
 namespace granmix {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// k when tau = k * interval up to round-off, else -1.
-long grid_index(double tau, double interval) {
-  const double k = std::round(tau / interval);
-  return std::abs(tau - k * interval) <= 1e-9 * interval ? static_cast<long>(k) : -1;
-}
 }  // namespace
 
 Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(run) {
@@ -103,7 +99,7 @@ void Sampler::update_vacf(const Engine& engine, double tau) {
   for (std::size_t w = 0; w < run_.vacf_waiting_times.size(); ++w) {
     for (int o = 0; o < run_.vacf_origins; ++o) {
       const double origin = run_.vacf_waiting_times[w] + o * run_.vacf_origin_spacing;
-      if (std::abs(origin - tau) > 1e-9 * run_.sample_interval) continue;
+      if (!sampling_grid::same_time(origin, tau, run_.sample_interval)) continue;
       Origin org;
       org.waiting_time = w;
       org.tau = tau;
@@ -126,7 +122,7 @@ void Sampler::update_vacf(const Engine& engine, double tau) {
   }
   std::vector<double> dot(s);
   for (const Origin& org : origins_) {
-    const long k = grid_index(tau - org.tau, run_.sample_interval);
+    const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
     if (k < 0 || static_cast<std::size_t>(k) >= lags_.size()) continue;
     std::fill(dot.begin(), dot.end(), 0.0);
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -157,7 +153,7 @@ VacfResult Sampler::vacf() const {
   }
   for (std::size_t w = 0; w < out.waiting_times.size(); ++w) {
     // chi_a = T_a / T at tau_w and the integral of the measured cooling rate
-    const long first = grid_index(out.waiting_times[w] - (samples_.empty() ? 0.0 : samples_.front().tau),
+    const long first = sampling_grid::index(out.waiting_times[w] - (samples_.empty() ? 0.0 : samples_.front().tau),
                                   run_.sample_interval);
     const bool have_origin_sample = first >= 0 && static_cast<std::size_t>(first) < samples_.size();
     double integral = 0.0;

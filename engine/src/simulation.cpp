@@ -11,6 +11,7 @@
 #include "engine.hpp"
 #include "initial_state.hpp"
 #include "sampler.hpp"
+#include "sampling_grid.hpp"
 #include "serialize.hpp"
 
 namespace granmix {
@@ -124,7 +125,7 @@ class Driver {
         t_relax_(spec_.run.relax_time),
         t_end_(spec_.run.relax_time + spec_.run.time) {
     const double dt = spec_.run.sample_interval;
-    next_sample_ = static_cast<long>(std::ceil(-spec_.run.relax_time / dt - 1e-9));
+    next_sample_ = static_cast<long>(std::ceil(-spec_.run.relax_time / dt - sampling_grid::kTolerance));
     if (spec_.run.snapshot_interval > 0.0) next_snapshot_ = 0;
     handle_stops();  // the relaxation may be empty: start the inelastic phase at once
   }
@@ -238,7 +239,7 @@ class Driver {
  private:
   double sample_time(long k) const {
     const double tau = static_cast<double>(k) * spec_.run.sample_interval;
-    return tau > spec_.run.time + 1e-9 * spec_.run.sample_interval ? motion::kNever : t_relax_ + tau;
+    return tau > spec_.run.time + sampling_grid::kTolerance * spec_.run.sample_interval ? motion::kNever : t_relax_ + tau;
   }
 
   void start_inelastic_phase() {

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "sampling_grid.hpp"
+
 namespace granmix {
 
 std::string shortest_text(double x) {
@@ -50,10 +52,6 @@ constexpr double kMaxAspect = 1e4;      // each box_aspect entry within [1/kMaxA
 constexpr double kMaxMassRatio = 1e6;   // heaviest / lightest species: beyond, the light ones'
                                         // speeds outrun the clock's resolution
 
-// Is t on the sampling grid tau = k * interval (to the sampler's tolerance)?
-bool on_sampling_grid(double t, double interval) {
-  return std::abs(t - std::round(t / interval) * interval) <= 1e-9 * interval;
-}
 
 // Close packing of equal spheres, pi / (3 sqrt 2) = 0.74048...
 const double kClosePacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
@@ -315,7 +313,7 @@ std::vector<std::string> validate(const Spec& spec) {
   const bool spacing_ok = std::isfinite(run.vacf_origin_spacing) && run.vacf_origin_spacing > 0.0;
   if (!spacing_ok)
     add("vacf.origin_spacing must be positive (got " + num(run.vacf_origin_spacing) + ")");
-  else if (run.vacf_origins > 1 && sample_ok && !on_sampling_grid(run.vacf_origin_spacing, run.sample_interval))
+  else if (run.vacf_origins > 1 && sample_ok && !sampling_grid::contains(run.vacf_origin_spacing, run.sample_interval))
     add("vacf.origin_spacing = " + num(run.vacf_origin_spacing) + " is not a multiple of run.sample_interval = " +
         num(run.sample_interval) + " (the origins must be samples)");
   std::set<double> seen;
@@ -327,7 +325,7 @@ std::vector<std::string> validate(const Spec& spec) {
     if (!seen.insert(tw).second) add("vacf.waiting_times: " + num(tw) + " appears twice");
     if (time_ok && tw > run.time) {
       add("vacf.waiting_times: " + num(tw) + " is beyond run.time = " + num(run.time));
-    } else if (sample_ok && !on_sampling_grid(tw, run.sample_interval)) {
+    } else if (sample_ok && !sampling_grid::contains(tw, run.sample_interval)) {
       add("vacf.waiting_times: " + num(tw) + " is not a multiple of run.sample_interval = " +
           num(run.sample_interval) + " (the velocities are correlated at the samples)");
     } else if (time_ok && spacing_ok && run.vacf_origins > 1) {
