@@ -212,6 +212,9 @@ int export_snapshots(const ExportOptions& o) {
         std::printf("granmix export: %zu frames of %s particles to %s (extended XYZ, for OVITO)\n", frames,
                     grouped(file->particles()).c_str(), out.string().c_str());
     }
+  } catch (const BadSnapshot& e) {
+    print_error(e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     print_error(e.what());
     return kExitFailure;

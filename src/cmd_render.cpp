@@ -337,6 +337,9 @@ int render(const RenderOptions& o) {
   } catch (const SpecError& e) {
     print_error(e.what());
     return kExitBadInput;
+  } catch (const BadSnapshot& e) {
+    print_error(e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     print_error(std::string("render: ") + e.what());
     return kExitFailure;

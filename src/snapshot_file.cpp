@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "io/atomic_file.hpp"
@@ -101,7 +103,30 @@ Snapshot SnapshotFile::read(std::size_t k) const {
   read_row("species", H5T_NATIVE_UINT8, s.species.data(), 0);
   read_row("plate_height", H5T_NATIVE_DOUBLE, &s.plate_height, -1);
   read_row("plate_velocity", H5T_NATIVE_DOUBLE, &s.plate_velocity, -1);
+  check_contents(s, k);
   return s;
+}
+
+// Scenes and exports guard their lookups, so such a frame would be drawn
+// with made-up colours or sizes; it is refused instead, naming the particle.
+void SnapshotFile::check_contents(const Snapshot& s, std::size_t k) const {
+  const std::string where = "frame " + std::to_string(k) + " of " + path_.string() + ": ";
+  const std::size_t species = spec_.system.species.size();
+  for (std::size_t i = 0; i < s.species.size(); ++i) {
+    if (s.species[i] >= species) {
+      std::ostringstream msg;
+      msg << where << "particle " << i << " has species " << int{s.species[i]} << ", but the run has " << species
+          << " (0 .. " << species - 1 << "): the file is damaged";
+      throw BadSnapshot(msg.str());
+    }
+    for (int d = 0; d < 3; ++d) {
+      if (!std::isfinite(s.position[3 * i + d]) || !std::isfinite(s.velocity[3 * i + d]))
+        throw BadSnapshot(where + "particle " + std::to_string(i) +
+                          " has a position or velocity that is not a finite number: the file is damaged");
+    }
+  }
+  if (!std::isfinite(s.tau) || !std::isfinite(s.plate_height) || !std::isfinite(s.plate_velocity))
+    throw BadSnapshot(where + "its time or plate state is not a finite number: the file is damaged");
 }
 
 }  // namespace granmix::cli

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,14 @@
 #include "granmix/spec.hpp"
 
 namespace granmix::cli {
+
+// A frame that reads but cannot be a run's state: a species index beyond the
+// run's species, a position or velocity that is not finite. Bad input (exit
+// status 2), not a failure of the program.
+class BadSnapshot : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class SnapshotFile {
  public:
@@ -33,11 +42,13 @@ class SnapshotFile {
   const std::array<bool, 3>& periodic() const { return periodic_; }
   const Spec& spec() const { return spec_; }
 
-  // Frame k (0 <= k < frames()). Throws io::OutputError.
+  // Frame k (0 <= k < frames()). Throws io::OutputError when it cannot be
+  // read, BadSnapshot when its contents are impossible.
   Snapshot read(std::size_t k) const;
 
  private:
   void open_contents(long long file);  // reads the frame times, box and particle count
+  void check_contents(const Snapshot& s, std::size_t k) const;  // throws BadSnapshot
   std::filesystem::path path_;
   long long file_ = -1;  // hid_t
   std::vector<double> times_;

@@ -2,6 +2,7 @@
 // runs made here with `granmix run`; with DISPLAY unset (no X server).
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -249,6 +250,46 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   r = granmix("render '" + tiny_run(0.9).string() + "' --out x --every -1");  // once wrapped to 2^64 - 1
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
+}
+
+// A copy of the tiny run with one value of frame 0 overwritten: element
+// `offset` of /particles/all/<name>/value, stored as `type`.
+fs::path damaged_copy(const std::string& copy, const char* name, hid_t type, hsize_t offset, const void* value) {
+  const fs::path out = work() / copy;
+  fs::copy_file(tiny_run(0.9), out, fs::copy_options::overwrite_existing);
+  const hid_t file = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(file, ("/particles/all/" + std::string(name) + "/value").c_str(), H5P_DEFAULT);
+  const hid_t space = H5Dget_space(d);
+  hsize_t dims[3] = {0, 0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  hsize_t start[3] = {0, offset / (rank == 3 ? 3 : 1), rank == 3 ? offset % 3 : 0};
+  hsize_t count[3] = {1, 1, 1};
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mem = H5Screate_simple(1, count, nullptr);
+  EXPECT_GE(H5Dwrite(d, type, mem, space, H5P_DEFAULT, value), 0);
+  H5Sclose(mem);
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(file);
+  return out;
+}
+
+TEST(RenderCommand, ADamagedFrameIsRefusedNamingTheParticle) {
+  // these were drawn (with a made-up colour, or nowhere) and exported as is
+  const std::uint8_t species = 7;
+  const double nan = std::nan("");
+  const fs::path bad_species = damaged_copy("bad_species.h5", "species", H5T_NATIVE_UINT8, 5, &species);
+  const fs::path bad_position = damaged_copy("bad_position.h5", "position", H5T_NATIVE_DOUBLE, 3 * 4 + 2, &nan);
+  Result r = granmix("render '" + bad_species.string() + "' --out damaged --size 64x64 -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("frame 0 of " + bad_species.string() + ": particle 5 has species 7, but the run has 2"),
+            std::string::npos)
+      << r.output;
+  r = granmix("export '" + bad_position.string() + "' --format xyz --out damaged -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("particle 4 has a position or velocity that is not a finite number"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(work() / "damaged" / "bad_position.xyz"));
 }
 
 // ---- figures ----------------------------------------------------------------------
