@@ -50,12 +50,9 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 
 std::pair<int, int> parse_size(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-      h < 16 || w > 16384 || h > 16384)
-    throw BadInput("--size must be WIDTHxHEIGHT in pixels, each 16 ... 16384 (got '" + text + "')");
-  return {w, h};
+  const auto size = parse_image_size(text);
+  if (!size) throw BadInput("--size must be " + image_size_rule() + " (got '" + text + "')");
+  return *size;
 }
 
 viewer::ColorMode parse_color(const std::string& s) {

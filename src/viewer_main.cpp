@@ -33,9 +33,6 @@ constexpr int kExitBadInput = 2;
 
 void error(const std::string& message) { std::cerr << "granmix-viewer: error: " << message << "\n"; }
 
-bool parse_size(const std::string& text, int& w, int& h) {
-  return std::sscanf(text.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0;
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -90,11 +87,12 @@ int main(int argc, char** argv) {
     std::cerr << "run 'granmix-viewer --help' for usage\n";
     return kExitBadInput;
   }
-  int width = 0, height = 0;
-  if (!parse_size(size, width, height)) {
-    error("--size must be WIDTHxHEIGHT, got '" + size + "'");
+  const auto window_size = granmix::cli::parse_image_size(size);
+  if (!window_size) {
+    error("--size must be " + granmix::cli::image_size_rule() + " (got '" + size + "')");
     return kExitBadInput;
   }
+  const auto [width, height] = *window_size;
   const bool scripted = frames > 0;
   if (!screenshot.empty() && !scripted) {
     error("--screenshot needs --frames N");

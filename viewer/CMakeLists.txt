@@ -122,6 +122,12 @@ if(GRANMIX_BUILD_TESTS)
       PROPERTIES TIMEOUT 600 ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1")
   endif()
 
+  # Bad options and configs are refused before a window opens: no X server.
+  add_test(NAME viewer_bad_input COMMAND ${CMAKE_COMMAND}
+    -DVIEWER=$<TARGET_FILE:granmix-viewer> -DCONFIG=${PROJECT_SOURCE_DIR}/assets/viewer_small.toml
+    -P ${PROJECT_SOURCE_DIR}/tests/viewer_bad_input.cmake)
+  set_tests_properties(viewer_bad_input PROPERTIES TIMEOUT 120)
+
   # The program under Xvfb (Mesa software GL): scripted mode, then a check of
   # its screenshot.
   add_executable(viewer_screenshot_check ${PROJECT_SOURCE_DIR}/tests/viewer_screenshot_check.cpp)
