@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
@@ -41,8 +42,10 @@ vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
 
 // One snapshot as PolyData: points with a vertex each (so that ParaView's
 // Surface and Points representations show them; Point Gaussian with the
-// `radius` array draws them as spheres).
-void write_vtp(const Snapshot& s, const Spec& spec, const fs::path& out) {
+// `radius` array draws them as spheres). Written to the file's temporary
+// path: the caller commits it.
+void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) {
+  const fs::path& out = file.final_path();
   const std::size_t n = s.species.size();
   const auto N = static_cast<vtkIdType>(n);
   vtkNew<vtkPoints> points;
@@ -101,7 +104,6 @@ void write_vtp(const Snapshot& s, const Spec& spec, const fs::path& out) {
   for (int d = 0; d < 3; ++d) box->SetValue(d, s.box[static_cast<std::size_t>(d)]);
   pd->GetFieldData()->AddArray(box);
 
-  io::AtomicFile file(out);
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(pd);
   writer->SetFileName(file.temp_path().string().c_str());
@@ -110,7 +112,6 @@ void write_vtp(const Snapshot& s, const Spec& spec, const fs::path& out) {
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1 || writer->GetErrorCode() != 0)
     throw io::OutputError("cannot write '" + out.string() + "'");
-  file.commit();
 }
 
 std::string xml_escape(const std::string& s) {
@@ -166,17 +167,23 @@ int export_snapshots(const ExportOptions& o) {
       std::string pvd =
           "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
           "  <Collection>\n";
+      // The set appears whole or not at all: every .vtp stays under its
+      // temporary name until all are written, then the index comes last. A
+      // failure (a full disk, a damaged frame) leaves the previous set as it was.
+      std::vector<std::unique_ptr<io::AtomicFile>> written;
       for (std::size_t k = 0; k < file->frames(); k += o.every) {
         const Snapshot s = file->read(k);
         char name[64];
         std::snprintf(name, sizeof name, "_%05zu.vtp", k);
         const std::string leaf = stem + name;
-        write_vtp(s, spec, dir / leaf);
+        written.push_back(std::make_unique<io::AtomicFile>(dir / leaf));
+        write_vtp(s, spec, *written.back());
         pvd += "    <DataSet timestep=\"" + num(s.tau, "%.17g") + "\" group=\"\" part=\"0\" file=\"" +
                xml_escape(leaf) + "\"/>\n";
         ++frames;
       }
       pvd += "  </Collection>\n</VTKFile>\n";
+      for (const auto& f : written) f->commit();
       io::write_text_atomically(dir / (stem + ".pvd"), pvd);
       if (!o.quiet)
         std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView\n", frames,

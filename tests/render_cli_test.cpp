@@ -252,9 +252,10 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
 }
 
-// A copy of the tiny run with one value of frame 0 overwritten: element
-// `offset` of /particles/all/<name>/value, stored as `type`.
-fs::path damaged_copy(const std::string& copy, const char* name, hid_t type, hsize_t offset, const void* value) {
+// A copy of the tiny run with one value of a frame overwritten: element
+// `offset` of /particles/all/<name>/value[frame], stored as `type`.
+fs::path damaged_copy(const std::string& copy, const char* name, hid_t type, hsize_t offset, const void* value,
+                      hsize_t frame = 0) {
   const fs::path out = work() / copy;
   fs::copy_file(tiny_run(0.9), out, fs::copy_options::overwrite_existing);
   const hid_t file = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -262,7 +263,7 @@ fs::path damaged_copy(const std::string& copy, const char* name, hid_t type, hsi
   const hid_t space = H5Dget_space(d);
   hsize_t dims[3] = {0, 0, 0};
   const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
-  hsize_t start[3] = {0, offset / (rank == 3 ? 3 : 1), rank == 3 ? offset % 3 : 0};
+  hsize_t start[3] = {frame, offset / (rank == 3 ? 3 : 1), rank == 3 ? offset % 3 : 0};
   hsize_t count[3] = {1, 1, 1};
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   const hid_t mem = H5Screate_simple(1, count, nullptr);
@@ -290,6 +291,17 @@ TEST(RenderCommand, ADamagedFrameIsRefusedNamingTheParticle) {
   EXPECT_NE(r.output.find("particle 4 has a position or velocity that is not a finite number"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(work() / "damaged" / "bad_position.xyz"));
+}
+
+TEST(ExportCommand, AFailedVtpExportLeavesNoPartOfTheSet) {
+  // frame 6 is damaged: frames 0-5 were complete .vtp files without a .pvd
+  const double inf = HUGE_VAL;
+  const fs::path late = damaged_copy("late_damage.h5", "velocity", H5T_NATIVE_DOUBLE, 0, &inf, 6);
+  const Result r = granmix("export '" + late.string() + "' --format vtp --out late -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("frame 6 of"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::is_directory(work() / "late"));
+  EXPECT_TRUE(fs::is_empty(work() / "late")) << "no .vtp, no .pvd, no temporary file";
 }
 
 // ---- figures ----------------------------------------------------------------------
