@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
+#include <charconv>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,11 +35,19 @@ inline CLI::Validator non_negative_number() {
 // "WIDTHxHEIGHT" in pixels, each within [16, 16384] (the OSMesa context's
 // limit; X cannot make a window wider than 32767), or nothing.
 inline std::optional<std::pair<int, int>> parse_image_size(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) return {};
-  if (w < 16 || h < 16 || w > 16384 || h > 16384) return {};
-  return std::pair{w, h};
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string::npos) return {};
+  // each part a whole number and nothing else (sscanf's %d skipped blanks and
+  // wrapped on overflow: 4294967312 was taken as 16)
+  auto part = [](const char* first, const char* last) -> std::optional<int> {
+    int value = 0;
+    const auto [end, ec] = std::from_chars(first, last, value);
+    if (ec != std::errc{} || end != last) return {};
+    return value;
+  };
+  const auto w = part(text.data(), text.data() + x), h = part(text.data() + x + 1, text.data() + text.size());
+  if (!w || !h || *w < 16 || *h < 16 || *w > 16384 || *h > 16384) return {};
+  return std::pair{*w, *h};
 }
 inline std::string image_size_rule() { return "WIDTHxHEIGHT in pixels, each 16 ... 16384"; }
 

@@ -15,6 +15,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -69,12 +70,11 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
     const std::size_t k = static_cast<std::size_t>(i);
     points->SetPoint(i, s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]);
     velocity->SetTuple3(i, s.velocity[3 * k], s.velocity[3 * k + 1], s.velocity[3 * k + 2]);
-    const std::uint8_t a = s.species[k];
-    species->SetValue(i, a);
-    const double m = a < sp.size() ? sp[a].mass : 1.0, d = a < sp.size() ? sp[a].diameter : 1.0;
-    mass->SetValue(i, m);
-    diameter->SetValue(i, d);
-    radius->SetValue(i, 0.5 * d);
+    species->SetValue(i, s.species[k]);
+    const SpeciesSpec& a = sp[s.species[k]];  // SnapshotFile::read checked the index
+    mass->SetValue(i, a.mass);
+    diameter->SetValue(i, a.diameter);
+    radius->SetValue(i, 0.5 * a.diameter);
   }
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfValues(N + 1);
@@ -141,6 +141,14 @@ std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
   return buf;
 }
 
+volatile std::sig_atomic_t g_export_interrupted = 0;
+extern "C" void on_export_signal(int) { g_export_interrupted = 1; }
+
+// SIGINT or SIGTERM between frames: unwinding removes the temporary files.
+void throw_if_interrupted() {
+  if (g_export_interrupted) throw io::OutputError("interrupted: nothing was exported (the earlier files are as they were)");
+}
+
 }  // namespace
 
 int export_snapshots(const ExportOptions& o) {
@@ -158,6 +166,8 @@ int export_snapshots(const ExportOptions& o) {
     make_output_dir(o.out_dir);
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
+  std::signal(SIGINT, on_export_signal);
+  std::signal(SIGTERM, on_export_signal);
   const Spec& spec = file->spec();
   const std::string stem = fs::path(o.input).stem().string();
   const fs::path dir = o.out_dir;
@@ -167,11 +177,15 @@ int export_snapshots(const ExportOptions& o) {
       std::string pvd =
           "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
           "  <Collection>\n";
-      // The set appears whole or not at all: every .vtp stays under its
-      // temporary name until all are written, then the index comes last. A
-      // failure (a full disk, a damaged frame) leaves the previous set as it was.
+      // Every .vtp and the .pvd stay under their temporary names until all
+      // are written, then they are renamed, the .pvd last. A failure while
+      // writing (a full disk, a damaged frame, an interrupt) leaves the
+      // previous set in place; only a failing rename, after everything was
+      // written, could leave the set mixed. The disk must hold both sets
+      // meanwhile.
       std::vector<std::unique_ptr<io::AtomicFile>> written;
       for (std::size_t k = 0; k < file->frames(); k += o.every) {
+        throw_if_interrupted();
         const Snapshot s = file->read(k);
         char name[64];
         std::snprintf(name, sizeof name, "_%05zu.vtp", k);
@@ -183,8 +197,11 @@ int export_snapshots(const ExportOptions& o) {
         ++frames;
       }
       pvd += "  </Collection>\n</VTKFile>\n";
+      io::AtomicFile index(dir / (stem + ".pvd"));
+      io::write_text(index, pvd);
+      throw_if_interrupted();
       for (const auto& f : written) f->commit();
-      io::write_text_atomically(dir / (stem + ".pvd"), pvd);
+      index.commit();
       if (!o.quiet)
         std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView\n", frames,
                     grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),
@@ -200,15 +217,14 @@ int export_snapshots(const ExportOptions& o) {
         std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
         const auto& sp = spec.system.species;
         for (std::size_t k = 0; k < file->frames(); k += o.every) {
+          throw_if_interrupted();
           const Snapshot s = file->read(k);
           std::fprintf(f, "%zu\n%s\n", s.species.size(), xyz_header(s, file->periodic()).c_str());
           for (std::size_t i = 0; i < s.species.size(); ++i) {
-            const std::uint8_t a = s.species[i];
-            const std::string& name = a < sp.size() ? sp[a].name : std::string("X");
-            const double m = a < sp.size() ? sp[a].mass : 1.0, d = a < sp.size() ? sp[a].diameter : 1.0;
-            std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", name.c_str(), s.position[3 * i],
+            const SpeciesSpec& a = sp[s.species[i]];  // SnapshotFile::read checked the index
+            std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", a.name.c_str(), s.position[3 * i],
                          s.position[3 * i + 1], s.position[3 * i + 2], s.velocity[3 * i], s.velocity[3 * i + 1],
-                         s.velocity[3 * i + 2], m, 0.5 * d);
+                         s.velocity[3 * i + 2], a.mass, 0.5 * a.diameter);
           }
           ++frames;
         }

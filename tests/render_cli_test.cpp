@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <string>
 #include <sys/wait.h>
@@ -291,17 +292,36 @@ TEST(RenderCommand, ADamagedFrameIsRefusedNamingTheParticle) {
   EXPECT_NE(r.output.find("particle 4 has a position or velocity that is not a finite number"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(work() / "damaged" / "bad_position.xyz"));
+  const fs::path bad_plate = damaged_copy("bad_plate.h5", "plate_height", H5T_NATIVE_DOUBLE, 0, &nan, 2);
+  r = granmix("render '" + bad_plate.string() + "' --out damaged --size 64x64 -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("frame 2 of " + bad_plate.string() + ": its time or plate state is not a finite number"),
+            std::string::npos)
+      << r.output;
 }
 
-TEST(ExportCommand, AFailedVtpExportLeavesNoPartOfTheSet) {
-  // frame 6 is damaged: frames 0-5 were complete .vtp files without a .pvd
+// Every file of a directory with its size and time of change.
+std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> listing(const fs::path& dir) {
+  std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = {fs::file_size(e.path()), fs::last_write_time(e.path())};
+  return out;
+}
+
+TEST(ExportCommand, AFailedVtpExportLeavesTheEarlierSetAsItWas) {
+  // an earlier export of the same run's name, every 8th frame
+  const fs::path late = work() / "late_damage.h5";
+  fs::copy_file(tiny_run(0.9), late, fs::copy_options::overwrite_existing);
+  ASSERT_EQ(granmix("export '" + late.string() + "' --format vtp --out late --every 8 -q").status, 0);
+  const auto before = listing(work() / "late");
+  ASSERT_EQ(before.size(), 6u) << "frames 0, 8, ..., 32 and the .pvd";
+  // frame 6 is damaged: frames 0-5 were written as .vtp files without a .pvd
   const double inf = HUGE_VAL;
-  const fs::path late = damaged_copy("late_damage.h5", "velocity", H5T_NATIVE_DOUBLE, 0, &inf, 6);
+  damaged_copy("late_damage.h5", "velocity", H5T_NATIVE_DOUBLE, 0, &inf, 6);
   const Result r = granmix("export '" + late.string() + "' --format vtp --out late -q");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("frame 6 of"), std::string::npos) << r.output;
-  ASSERT_TRUE(fs::is_directory(work() / "late"));
-  EXPECT_TRUE(fs::is_empty(work() / "late")) << "no .vtp, no .pvd, no temporary file";
+  EXPECT_EQ(listing(work() / "late"), before) << "no new .vtp, no temporary file, the old ones untouched";
 }
 
 // ---- figures ----------------------------------------------------------------------

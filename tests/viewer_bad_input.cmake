@@ -15,6 +15,8 @@ set(cases
   "--size 100000x100000|--size"   # once a raw X error (X windows stop at 32767)
   "--size 10x10|--size"
   "--size 800x600x3|--size"
+  "--size 4294967312x64|--size"  # wrapped to 16 x 64
+  "--size +64x64|--size"
   "--speed -1|--speed"
   "--set system.particles=0|system.particles")
 foreach(case IN LISTS cases)
@@ -33,4 +35,10 @@ foreach(case IN LISTS cases)
     message(FATAL_ERROR "granmix-viewer ${shown}: the message does not name ${named}:\n${err}")
   endif()
 endforeach()
+# and a good size gets past the check (to the missing display: exit status 1)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY "${VIEWER}" "${CONFIG}" --size 64x48 --frames 1
+  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT status EQUAL 1 OR err MATCHES "--size")
+  message(FATAL_ERROR "granmix-viewer --size 64x48: exit status ${status}, expected 1 (no display):\n${out}${err}")
+endif()
 message(STATUS "bad viewer options: exit status 2, named")

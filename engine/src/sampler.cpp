@@ -22,7 +22,7 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
   double shortest_wait = run.time;
   for (double w : run.vacf_waiting_times) shortest_wait = std::min(shortest_wait, w);
   if (!run.vacf_waiting_times.empty()) {
-    const long lags = static_cast<long>(std::floor((run.time - shortest_wait) / run.sample_interval + 1e-9)) + 1;
+    const long lags = static_cast<long>(std::floor((run.time - shortest_wait) / run.sample_interval + sampling_grid::kTolerance)) + 1;
     for (long k = 0; k < lags; ++k) lags_.push_back(static_cast<double>(k) * run.sample_interval);
   }
   const std::size_t w = run.vacf_waiting_times.size();

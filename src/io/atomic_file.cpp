@@ -97,12 +97,16 @@ void AtomicFile::commit() {
   }
 }
 
-void write_text_atomically(const fs::path& out, const std::string& text) {
-  AtomicFile file(out);
+void write_text(const AtomicFile& file, const std::string& text) {
   std::ofstream f(file.temp_path(), std::ios::binary);
   f << text;
   f.close();  // a full disk shows here
-  if (!f) throw OutputError("cannot write '" + out.string() + "'");
+  if (!f) throw OutputError("cannot write '" + file.final_path().string() + "'");
+}
+
+void write_text_atomically(const fs::path& out, const std::string& text) {
+  AtomicFile file(out);
+  write_text(file, text);
   file.commit();
 }
 

@@ -30,6 +30,10 @@ void check_output_writable(const std::filesystem::path& out);
 // Throws OutputError naming `out` when it cannot be written in full.
 void write_text_atomically(const std::filesystem::path& out, const std::string& text);
 
+class AtomicFile;
+// The same into `file`'s temporary path, left for the caller to commit.
+void write_text(const AtomicFile& file, const std::string& text);
+
 class AtomicFile {
  public:
   // Chooses the temporary path; creates nothing yet (the writer creates the

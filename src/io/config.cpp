@@ -226,6 +226,16 @@ std::vector<PathPart> split_path(std::string_view path) {
   return parts;
 }
 
+// The parts written out again: "section.key" or "section[i].key".
+std::string spelled(const std::vector<PathPart>& parts) {
+  std::string out;
+  for (const PathPart& part : parts) {
+    if (part.key.empty()) out += "[" + std::to_string(part.index) + "]";
+    else out += (out.empty() ? "" : ".") + part.key;
+  }
+  return out;
+}
+
 // The path without its last component ("species[1].mass" -> "species[1]").
 std::string parent_path(std::string_view path) {
   const std::size_t p = path.find_last_of(".[");
@@ -350,12 +360,9 @@ void Loader::apply_override(const std::string& text) {
     const bool indexed = parts.size() == 3 && !parts[0].key.empty() && parts[1].key.empty() &&
                          !parts[2].key.empty();
     const bool plain = parts.size() == 2 && !parts[0].key.empty() && !parts[1].key.empty();
-    // the parts must spell the key exactly: "system..particles" or
-    // ".system.particles" split into the same parts as "system.particles"
-    const std::string spelled = !plain && !indexed ? std::string()
-                                : plain ? parts[0].key + "." + parts[1].key
-                                        : parts[0].key + "[" + std::to_string(parts[1].index) + "]." + parts[2].key;
-    if (spelled.empty() || spelled != key) {
+    // "system..particles" and ".system.particles" split into the same parts
+    // as "system.particles": the parts must spell the key exactly
+    if ((!plain && !indexed) || spelled(parts) != key) {
       fail("expected the form section.key=value (or species[i].key=value), got key '" + key + "'");
       return;
     }
