@@ -101,8 +101,12 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
                 spec.system.species[a].mass, last.temperature[a], last.mean_square_velocity[a]);
   }
   if (spec.system.species.size() >= 2) {
-    std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio,
-                mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.temperature_ratio; }));
+    const double mean =
+        mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.temperature_ratio; });
+    if (std::isfinite(last.temperature_ratio) && std::isfinite(mean))
+      std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio, mean);
+    else
+      std::printf("  T_A/T_B     undefined (a species without particles, or at rest)\n");
   }
   std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
               last.enskog_cooling_rate);

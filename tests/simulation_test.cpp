@@ -201,6 +201,21 @@ TEST(InitialState, HasZeroMomentumAndExactlyTheInitialTemperature) {
   for (double p : s.momentum) EXPECT_NEAR(p, 0.0, 1e-9);
 }
 
+TEST(InitialState, ASingleParticleMovesAtTheInitialTemperature) {
+  // zero total momentum would leave it at rest whatever the temperature
+  Spec spec = test::vibrated_binary(1, 0.9, 8);
+  spec.run.initial_temperature = 2.5;
+  Simulation sim(spec);
+  EXPECT_NEAR(total_kinetic(sim.samples().front()) / 1.5, 2.5, 1e-12);
+}
+
+TEST(Observables, TemperatureRatioIsUndefinedWhenASpeciesIsEmpty) {
+  // one particle of two species: T_B has no particle to be measured on (the
+  // ratio was reported as 1)
+  Simulation sim(test::vibrated_binary(1, 0.9, 8));
+  EXPECT_TRUE(std::isnan(sim.samples().front().temperature_ratio));
+}
+
 TEST(InitialState, DenseSystemsArePlacedOnALatticeWithoutOverlap) {
   Spec spec = periodic_gas(2000, 0.95, 1.0, 3);  // packing fraction 0.50, beyond random insertion
   Simulation sim(spec);

@@ -169,15 +169,18 @@ void draw_velocities(const Model& model, double temperature, Random& rng, Initia
     }
     total_mass += m;
   }
+  // Zero total momentum, except for a single particle (a ball on the plate),
+  // which it would leave at rest whatever the temperature.
+  const double keep = n == 1 ? 0.0 : 1.0;
   double twice_kinetic = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double m = model.mass[s.species[i]];
     for (int d = 0; d < 3; ++d) {
-      s.velocity[3 * i + d] -= momentum[d] / total_mass;
+      s.velocity[3 * i + d] -= keep * momentum[d] / total_mass;
       twice_kinetic += m * s.velocity[3 * i + d] * s.velocity[3 * i + d];
     }
   }
-  if (twice_kinetic <= 0.0) return;  // a single particle at rest after removing momentum
+  if (twice_kinetic <= 0.0) return;  // zero temperature
   const double scale = std::sqrt(3.0 * static_cast<double>(n) * temperature / twice_kinetic);
   for (double& v : s.velocity) v *= scale;
 }
