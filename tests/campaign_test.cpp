@@ -560,8 +560,14 @@ TEST(CampaignResume, AfterKill9FinishedRunsAreKeptAndTheEnsembleIsTheSame) {
     EXPECT_TRUE(io::is_complete(f)) << f;
   }
 
+  // A kill between writing a run's file and removing its checkpoint leaves
+  // both; the next start removes the checkpoint of the finished run.
+  const fs::path stale = fs::path(kept[0]).replace_extension(".ckpt");
+  write_file(stale, "a checkpoint left by a kill");
+
   // Started again: only the unfinished runs are done.
   ASSERT_EQ(wait_for(spawn(args(d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  EXPECT_FALSE(fs::exists(stale));
   const std::string log = read_text(d / "resumed.log");
   EXPECT_THAT(log, HasSubstr(std::to_string(kept.size()) + " already done"));
   for (const auto& [f, id] : before) {
@@ -653,7 +659,7 @@ TEST(CampaignCheckpoint, StoppedRunContinuesBitForBit) {
   const fs::path d = work_dir("ckpt_stop");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
   const Plan plan = make_plan(cfg, {"system.particles=2000", "run.time=200"}, d / "out");
-  prepare_directory(plan);
+  prepare_directory(plan, std::vector<RunState>(plan.runs.size(), RunState::todo));
   RunPlan straight = plan.runs[0];
   straight.file = d / "straight.h5";
   straight.checkpoint = d / "straight.ckpt";

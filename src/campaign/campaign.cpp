@@ -99,7 +99,7 @@ int prepare_campaign(const Plan& plan, std::optional<DirectoryLock>& lock, std::
   try {
     lock.emplace(plan.dir);
     state = scan_runs(plan);
-    prepare_directory(plan);
+    prepare_directory(plan, state);
   } catch (const CampaignError& e) {
     print_error(e.what());
     return cli::kExitBadInput;

@@ -81,7 +81,7 @@ std::vector<RunState> scan_runs(const Plan& plan) {
   return state;
 }
 
-void prepare_directory(const Plan& plan) {
+void prepare_directory(const Plan& plan, const std::vector<RunState>& state) {
   std::error_code ec;
   fs::create_directories(plan.dir / "runs", ec);
   if (ec) throw CampaignError({"cannot create " + (plan.dir / "runs").string() + ": " + ec.message()});
@@ -92,6 +92,8 @@ void prepare_directory(const Plan& plan) {
     remove_temporaries(d);
   }
   remove_temporaries(plan.dir);
+  for (const RunPlan& run : plan.runs)
+    if (state.at(run.index) == RunState::done) fs::remove(run.checkpoint, ec);
   const fs::path toml = plan.dir / "campaign.toml";
   try {
     io::check_output_writable(toml);

@@ -24,10 +24,12 @@ enum class RunState { todo, checkpointed, done };
 std::vector<RunState> scan_runs(const Plan& plan);
 
 // Creates DIR and DIR/runs/<label> for every point, removes the temporary
-// files a killed campaign left behind (*.partial-*), and writes
+// files a killed campaign left behind (*.partial-*) and the checkpoint of
+// every run already done (`state` from scan_runs: a kill between writing a
+// run's file and removing its checkpoint leaves both), and writes
 // DIR/campaign.toml (atomically). Call while holding the DirectoryLock.
 // Throws CampaignError.
-void prepare_directory(const Plan& plan);
+void prepare_directory(const Plan& plan, const std::vector<RunState>& state);
 
 // An exclusive lock on DIR (flock on DIR/.campaign.lock) for as long as the
 // object lives, so that two campaigns do not write into one directory at
