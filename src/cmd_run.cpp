@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "campaign/job.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "granmix/simulation.hpp"
 #include "io/atomic_file.hpp"
@@ -35,12 +37,15 @@ const char* phase_name(Phase p) {
 
 // Advance in batches of events, not of simulated time, so the progress line
 // and Ctrl-C stay responsive even when the simulated time crawls.
-bool simulate(Simulation& sim, bool quiet) {
+bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoints) {
   const RunSpec& run = sim.spec().run;
   Progress progress(quiet, -run.relax_time, run.time);
   const bool done = run_to_end(
       sim, [] { return !g_interrupted; },
-      [&] { progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions); });
+      [&] {
+        progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
+        checkpoints.tick(sim);
+      });
   progress.finish();
   return done;
 }
@@ -153,6 +158,8 @@ int check_input(const std::function<void()>& check) {
   return kExitOk;
 }
 
+std::filesystem::path run_checkpoint_path(const std::string& output) { return output + ".ckpt"; }
+
 int run(const RunOptions& options) {
   io::Config config;
   const auto load = [&] {
@@ -166,16 +173,26 @@ int run(const RunOptions& options) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const auto started = std::chrono::steady_clock::now();
-    Simulation sim(config.spec);
-    if (!simulate(sim, options.quiet)) {
-      print_error("interrupted at tau = " + std::to_string(sim.tau()) + "; no output written");
+    const std::filesystem::path checkpoint = run_checkpoint_path(options.output);
+    campaign::RunStart start;
+    Simulation sim = campaign::start_run(config.spec, checkpoint, start);
+    if (!start.note.empty()) std::fprintf(stderr, "granmix run: %s\n", start.note.c_str());
+    if (start.resumed)
+      std::fprintf(stderr, "granmix run: resumed from %s at tau = %g\n", checkpoint.string().c_str(), start.tau);
+    campaign::CheckpointWriter checkpoints(checkpoint, config.spec, options.checkpoint_every, start.wall_before);
+    const bool finished = simulate(sim, options.quiet, checkpoints);
+    if (!checkpoints.error().empty()) std::fprintf(stderr, "granmix run: %s\n", checkpoints.error().c_str());
+    if (!finished) {
+      std::string message = "interrupted at tau = " + std::to_string(sim.tau()) + "; no output written";
+      if (checkpoints.save(sim))
+        message += "; " + checkpoint.string() + " keeps the progress: the same command continues from there";
+      print_error(message);
       return kExitInterrupted;
     }
-    const io::RunOutput out = make_run_output(
-        sim, config.resolved_toml,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    const io::RunOutput out = make_run_output(sim, config.resolved_toml, checkpoints.wall_seconds());
     io::write_run(options.output, out);
+    std::error_code ec;
+    std::filesystem::remove(checkpoint, ec);
     print_summary(sim, out, options.output);
   } catch (const SpecError& e) {
     print_error(e.what());
@@ -194,6 +211,11 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("-o,--output", options->output, "HDF5 output file")->required();
   cmd->add_option("--set", options->overrides, "Override a config value: section.key=value (repeatable)");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress display");
+  cmd->add_option("--checkpoint-every", options->checkpoint_every,
+                  "Seconds of wall time between checkpoints in OUTPUT.ckpt (0: only when interrupted); "
+                  "the same command continues from a checkpoint of the same config")
+      ->check(non_negative_number())
+      ->default_val(600);
   cmd->callback([options, &exit_status] { exit_status = run(*options); });
 }
 

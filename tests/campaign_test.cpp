@@ -614,6 +614,57 @@ TEST(CampaignResume, SigtermCheckpointsTheRunningRunAndTheNextStartResumesIt) {
   expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
 }
 
+// `granmix run` keeps a checkpoint beside its output (OUT.ckpt, shared code
+// with the campaign's runs): interrupted, it keeps the progress there, and
+// the same command continues from it to the same file as an uninterrupted run.
+TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
+  const fs::path d = work_dir("run_resume");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  auto args = [&](const fs::path& out) {
+    return std::vector<std::string>{"run", cfg.string(), "-o", out.string(), "--quiet", "--checkpoint-every", "0.05",
+                                    "--set", "system.particles=3000", "--set", "run.time=300"};
+  };
+  ASSERT_EQ(wait_for(spawn(args(d / "reference.h5"), d / "reference.log")), 0) << read_text(d / "reference.log");
+  EXPECT_FALSE(fs::exists(d / "reference.h5.ckpt")) << "removed when the run ends";
+
+  const pid_t pid = spawn(args(d / "resumed.h5"), d / "stopped.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(d / "resumed.h5.ckpt") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const int status = wait_for(pid);
+  if (status == 0) GTEST_SKIP() << "the run finished before SIGTERM arrived";
+  EXPECT_EQ(status, 130) << read_text(d / "stopped.log");
+  EXPECT_THAT(read_text(d / "stopped.log"), HasSubstr("resumed.h5.ckpt keeps the progress"));
+  EXPECT_FALSE(fs::exists(d / "resumed.h5"));
+
+  ASSERT_EQ(wait_for(spawn(args(d / "resumed.h5"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  EXPECT_THAT(read_text(d / "resumed.log"), HasSubstr("resumed from " + (d / "resumed.h5.ckpt").string() + " at tau"));
+  EXPECT_FALSE(fs::exists(d / "resumed.h5.ckpt"));
+  const io::RunOutput a = io::read_run(d / "reference.h5"), b = io::read_run(d / "resumed.h5");
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    expect_same_values(a.samples[k].kinetic_energy, b.samples[k].kinetic_energy, "kinetic_energy");
+    EXPECT_EQ(a.samples[k].counters.events, b.samples[k].counters.events) << k;
+  }
+  expect_same_values(a.vacf.raw, b.vacf.raw, "vacf raw");
+  EXPECT_EQ(a.counters.pair_collisions, b.counters.pair_collisions);
+}
+
+// A file at OUT.ckpt that is not a checkpoint of this config (here not a
+// checkpoint at all) is not used: the run starts again and says so.
+TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
+  const fs::path d = work_dir("run_foreign_ckpt");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  write_file(d / "out.h5.ckpt", "not this run's");
+  const std::vector<std::string> args{"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet",
+                                      "--set", "system.particles=500", "--set", "run.time=20"};
+  ASSERT_EQ(wait_for(spawn(args, d / "run.log")), 0) << read_text(d / "run.log");
+  EXPECT_THAT(read_text(d / "run.log"), AllOf(HasSubstr("ignored checkpoint out.h5.ckpt"), HasSubstr("started again")));
+  EXPECT_TRUE(io::is_complete(d / "out.h5"));
+  EXPECT_FALSE(fs::exists(d / "out.h5.ckpt"));
+}
+
 TEST(CampaignCommand, DryRunListsTheRunsAndWritesNothing) {
   const fs::path d = work_dir("dry_run");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");

@@ -28,76 +28,90 @@ void add_message(RunResult& r, const std::string& m) {
   r.message += m;
 }
 
-// The simulation to run: from the checkpoint when there is a usable one.
-Simulation start(const RunPlan& run, RunResult& result, double& wall_before) {
+}  // namespace
+
+Simulation start_run(const Spec& spec, const fs::path& checkpoint, RunStart& start) {
   std::error_code ec;
-  if (fs::exists(run.checkpoint, ec)) {
+  if (fs::exists(checkpoint, ec)) {
     try {
-      Checkpoint c = read_checkpoint(run.checkpoint);
-      if (c.config != canonical_config(run.config.spec)) throw CheckpointError("it was written for a different config");
-      Simulation sim = Simulation::restore(run.config.spec, c.engine);  // SpecError when damaged or foreign
-      result.resumed = true;
-      result.resumed_at_tau = sim.tau();
-      wall_before = c.wall_seconds;
+      Checkpoint c = read_checkpoint(checkpoint);
+      if (c.config != canonical_config(spec)) throw CheckpointError("it was written for a different config");
+      Simulation sim = Simulation::restore(spec, c.engine);  // SpecError when damaged or foreign
+      start.resumed = true;
+      start.tau = sim.tau();
+      start.wall_before = c.wall_seconds;
       return sim;
     } catch (const std::exception& e) {
-      add_message(result, "ignored checkpoint " + run.checkpoint.filename().string() + " (" + e.what() +
-                              "); started again");
+      start.note = "ignored checkpoint " + checkpoint.filename().string() + " (" + e.what() + "); started again";
     }
   }
-  return Simulation(run.config.spec);
+  return Simulation(spec);
 }
 
-}  // namespace
+CheckpointWriter::CheckpointWriter(fs::path file, const Spec& spec, double every, double wall_before)
+    : file_(std::move(file)),
+      config_(canonical_config(spec)),
+      every_(every),
+      wall_before_(wall_before),
+      started_(Clock::now()),
+      last_save_(started_) {}
+
+double CheckpointWriter::wall_seconds() const {
+  return wall_before_ + std::chrono::duration<double>(Clock::now() - started_).count();
+}
+
+void CheckpointWriter::tick(const Simulation& sim) {
+  if (every_ <= 0 || !error_.empty() || sim.finished()) return;
+  if (std::chrono::duration<double>(Clock::now() - last_save_).count() < every_) return;
+  save(sim);
+  last_save_ = Clock::now();
+}
+
+bool CheckpointWriter::save(const Simulation& sim) {
+  try {
+    Checkpoint c;
+    c.config = config_;
+    c.wall_seconds = wall_seconds();
+    c.tau = sim.tau();
+    c.engine = sim.checkpoint();
+    write_checkpoint(file_, c);
+    return true;
+  } catch (const std::exception& e) {
+    if (error_.empty()) error_ = std::string("could not write a checkpoint: ") + e.what();
+    return false;
+  }
+}
 
 RunResult execute_run(const RunPlan& run, const JobOptions& options,
                       const std::function<void(double)>& progress) {
   RunResult result;
-  const auto started = Clock::now();
-  double wall_before = 0.0;
-  auto wall = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - started).count(); };
+  std::optional<CheckpointWriter> checkpoints;
   try {
+    RunStart start;
     std::optional<Simulation> sim_holder;
-    sim_holder.emplace(start(run, result, wall_before));
+    sim_holder.emplace(start_run(run.config.spec, run.checkpoint, start));
     Simulation& sim = *sim_holder;
-    auto save = [&] {
-      Checkpoint c;
-      c.config = canonical_config(run.config.spec);
-      c.wall_seconds = wall();
-      c.tau = sim.tau();
-      c.engine = sim.checkpoint();
-      write_checkpoint(run.checkpoint, c);
-    };
-    auto last_save = Clock::now();
-    bool save_failed = false;
+    result.resumed = start.resumed;
+    result.resumed_at_tau = start.tau;
+    if (!start.note.empty()) add_message(result, start.note);
+    checkpoints.emplace(run.checkpoint, run.config.spec, options.checkpoint_every, start.wall_before);
     if (progress) progress(run_fraction(sim));
     const bool finished = cli::run_to_end(
         sim, [&] { return !(options.stop && options.stop->load()); },
         [&] {
           if (progress) progress(run_fraction(sim));
-          if (options.checkpoint_every <= 0 || save_failed || sim.finished()) return;
-          if (std::chrono::duration<double>(Clock::now() - last_save).count() < options.checkpoint_every) return;
-          try {
-            save();
-          } catch (const std::exception& e) {
-            save_failed = true;  // keep running; say so once
-            add_message(result, std::string("could not write a checkpoint: ") + e.what());
-          }
-          last_save = Clock::now();
+          checkpoints->tick(sim);
         });
     if (!finished) {
       result.status = RunResult::Status::interrupted;
       result.stopped_at_tau = sim.tau();
-      result.wall_seconds = wall();
-      try {
-        save();
-        result.checkpoint_saved = true;
-      } catch (const std::exception& e) {
-        add_message(result, std::string("could not write a checkpoint: ") + e.what());
-      }
+      result.wall_seconds = checkpoints->wall_seconds();
+      result.checkpoint_saved = checkpoints->save(sim);
+      if (!checkpoints->error().empty()) add_message(result, checkpoints->error());
       return result;
     }
-    result.wall_seconds = wall();
+    if (!checkpoints->error().empty()) add_message(result, checkpoints->error());
+    result.wall_seconds = checkpoints->wall_seconds();
     const io::RunOutput out = cli::make_run_output(sim, run.config.resolved_toml, result.wall_seconds);
     sim_holder.reset();  // free the engine's memory before writing
     io::write_run(run.file, out);
@@ -107,7 +121,7 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
     result.status = RunResult::Status::done;
   } catch (const std::exception& e) {
     result.status = RunResult::Status::failed;
-    result.wall_seconds = wall();
+    result.wall_seconds = checkpoints ? checkpoints->wall_seconds() : 0.0;
     add_message(result, e.what());
   }
   return result;

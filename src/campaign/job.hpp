@@ -5,6 +5,8 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -43,5 +45,43 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
 
 // The fraction of a run's simulated time (relaxation + inelastic phase) done.
 double run_fraction(const Simulation& sim);
+
+// The parts of a checkpointed run, shared with `granmix run`.
+
+// How a run started: from a checkpoint (at tau, with the wall seconds it
+// had already spent) or from the beginning; `note` says why a checkpoint
+// that was there went unused (another config, damaged).
+struct RunStart {
+  bool resumed = false;
+  double tau = NAN;
+  double wall_before = 0.0;
+  std::string note;
+};
+
+// The simulation of `spec`: continued bit for bit from `checkpoint` when the
+// file holds a run of this same spec, else from the start.
+Simulation start_run(const Spec& spec, const std::filesystem::path& checkpoint, RunStart& start);
+
+// Writes a run's checkpoint now and then: tick() after every batch of
+// events writes one when `every` seconds of wall time have passed since the
+// last (never for every <= 0); save() writes one at once (an interrupt).
+// A failed write is reported once (error()) and the run goes on.
+class CheckpointWriter {
+ public:
+  CheckpointWriter(std::filesystem::path file, const Spec& spec, double every, double wall_before);
+  void tick(const Simulation& sim);
+  bool save(const Simulation& sim);  // false when it could not be written
+  double wall_seconds() const;       // all the wall time of the run, before a checkpoint included
+  const std::filesystem::path& file() const { return file_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  std::filesystem::path file_;
+  std::string config_;
+  double every_;
+  double wall_before_;
+  std::chrono::steady_clock::time_point started_, last_save_;
+  std::string error_;
+};
 
 }  // namespace granmix::campaign
