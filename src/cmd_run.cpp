@@ -40,14 +40,27 @@ const char* phase_name(Phase p) {
 bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoints) {
   const RunSpec& run = sim.spec().run;
   Progress progress(quiet, -run.relax_time, run.time);
+  progress.resumed_at(sim.tau(), sim.counters().pair_collisions);
+  bool reported = false;
   const bool done = run_to_end(
       sim, [] { return !g_interrupted; },
       [&] {
         progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
         checkpoints.tick(sim);
+        if (!reported && !checkpoints.error().empty()) {
+          progress.finish();
+          std::fprintf(stderr, "granmix run: %s (the run goes on)\n", checkpoints.error().c_str());
+          reported = true;
+        }
       });
   progress.finish();
   return done;
+}
+
+std::string tau_text(double tau) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", tau);
+  return buffer;
 }
 
 double mean_over_last_half(const std::vector<Sample>& samples, double time, double (*get)(const Sample&)) {
@@ -168,31 +181,34 @@ int run(const RunOptions& options) {
     std::error_code ec;  // false when the output does not exist yet
     if (std::filesystem::equivalent(options.config, options.output, ec))
       throw io::OutputError("cannot write output '" + options.output + "': it is the config file itself");
+    io::check_output_writable(run_checkpoint_path(options.output));  // e.g. not a directory
   };
   if (const int status = check_input(load); status != kExitOk) return status;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    const auto started = std::chrono::steady_clock::now();
     const std::filesystem::path checkpoint = run_checkpoint_path(options.output);
     campaign::RunStart start;
     Simulation sim = campaign::start_run(config.spec, checkpoint, start);
     if (!start.note.empty()) std::fprintf(stderr, "granmix run: %s\n", start.note.c_str());
     if (start.resumed)
-      std::fprintf(stderr, "granmix run: resumed from %s at tau = %g\n", checkpoint.string().c_str(), start.tau);
-    campaign::CheckpointWriter checkpoints(checkpoint, config.spec, options.checkpoint_every, start.wall_before);
-    const bool finished = simulate(sim, options.quiet, checkpoints);
-    if (!checkpoints.error().empty()) std::fprintf(stderr, "granmix run: %s\n", checkpoints.error().c_str());
-    if (!finished) {
-      std::string message = "interrupted at tau = " + std::to_string(sim.tau()) + "; no output written";
-      if (checkpoints.save(sim))
-        message += "; " + checkpoint.string() + " keeps the progress: the same command continues from there";
+      std::fprintf(stderr, "granmix run: resumed from %s at tau = %s\n", checkpoint.string().c_str(),
+                   tau_text(start.tau).c_str());
+    campaign::CheckpointWriter checkpoints(checkpoint, config.spec, options.checkpoint_every, start.wall_before,
+                                           started);
+    if (!simulate(sim, options.quiet, checkpoints)) {
+      std::string message = "interrupted at tau = " + tau_text(sim.tau()) + "; no output written";
+      message += checkpoints.save(sim)
+                     ? "; " + checkpoint.string() + " keeps the progress: the same command continues from there"
+                     : "; " + checkpoints.error();
       print_error(message);
       return kExitInterrupted;
     }
     const io::RunOutput out = make_run_output(sim, config.resolved_toml, checkpoints.wall_seconds());
     io::write_run(options.output, out);
     std::error_code ec;
-    std::filesystem::remove(checkpoint, ec);
+    if (std::filesystem::is_regular_file(checkpoint, ec)) std::filesystem::remove(checkpoint, ec);
     print_summary(sim, out, options.output);
   } catch (const SpecError& e) {
     print_error(e.what());

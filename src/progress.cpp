@@ -24,9 +24,15 @@ Progress::Progress(bool quiet, double tau_start, double tau_end)
     : enabled_(!quiet && isatty(fileno(stderr))),
       tau_start_(tau_start),
       tau_end_(tau_end),
+      tau_here_(tau_start),
       started_(Clock::now()),
       last_draw_(started_),
       last_rate_time_(started_) {}
+
+void Progress::resumed_at(double tau, std::uint64_t collisions) {
+  tau_here_ = tau;
+  last_collisions_ = collisions;
+}
 
 void Progress::update(const std::string& phase, double tau, std::uint64_t collisions) {
   if (!enabled_) return;
@@ -40,8 +46,9 @@ void Progress::update(const std::string& phase, double tau, std::uint64_t collis
   }
   last_draw_ = now;
   const double done = (tau - tau_start_) / (tau_end_ - tau_start_);
+  const double done_here = (tau - tau_here_) / (tau_end_ - tau_here_);
   const double elapsed = std::chrono::duration<double>(now - started_).count();
-  const double eta = done > 0 ? elapsed * (1.0 - done) / done : NAN;
+  const double eta = done_here > 0 ? elapsed * (1.0 - done_here) / done_here : NAN;
   const int width = 30;
   const int filled = static_cast<int>(std::clamp(done, 0.0, 1.0) * width);
   std::fprintf(stderr, "\r%-10s [%.*s%*s] tau %9.2f / %.0f  %6.2fM coll/s  ETA %s   ", phase.c_str(), filled,

@@ -12,6 +12,9 @@ namespace granmix::cli {
 class Progress {
  public:
   Progress(bool quiet, double tau_start, double tau_end);
+  // The run continues from a checkpoint at `tau` with `collisions` done: the
+  // rate and the time left count from there.
+  void resumed_at(double tau, std::uint64_t collisions);
   // tau: the run's clock; collisions: cumulative count.
   void update(const std::string& phase, double tau, std::uint64_t collisions);
   void finish();
@@ -21,6 +24,7 @@ class Progress {
   using Clock = std::chrono::steady_clock;
   bool enabled_;
   double tau_start_, tau_end_;
+  double tau_here_;  // tau when this process started on the run
   Clock::time_point started_, last_draw_;
   std::uint64_t last_collisions_ = 0;
   Clock::time_point last_rate_time_;

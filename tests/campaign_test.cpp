@@ -651,18 +651,35 @@ TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
   EXPECT_EQ(a.counters.pair_collisions, b.counters.pair_collisions);
 }
 
-// A file at OUT.ckpt that is not a checkpoint of this config (here not a
-// checkpoint at all) is not used: the run starts again and says so.
+// A checkpoint at OUT.ckpt of another config (here another seed), or a file
+// that is no checkpoint at all, is not used: the run starts from the
+// beginning and says so.
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
   const fs::path d = work_dir("run_foreign_ckpt");
   const fs::path cfg = write_file(d / "c.toml", kTiny);
-  write_file(d / "out.h5.ckpt", "not this run's");
-  const std::vector<std::string> args{"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet",
-                                      "--set", "system.particles=500", "--set", "run.time=20"};
-  ASSERT_EQ(wait_for(spawn(args, d / "run.log")), 0) << read_text(d / "run.log");
-  EXPECT_THAT(read_text(d / "run.log"), AllOf(HasSubstr("ignored checkpoint out.h5.ckpt"), HasSubstr("started again")));
+  auto args = [&](const std::string& seed) {
+    return std::vector<std::string>{"run",          cfg.string(), "-o",  (d / "out.h5").string(), "--quiet",
+                                    "--checkpoint-every", "0.05", "--set", "system.particles=3000",   "--set",
+                                    "run.time=300", "--set",      "run.seed=" + seed};
+  };
+  const pid_t pid = spawn(args("1"), d / "seed1.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(d / "out.h5.ckpt") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  if (wait_for(pid) == 0) GTEST_SKIP() << "the run finished before SIGTERM arrived";
+  ASSERT_TRUE(fs::exists(d / "out.h5.ckpt"));
+
+  ASSERT_EQ(wait_for(spawn(args("2"), d / "seed2.log")), 0) << read_text(d / "seed2.log");
+  EXPECT_THAT(read_text(d / "seed2.log"),
+              AllOf(HasSubstr("ignored checkpoint out.h5.ckpt (it was written for a different config)"),
+                    HasSubstr("starting from the beginning"), Not(HasSubstr("resumed from"))));
   EXPECT_TRUE(io::is_complete(d / "out.h5"));
   EXPECT_FALSE(fs::exists(d / "out.h5.ckpt"));
+
+  write_file(d / "out.h5.ckpt", "not a checkpoint");
+  ASSERT_EQ(wait_for(spawn(args("2"), d / "garbage.log")), 0) << read_text(d / "garbage.log");
+  EXPECT_THAT(read_text(d / "garbage.log"), HasSubstr("ignored checkpoint out.h5.ckpt"));
 }
 
 TEST(CampaignCommand, DryRunListsTheRunsAndWritesNothing) {

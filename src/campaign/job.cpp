@@ -34,6 +34,7 @@ Simulation start_run(const Spec& spec, const fs::path& checkpoint, RunStart& sta
   std::error_code ec;
   if (fs::exists(checkpoint, ec)) {
     try {
+      if (!fs::is_regular_file(checkpoint, ec)) throw CheckpointError("not a regular file");
       Checkpoint c = read_checkpoint(checkpoint);
       if (c.config != canonical_config(spec)) throw CheckpointError("it was written for a different config");
       Simulation sim = Simulation::restore(spec, c.engine);  // SpecError when damaged or foreign
@@ -42,19 +43,21 @@ Simulation start_run(const Spec& spec, const fs::path& checkpoint, RunStart& sta
       start.wall_before = c.wall_seconds;
       return sim;
     } catch (const std::exception& e) {
-      start.note = "ignored checkpoint " + checkpoint.filename().string() + " (" + e.what() + "); started again";
+      start.note = "ignored checkpoint " + checkpoint.filename().string() + " (" + e.what() +
+                   "); starting from the beginning, and the run's own checkpoints will replace it";
     }
   }
   return Simulation(spec);
 }
 
-CheckpointWriter::CheckpointWriter(fs::path file, const Spec& spec, double every, double wall_before)
+CheckpointWriter::CheckpointWriter(fs::path file, const Spec& spec, double every, double wall_before,
+                                   Clock::time_point started)
     : file_(std::move(file)),
       config_(canonical_config(spec)),
       every_(every),
       wall_before_(wall_before),
-      started_(Clock::now()),
-      last_save_(started_) {}
+      started_(started),
+      last_save_(Clock::now()) {}
 
 double CheckpointWriter::wall_seconds() const {
   return wall_before_ + std::chrono::duration<double>(Clock::now() - started_).count();
@@ -85,6 +88,7 @@ bool CheckpointWriter::save(const Simulation& sim) {
 RunResult execute_run(const RunPlan& run, const JobOptions& options,
                       const std::function<void(double)>& progress) {
   RunResult result;
+  const auto started = Clock::now();
   std::optional<CheckpointWriter> checkpoints;
   try {
     RunStart start;
@@ -94,7 +98,7 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
     result.resumed = start.resumed;
     result.resumed_at_tau = start.tau;
     if (!start.note.empty()) add_message(result, start.note);
-    checkpoints.emplace(run.checkpoint, run.config.spec, options.checkpoint_every, start.wall_before);
+    checkpoints.emplace(run.checkpoint, run.config.spec, options.checkpoint_every, start.wall_before, started);
     if (progress) progress(run_fraction(sim));
     const bool finished = cli::run_to_end(
         sim, [&] { return !(options.stop && options.stop->load()); },
@@ -121,7 +125,8 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
     result.status = RunResult::Status::done;
   } catch (const std::exception& e) {
     result.status = RunResult::Status::failed;
-    result.wall_seconds = checkpoints ? checkpoints->wall_seconds() : 0.0;
+    result.wall_seconds = checkpoints ? checkpoints->wall_seconds()
+                                      : std::chrono::duration<double>(Clock::now() - started).count();
     add_message(result, e.what());
   }
   return result;

@@ -59,7 +59,8 @@ struct RunStart {
 };
 
 // The simulation of `spec`: continued bit for bit from `checkpoint` when the
-// file holds a run of this same spec, else from the start.
+// file holds a run of this same spec, else from the start (a checkpoint there
+// of another spec is then replaced by the run's own).
 Simulation start_run(const Spec& spec, const std::filesystem::path& checkpoint, RunStart& start);
 
 // Writes a run's checkpoint now and then: tick() after every batch of
@@ -68,8 +69,11 @@ Simulation start_run(const Spec& spec, const std::filesystem::path& checkpoint, 
 // A failed write is reported once (error()) and the run goes on.
 class CheckpointWriter {
  public:
-  CheckpointWriter(std::filesystem::path file, const Spec& spec, double every, double wall_before);
-  void tick(const Simulation& sim);
+  // `started`: when this process began on the run (before building or
+  // restoring the simulation); `wall_before`: what the checkpoint had spent.
+  CheckpointWriter(std::filesystem::path file, const Spec& spec, double every, double wall_before,
+                   std::chrono::steady_clock::time_point started);
+  void tick(const Simulation& sim);  // when a write fails, error() says why from then on
   bool save(const Simulation& sim);  // false when it could not be written
   double wall_seconds() const;       // all the wall time of the run, before a checkpoint included
   const std::filesystem::path& file() const { return file_; }
