@@ -15,7 +15,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -141,12 +140,9 @@ std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
   return buf;
 }
 
-volatile std::sig_atomic_t g_export_interrupted = 0;
-extern "C" void on_export_signal(int) { g_export_interrupted = 1; }
-
 // SIGINT or SIGTERM between frames: unwinding removes the temporary files.
 void throw_if_interrupted() {
-  if (g_export_interrupted) throw io::OutputError("interrupted: nothing was exported (the earlier files are as they were)");
+  if (interrupted()) throw io::OutputError("interrupted: nothing was exported (the earlier files are as they were)");
 }
 
 }  // namespace
@@ -166,8 +162,7 @@ int export_snapshots(const ExportOptions& o) {
     make_output_dir(o.out_dir);
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
-  std::signal(SIGINT, on_export_signal);
-  std::signal(SIGTERM, on_export_signal);
+  stop_on_interrupt();
   const Spec& spec = file->spec();
   const std::string stem = fs::path(o.input).stem().string();
   const fs::path dir = o.out_dir;

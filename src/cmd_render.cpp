@@ -11,7 +11,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -36,8 +35,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-volatile std::sig_atomic_t g_render_interrupted = 0;
-extern "C" void on_render_signal(int) { g_render_interrupted = 1; }
 
 // A bad option or input file; check_input() turns it into exit status 2.
 class BadInput : public std::invalid_argument {
@@ -263,8 +260,7 @@ int render(const RenderOptions& o) {
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
 
-  std::signal(SIGINT, on_render_signal);
-  std::signal(SIGTERM, on_render_signal);
+  stop_on_interrupt();
   const auto started = std::chrono::steady_clock::now();
   // Seconds spent, summed over the frames: getting the snapshot (reading or
   // simulating), filling the scene, drawing and reading the pixels back,
@@ -283,7 +279,7 @@ int render(const RenderOptions& o) {
     FrameProgress progress(o.quiet, frame_times.size());
     const double orbit_step = orbit && frame_times.size() > 1 ? 360.0 / static_cast<double>(frame_times.size()) : 0.0;
     for (std::size_t f = 0; f < frame_times.size(); ++f) {
-      if (g_render_interrupted) break;
+      if (interrupted()) break;
       using Clock = std::chrono::steady_clock;
       auto lap = [t = Clock::now()](double& into) mutable {
         const auto now = Clock::now();
@@ -341,7 +337,7 @@ int render(const RenderOptions& o) {
     print_error(std::string("render: ") + e.what());
     return kExitFailure;
   }
-  if (g_render_interrupted) {
+  if (interrupted()) {
     print_error("interrupted after " + std::to_string(written) + " frames (they are in " + o.out_dir + ")");
     return kExitInterrupted;
   }

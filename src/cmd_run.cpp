@@ -23,9 +23,6 @@
 namespace granmix::cli {
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_signal(int) { g_interrupted = 1; }
-
 const char* phase_name(Phase p) {
   switch (p) {
     case Phase::relaxation: return "relaxing";
@@ -43,7 +40,7 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
   progress.resumed_at(sim.tau(), sim.counters().pair_collisions);
   bool reported = false;
   const bool done = run_to_end(
-      sim, [] { return !g_interrupted; },
+      sim, [] { return !interrupted(); },
       [&] {
         progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
         checkpoints.tick(sim);
@@ -152,6 +149,18 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
 
 void print_error(const std::string& message) { std::cerr << "granmix: error: " << message << "\n"; }
 
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
+}  // namespace
+
+void stop_on_interrupt() {
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+
+bool interrupted() { return g_interrupted != 0; }
+
 int check_input(const std::function<void()>& check) {
   try {
     check();
@@ -184,8 +193,7 @@ int run(const RunOptions& options) {
     io::check_output_writable(run_checkpoint_path(options.output));  // e.g. not a directory
   };
   if (const int status = check_input(load); status != kExitOk) return status;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  stop_on_interrupt();
   try {
     const auto started = std::chrono::steady_clock::now();
     const std::filesystem::path checkpoint = run_checkpoint_path(options.output);

@@ -90,6 +90,11 @@ void add_export_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEW
 // Prints "granmix: error: <message>" to stderr.
 void print_error(const std::string& message);
 
+// From now on SIGINT (Ctrl-C) and SIGTERM only set a flag, which the
+// command's loop reads between steps to stop cleanly.
+void stop_on_interrupt();
+bool interrupted();
+
 // The input stage of a command: runs `check` (reading the config or input
 // file, checking options and the output path). Any bad input it reports (a
 // ConfigError, OutputError or SpecError, or std::invalid_argument for a bad
