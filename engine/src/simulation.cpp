@@ -31,9 +31,8 @@ Model Model::from_spec(const Spec& spec) {
   Model m;
   m.particles = sys.particles;
   m.species = sys.species.size();
-  const double volume = static_cast<double>(sys.particles) / sys.number_density;
-  const double scale = std::cbrt(volume / (sys.box_aspect[0] * sys.box_aspect[1] * sys.box_aspect[2]));
-  for (int d = 0; d < 3; ++d) m.box[d] = sys.box_aspect[d] * scale;
+  const std::array<double, 3> edges = box_edges(sys);
+  for (int d = 0; d < 3; ++d) m.box[d] = edges[d];
   m.vibrated = sys.boundary == Boundary::vibrated;
   m.periodic = {true, true, !m.vibrated};
   m.plate_model = sys.base.model;

@@ -92,6 +92,12 @@ std::vector<double> restitution_from_like(const std::vector<double>& like) {
   return m;
 }
 
+std::array<double, 3> box_edges(const SystemSpec& sys) {
+  const double volume = static_cast<double>(sys.particles) / sys.number_density;
+  const double scale = std::cbrt(volume / (sys.box_aspect[0] * sys.box_aspect[1] * sys.box_aspect[2]));
+  return {sys.box_aspect[0] * scale, sys.box_aspect[1] * scale, sys.box_aspect[2] * scale};
+}
+
 std::vector<std::string> validate(const Spec& spec) {
   std::vector<std::string> err;
   auto add = [&err](std::string s) { err.push_back(std::move(s)); };
@@ -207,12 +213,10 @@ std::vector<std::string> validate(const Spec& spec) {
   // above the plate's highest point.
   const bool base_amplitude_ok = std::isfinite(sys.base.amplitude) && sys.base.amplitude >= 0.0;
   if (density_ok && aspect_ok && species_ok && sys.particles >= 1 && base_amplitude_ok) {
-    const auto& a = sys.box_aspect;
-    const double volume = static_cast<double>(sys.particles) / sys.number_density;
-    const double scale = std::cbrt(volume / a[0]) / std::cbrt(a[1]) / std::cbrt(a[2]);
+    const std::array<double, 3> edges = box_edges(sys);
     const bool vibrated = sys.boundary == Boundary::vibrated;
     for (int d = 0; d < 3; ++d) {
-      const double edge = a[static_cast<std::size_t>(d)] * scale;
+      const double edge = edges[static_cast<std::size_t>(d)];
       const bool periodic = d < 2 || !vibrated;
       if (periodic && edge < 3.0 * max_diameter)
         add(std::string("the box is too small: its ") + axis[d] + " edge (" + brief(edge) +

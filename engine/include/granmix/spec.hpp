@@ -95,4 +95,8 @@ std::string shortest_text(double x);
 // ("system.particles must be at least 1, got 0"). Empty when the spec is valid.
 std::vector<std::string> validate(const Spec& spec);
 
+// The box's edges Lx, Ly, Lz: volume particles / number_density in the
+// proportions of box_aspect (for a system that validate() accepts).
+std::array<double, 3> box_edges(const SystemSpec& sys);
+
 }  // namespace granmix
