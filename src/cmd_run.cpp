@@ -107,7 +107,7 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
     std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
                 total_energy(last) / e0, last.counters.energy_injected, last.counters.energy_dissipated,
                 balance / e0);
-  } else {  // e.g. one particle, at rest by zero total momentum
+  } else {  // e.g. initial_temperature = 0
     std::printf("  energy      E(0) = 0 (no motion at tau = 0); E(tau_end) = %.4g, injected %.4g, dissipated %.4g\n",
                 total_energy(last), last.counters.energy_injected, last.counters.energy_dissipated);
   }
@@ -180,7 +180,10 @@ int check_input(const std::function<void()>& check) {
   return kExitOk;
 }
 
+namespace {
+// Where `granmix run -o OUT` keeps its checkpoint: OUT.ckpt beside OUT.
 std::filesystem::path run_checkpoint_path(const std::string& output) { return output + ".ckpt"; }
+}  // namespace
 
 int run(const RunOptions& options) {
   io::Config config;

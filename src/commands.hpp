@@ -5,7 +5,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,8 +27,6 @@ struct RunOptions {
   double checkpoint_every = 600.0;  // seconds of wall time; 0: only when interrupted
 };
 int run(const RunOptions& options);
-// Where `granmix run -o OUT` keeps its checkpoint: OUT.ckpt beside OUT.
-std::filesystem::path run_checkpoint_path(const std::string& output);
 
 struct BenchOptions {
   std::vector<std::size_t> particles{100000, 500000};

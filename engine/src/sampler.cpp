@@ -12,7 +12,6 @@
 namespace granmix {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 }  // namespace
 
 Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(run) {
@@ -22,7 +21,8 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
   double shortest_wait = run.time;
   for (double w : run.vacf_waiting_times) shortest_wait = std::min(shortest_wait, w);
   if (!run.vacf_waiting_times.empty()) {
-    const long lags = static_cast<long>(std::floor((run.time - shortest_wait) / run.sample_interval + sampling_grid::kTolerance)) + 1;
+    const double span = (run.time - shortest_wait) / run.sample_interval;
+    const long lags = static_cast<long>(std::floor(span + sampling_grid::kTolerance)) + 1;
     for (long k = 0; k < lags; ++k) lags_.push_back(static_cast<double>(k) * run.sample_interval);
   }
   const std::size_t w = run.vacf_waiting_times.size();
@@ -159,7 +159,7 @@ VacfResult Sampler::vacf() const {
   for (std::size_t w = 0; w < out.waiting_times.size(); ++w) {
     // chi_a = T_a / T at tau_w and the integral of the measured cooling rate
     const long first = sampling_grid::index(out.waiting_times[w] - (samples_.empty() ? 0.0 : samples_.front().tau),
-                                  run_.sample_interval);
+                                            run_.sample_interval);
     const bool have_origin_sample = first >= 0 && static_cast<std::size_t>(first) < samples_.size();
     double integral = 0.0;
     for (std::size_t k = 0; k < lags_.size(); ++k) {

@@ -111,10 +111,9 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
       result.stopped_at_tau = sim.tau();
       result.wall_seconds = checkpoints->wall_seconds();
       result.checkpoint_saved = checkpoints->save(sim);
-      if (!checkpoints->error().empty()) add_message(result, checkpoints->error());
-      return result;
     }
     if (!checkpoints->error().empty()) add_message(result, checkpoints->error());
+    if (!finished) return result;
     result.wall_seconds = checkpoints->wall_seconds();
     const io::RunOutput out = cli::make_run_output(sim, run.config.resolved_toml, result.wall_seconds);
     sim_holder.reset();  // free the engine's memory before writing

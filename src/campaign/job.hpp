@@ -76,7 +76,6 @@ class CheckpointWriter {
   void tick(const Simulation& sim);  // when a write fails, error() says why from then on
   bool save(const Simulation& sim);  // false when it could not be written
   double wall_seconds() const;       // all the wall time of the run, before a checkpoint included
-  const std::filesystem::path& file() const { return file_; }
   const std::string& error() const { return error_; }
 
  private:

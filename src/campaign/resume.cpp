@@ -6,7 +6,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <system_error>
 
@@ -97,14 +96,7 @@ void prepare_directory(const Plan& plan, const std::vector<RunState>& state) {
   const fs::path toml = plan.dir / "campaign.toml";
   try {
     io::check_output_writable(toml);
-    io::AtomicFile atomic(toml);
-    {
-      std::ofstream out(atomic.temp_path(), std::ios::binary | std::ios::trunc);
-      out << plan.campaign_toml();
-      out.close();
-      if (!out) throw io::OutputError("cannot write " + toml.string());
-    }
-    atomic.commit();
+    io::write_text_atomically(toml, plan.campaign_toml());
   } catch (const io::OutputError& e) {
     throw CampaignError({e.what()});
   }
