@@ -42,10 +42,6 @@ class BadInput : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 std::pair<int, int> parse_size(const std::string& text) {
   const auto size = parse_image_size(text);
   if (!size) throw BadInput("--size must be " + image_size_rule() + " (got '" + text + "')");
@@ -214,13 +210,13 @@ int render(const RenderOptions& o) {
     }
     if (o.every < 1) throw BadInput("--every must be at least 1");
     if (!(o.fps > 0.0 && o.fps <= 240.0)) throw BadInput("--fps must be in (0, 240]");
-    if (!o.mp4.empty() && !ends_with(o.mp4, ".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
+    if (!o.mp4.empty() && !o.mp4.ends_with(".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
     if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
     if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
   };
   if (const int status = check_input(parse_options); status != kExitOk) return status;
 
-  const bool from_config = ends_with(o.input, ".toml");
+  const bool from_config = o.input.ends_with(".toml");
   std::unique_ptr<SnapshotFile> file;
   Spec spec;
   std::vector<double> frame_times;  // the tau of every frame drawn

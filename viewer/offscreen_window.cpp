@@ -22,6 +22,7 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "osmesa_context.hpp"
 #include "pdf_compress.hpp"
@@ -128,10 +129,8 @@ namespace {
 bool looks_complete(const std::string& ext, const std::string& text) {
   const std::size_t end = text.find_last_not_of(" \t\r\n");
   if (end == std::string::npos) return false;
-  const std::string tail = text.substr(0, end + 1);
-  auto ends_with = [&](const std::string& s) { return tail.size() >= s.size() && tail.compare(tail.size() - s.size(), s.size(), s) == 0; };
-  if (ext == ".svg") return ends_with("</svg>");
-  return ends_with("%%EOF");  // PDF, EPS, PS
+  const std::string_view tail = std::string_view(text).substr(0, end + 1);
+  return tail.ends_with(ext == ".svg" ? "</svg>" : "%%EOF");  // %%EOF: PDF, EPS, PS
 }
 
 // Removes a file on scope exit unless released (a temporary that failed).
