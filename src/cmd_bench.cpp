@@ -18,6 +18,7 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "granmix/simulation.hpp"
+#include "render_common.hpp"
 
 namespace granmix::cli {
 namespace {
@@ -91,12 +92,6 @@ Window time_window(Simulation& sim, std::uint64_t events) {
           static_cast<double>(after.cell_crossings - before.cell_crossings)};
 }
 
-std::string fixed2(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", x);
-  return text;
-}
-
 // Every size's spec is checked before anything is measured: a bad size is
 // bad input, named, with nothing run.
 bool sizes_are_valid(const BenchOptions& o) {
@@ -136,7 +131,7 @@ int bench(const BenchOptions& o) {
       }
       const Window w = time_window(*sim, static_cast<std::uint64_t>(o.events_per_particle * n));
       rates.push_back(w.collisions / w.seconds);
-      const std::string per_collision = w.collisions > 0 ? fixed2(w.crossings / w.collisions) : "-";
+      const std::string per_collision = w.collisions > 0 ? num(w.crossings / w.collisions, "%.2f") : "-";
       std::printf("%10zu %12.4g %12.4g %10s %12.0f %12.0f %10.2f\n", n, w.collisions / w.seconds,
                   w.events / w.seconds, per_collision.c_str(), engine_bytes, peak_bytes, w.seconds);
       std::fflush(stdout);

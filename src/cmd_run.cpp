@@ -18,6 +18,7 @@
 #include "io/config.hpp"
 #include "io/h5_writer.hpp"
 #include "progress.hpp"
+#include "render_common.hpp"
 #include "run_one.hpp"
 
 namespace granmix::cli {
@@ -52,12 +53,6 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
       });
   progress.finish();
   return done;
-}
-
-std::string tau_text(double tau) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", tau);
-  return buffer;
 }
 
 double mean_over_last_half(const std::vector<Sample>& samples, double time, double (*get)(const Sample&)) {
@@ -205,11 +200,11 @@ int run(const RunOptions& options) {
     if (!start.note.empty()) std::fprintf(stderr, "granmix run: %s\n", start.note.c_str());
     if (start.resumed)
       std::fprintf(stderr, "granmix run: resumed from %s at tau = %s\n", checkpoint.string().c_str(),
-                   tau_text(start.tau).c_str());
+                   num(start.tau, "%.6g").c_str());
     campaign::CheckpointWriter checkpoints(checkpoint, config.spec, options.checkpoint_every, start.wall_before,
                                            started);
     if (!simulate(sim, options.quiet, checkpoints)) {
-      std::string message = "interrupted at tau = " + tau_text(sim.tau()) + "; no output written";
+      std::string message = "interrupted at tau = " + num(sim.tau(), "%.6g") + "; no output written";
       message += checkpoints.save(sim)
                      ? "; " + checkpoint.string() + " keeps the progress: the same command continues from there"
                      : "; " + checkpoints.error();

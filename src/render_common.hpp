@@ -1,5 +1,6 @@
-// Small pieces shared by `granmix render`, `figures` and `export`: labels of
-// a run's parameters, and output directories.
+// Small pieces shared by `granmix render`, `figures` and `export` (and the
+// number formatting by `run` and `bench`): labels of a run's parameters, and
+// output directories.
 #pragma once
 
 #include <cmath>
