@@ -80,14 +80,7 @@ void write_checkpoint(const fs::path& file, const Checkpoint& c) {
   put<std::uint64_t>(b, fnv1a(b.data(), b.size()));
 
   io::check_output_writable(file);
-  io::AtomicFile atomic(file);
-  {
-    std::ofstream out(atomic.temp_path(), std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-    out.close();
-    if (!out) throw io::OutputError("cannot write checkpoint '" + file.string() + "'");
-  }
-  atomic.commit();
+  io::write_text_atomically(file, std::string_view(reinterpret_cast<const char*>(b.data()), b.size()));
 }
 
 Checkpoint read_checkpoint(const fs::path& file) {

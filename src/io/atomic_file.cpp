@@ -97,14 +97,14 @@ void AtomicFile::commit() {
   }
 }
 
-void write_text(const AtomicFile& file, const std::string& text) {
+void write_text(const AtomicFile& file, std::string_view text) {
   std::ofstream f(file.temp_path(), std::ios::binary);
-  f << text;
+  f.write(text.data(), static_cast<std::streamsize>(text.size()));
   f.close();  // a full disk shows here
   if (!f) throw OutputError("cannot write '" + file.final_path().string() + "'");
 }
 
-void write_text_atomically(const fs::path& out, const std::string& text) {
+void write_text_atomically(const fs::path& out, std::string_view text) {
   AtomicFile file(out);
   write_text(file, text);
   file.commit();

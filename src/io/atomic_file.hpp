@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace granmix::io {
 
@@ -26,13 +27,13 @@ class OutputError : public std::runtime_error {
 //   "cannot write output 'x/y.h5': directory 'x' does not exist".
 void check_output_writable(const std::filesystem::path& out);
 
-// A small text file (a config, an index), written through an AtomicFile.
-// Throws OutputError naming `out` when it cannot be written in full.
-void write_text_atomically(const std::filesystem::path& out, const std::string& text);
+// A whole file (a config, an index, a checkpoint's bytes), written through an
+// AtomicFile. Throws OutputError naming `out` when it cannot be written in full.
+void write_text_atomically(const std::filesystem::path& out, std::string_view text);
 
 class AtomicFile;
 // The same into `file`'s temporary path, left for the caller to commit.
-void write_text(const AtomicFile& file, const std::string& text);
+void write_text(const AtomicFile& file, std::string_view text);
 
 class AtomicFile {
  public:
