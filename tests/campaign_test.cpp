@@ -188,6 +188,19 @@ sweep = { "species[1].mass" = [0.1, 0.2, 0.5], base = { amplitude = [0.1, 0.2] }
   EXPECT_EQ(make_plan(again, {}, d / "out").fingerprint(), plan.fingerprint());
 }
 
+// Two swept keys that end alike are both labelled by their full keys (the
+// second used to keep its short name once the first was renamed, so that
+// "restitution=0.9" named the lid's value).
+TEST(CampaignPlan, AxesThatEndAlikeAreAllLabelledByTheirFullKeys) {
+  const fs::path d = work_dir("plan_alike");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + R"([ensemble]
+sweep = { "collisions.restitution" = [0.8], "lid.restitution" = [0.9, 1.0], "species[0].mass" = [1.0], "species[1].mass" = [0.1] }
+)");
+  const Plan plan = make_plan(cfg, {}, d / "out");
+  ASSERT_EQ(plan.points.size(), 2u);
+  EXPECT_EQ(plan.points[0].label, "collisions.restitution=0.8,lid.restitution=0.9,species0.mass=1.0,species1.mass=0.1");
+}
+
 TEST(CampaignPlan, ReplicasOnlyAndOverridesOfTheEnsemble) {
   const fs::path d = work_dir("plan_overrides");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");

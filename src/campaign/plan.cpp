@@ -349,14 +349,17 @@ Plan make_plan(const fs::path& config_file, const std::vector<std::string>& over
     const std::size_t dot = axis.key.rfind('.');
     short_names.push_back(dot == std::string::npos ? axis.key : axis.key.substr(dot + 1));
   }
+  // (Decide for every axis before renaming any: renaming the first of two
+  // axes that share a name would leave the second looking unshared.)
+  std::vector<bool> shared(ens.sweep.size());
+  for (std::size_t a = 0; a < ens.sweep.size(); ++a)
+    shared[a] = std::count(short_names.begin(), short_names.end(), short_names[a]) > 1;
   for (std::size_t a = 0; a < ens.sweep.size(); ++a) {
-    const bool shared = std::count(short_names.begin(), short_names.end(), short_names[a]) > 1;
-    if (shared) {
-      std::string full;
-      for (const char c : ens.sweep[a].key)
-        if (c != '[' && c != ']') full += c;
-      short_names[a] = full;
-    }
+    if (!shared[a]) continue;
+    std::string full;
+    for (const char c : ens.sweep[a].key)
+      if (c != '[' && c != ']') full += c;
+    short_names[a] = full;
   }
 
   // Grid points, the first axis varying slowest.
