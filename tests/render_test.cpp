@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <vtkActor.h>
+#include <vtkCamera.h>
 #include <vtkGL2PSExporter.h>
 #include <vtkContextActor.h>
 #include <vtkContextScene.h>
@@ -22,6 +23,7 @@
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -276,6 +278,37 @@ TEST(Scene, ColoursBySpeedWithAFixedRange) {
   // Viridis: dark purple for slow, yellow for fast particles (and the colour bar).
   EXPECT_GT(test::count_pixels(img, test::near_color({68, 1, 84}, 45)), 50u);
   EXPECT_GT(test::count_pixels(img, test::near_color({253, 231, 37}, 60)), 50u);
+}
+
+// The orbit is a turntable: the camera goes round the vertical axis through
+// the box's centre at a fixed height, without rolling, and comes back after a
+// full turn. (vtkCamera::Azimuth, used before, turned about the tilted
+// view-up, so the three-quarter view tumbled and ended below the plate.)
+TEST(Scene, OrbitTurnsAboutTheVerticalWithoutRolling) {
+  OffscreenWindow window(320, 240);
+  Scene scene;
+  window.window()->AddRenderer(scene.renderer());
+  scene.set_camera(CameraPreset::reset);
+  scene.update(random_snapshot(500, 0.5, 30.0, 0.0), binary_info(), SceneOptions{});
+  window.capture();  // the camera is fitted at the first render
+  vtkCamera* cam = scene.renderer()->GetActiveCamera();
+  std::array<double, 3> start{}, up{};
+  cam->GetPosition(start.data());
+  cam->GetViewUp(up.data());
+  const double radius = std::hypot(start[0] - 15.0, start[1] - 15.0);
+  ASSERT_GT(up[2], 0.5);
+  for (int step = 0; step < 36; ++step) {
+    scene.orbit(10.0);
+    double p[3], u[3];
+    cam->GetPosition(p);
+    cam->GetViewUp(u);
+    EXPECT_NEAR(p[2], start[2], 1e-9 * radius) << "step " << step;
+    EXPECT_NEAR(std::hypot(p[0] - 15.0, p[1] - 15.0), radius, 1e-9 * radius) << "step " << step;
+    EXPECT_NEAR(u[2], up[2], 1e-12) << "the view rolled at step " << step;
+  }
+  double end[3];
+  cam->GetPosition(end);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(end[k], start[k], 1e-9 * radius);
 }
 
 TEST(Scene, DrawsHalfAMillionParticles) {

@@ -274,12 +274,36 @@ struct Scene::Impl {
       fit_camera(static_cast<double>(w) / h);
       fit_pending = false;
       if (pending_orbit != 0.0) {
-        renderer->GetActiveCamera()->Azimuth(pending_orbit);
-        renderer->GetActiveCamera()->OrthogonalizeViewUp();
+        turn_about_vertical(pending_orbit);
         pending_orbit = 0.0;
       }
     }
     renderer->ResetCameraClippingRange();
+  }
+
+  // A turntable turn: the camera's position, focal point and view-up rotate
+  // rigidly about the vertical line through the box's centre, so the plate
+  // stays below and the view never rolls. (vtkCamera::Azimuth turns about the
+  // view-up, which is tilted off z whenever the camera looks down on the box:
+  // repeated turns then tumble the view.)
+  void turn_about_vertical(double degrees) {
+    vtkCamera* cam = renderer->GetActiveCamera();
+    const double a = degrees * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+    const double cx = 0.5 * box[0], cy = 0.5 * box[1];
+    const auto turn_point = [&](const double* from, double* to) {
+      const double dx = from[0] - cx, dy = from[1] - cy;
+      to[0] = cx + c * dx - s * dy;
+      to[1] = cy + s * dx + c * dy;
+      to[2] = from[2];
+    };
+    double position[3], focal[3];
+    turn_point(cam->GetPosition(), position);
+    turn_point(cam->GetFocalPoint(), focal);
+    const double* u = cam->GetViewUp();
+    const double up[3] = {c * u[0] - s * u[1], s * u[0] + c * u[1], u[2]};
+    cam->SetPosition(position);
+    cam->SetFocalPoint(focal);
+    cam->SetViewUp(up);
   }
 
   void apply_box() {
@@ -521,9 +545,7 @@ void Scene::orbit(double degrees) {
     impl_->pending_orbit += degrees;
     return;
   }
-  vtkCamera* cam = impl_->renderer->GetActiveCamera();
-  cam->Azimuth(degrees);
-  cam->OrthogonalizeViewUp();
+  impl_->turn_about_vertical(degrees);
 }
 
 }  // namespace granmix::viewer
