@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "cli_checks.hpp"
+#include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "ui.hpp"
 #include "window_context.hpp"
@@ -97,6 +98,19 @@ int main(int argc, char** argv) {
   if (!screenshot.empty() && !scripted) {
     error("--screenshot needs --frames N");
     return kExitBadInput;
+  }
+  if (!screenshot.empty()) {
+    // Checked before the window opens, like every command's output.
+    if (!screenshot.ends_with(".png")) {
+      error("--screenshot must name a .png file (got '" + screenshot + "')");
+      return kExitBadInput;
+    }
+    try {
+      io::check_output_writable(screenshot);
+    } catch (const io::OutputError& e) {
+      error(std::string("--screenshot: ") + e.what());
+      return kExitBadInput;
+    }
   }
 
   io::Config config;

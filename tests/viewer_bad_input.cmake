@@ -18,7 +18,9 @@ set(cases
   "--size 4294967312x64|--size"  # wrapped to 16 x 64
   "--size +64x64|--size"
   "--speed -1|--speed"
-  "--set system.particles=0|system.particles")
+  "--set system.particles=0|system.particles"
+  "--screenshot /nonexistent-granmix-dir/s.png|does not exist"  # once created the directory, exit 0
+  "--screenshot shot.jpg|.png")
 foreach(case IN LISTS cases)
   string(FIND "${case}" "|" bar)
   string(SUBSTRING "${case}" 0 ${bar} shown)
@@ -40,5 +42,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY "${VIEWER}" "${C
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
 if(NOT status EQUAL 1 OR err MATCHES "--size")
   message(FATAL_ERROR "granmix-viewer --size 64x48: exit status ${status}, expected 1 (no display):\n${out}${err}")
+endif()
+if(EXISTS "/nonexistent-granmix-dir")
+  message(FATAL_ERROR "granmix-viewer --screenshot created /nonexistent-granmix-dir")
 endif()
 message(STATUS "bad viewer options: exit status 2, named")
