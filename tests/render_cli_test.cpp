@@ -430,6 +430,18 @@ TEST(FiguresCommand, BadInput) {
   EXPECT_EQ(granmix("figures '" + tiny_run(0.9).string() + "' --out f --format gif").status, 2);
 }
 
+// A campaign's directory given instead of its ensemble.h5: the message says
+// it is a directory and names the file (it used to say "no such file").
+TEST(FiguresCommand, ACampaignDirectoryIsNamedAsOneWithItsEnsembleFile) {
+  const fs::path dir = work() / "a-campaign";
+  fs::create_directories(dir);
+  fs::copy_file(tiny_run(0.9), dir / "ensemble.h5", fs::copy_options::overwrite_existing);
+  const Result r = granmix("figures a-campaign --out f");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("it is a directory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("a-campaign/ensemble.h5"), std::string::npos) << r.output;
+}
+
 // ---- export -------------------------------------------------------------------------
 
 TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {

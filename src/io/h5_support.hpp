@@ -333,6 +333,13 @@ inline void write_h5md(hid_t file) {
 
 inline Handle open_for_reading(const std::filesystem::path& file) {
   std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    const std::filesystem::path ensemble = file / "ensemble.h5";
+    throw OutputError("cannot read '" + file.string() + "': it is a directory" +
+                      (std::filesystem::is_regular_file(ensemble, ec)
+                           ? " (a campaign's? its ensemble is '" + ensemble.string() + "')"
+                           : ""));
+  }
   if (!std::filesystem::is_regular_file(file, ec))
     throw OutputError("cannot read '" + file.string() + "': no such file");
   const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
