@@ -140,17 +140,29 @@ struct MeanError {
   double mean = NAN, error = NAN;
 };
 
-// Mean of T_A/T_B over the second half of the inelastic phase, with the
-// standard error from 10 blocks (the samples are correlated in time).
-MeanError steady_ratio(const FigurePoint& p) {
+// Mean of T_A/T_B over the second half of the inelastic phase. Its error:
+// the standard error from 10 time blocks (the samples are correlated in time)
+// or, for an ensemble, the mean over the window of the replicas' standard
+// error at each time when that is larger. The latter bounds the replicas'
+// standard error of the time mean from above (the spread of a mean is at most
+// the mean of the spreads), so the bar is never smaller than the scatter
+// between runs.
+MeanError late_time_ratio(const FigurePoint& p) {
   if (p.time.empty()) return {};
   const double t_end = p.time.back();
   std::vector<double> v;
-  for (std::size_t k = 0; k < p.time.size(); ++k)
-    if (p.time[k] >= 0.5 * t_end && std::isfinite(p.temperature_ratio[k])) v.push_back(p.temperature_ratio[k]);
+  double replica_error = 0.0;
+  const bool replicas = p.temperature_ratio_err.size() == p.time.size();
+  for (std::size_t k = 0; k < p.time.size(); ++k) {
+    if (p.time[k] < 0.5 * t_end || !std::isfinite(p.temperature_ratio[k])) continue;
+    v.push_back(p.temperature_ratio[k]);
+    if (replicas && std::isfinite(p.temperature_ratio_err[k])) replica_error += p.temperature_ratio_err[k];
+  }
   if (v.empty()) return {};
   MeanError r;
   r.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  replica_error /= static_cast<double>(v.size());
+  if (replicas) r.error = replica_error;
   const std::size_t blocks = std::min<std::size_t>(10, v.size());
   if (blocks < 2) return r;
   std::vector<double> means(blocks, 0.0);
@@ -161,7 +173,8 @@ MeanError steady_ratio(const FigurePoint& p) {
   }
   double ss = 0.0;
   for (double m : means) ss += (m - r.mean) * (m - r.mean);
-  r.error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
+  const double block_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
+  r.error = replicas ? std::max(block_error, replica_error) : block_error;
   return r;
 }
 
@@ -187,7 +200,7 @@ std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& poin
   }
 
   Panel against_e;
-  against_e.title = "(b) steady state against e";
+  against_e.title = "(b) late-time mean against e";
   against_e.x_label = "coefficient of restitution e";
   against_e.y_label = ylab;
   against_e.legend = LegendCorner::top_right;
@@ -195,7 +208,7 @@ std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& poin
   Curve sim{"simulation, " + kTau + " > " + kTau + "_end / 2", {}, {}, {}, viewer::style::kBlack};
   sim.markers = true;
   for (const FigurePoint& p : points) {
-    const MeanError r = steady_ratio(p);
+    const MeanError r = late_time_ratio(p);
     if (!std::isfinite(r.mean)) continue;
     sim.x.push_back(p.e);
     sim.y.push_back(r.mean);
@@ -432,9 +445,13 @@ int figures(const FiguresOptions& o) {
   if (!o.quiet) {
     std::size_t ens = 0;
     for (const FigurePoint& p : points) ens += p.ensemble ? 1 : 0;
+    const std::size_t single = points.size() - ens;
+    std::string kinds;
+    if (ens) kinds = std::to_string(ens) + " ensemble mean" + (ens == 1 ? "" : "s") + " +- one standard error";
+    if (ens && single) kinds += ", ";
+    if (single) kinds += std::to_string(single) + " single run" + (single == 1 ? "" : "s");
     std::printf("granmix figures: %zu figures from %zu point%s (%s) into %s\n", built.figures.size(), points.size(),
-                points.size() == 1 ? "" : "s", ens ? "ensemble means +- one standard error" : "single runs",
-                o.out_dir.c_str());
+                points.size() == 1 ? "" : "s", kinds.c_str(), o.out_dir.c_str());
     for (const Figure& f : built.figures) std::printf("  %s\n", f.name.c_str());
     std::printf("  formats     %s (PNG at %g dpi)\n", o.formats.c_str(), o.dpi);
     for (const std::string& n : built.notes) std::printf("  note        %s\n", n.c_str());

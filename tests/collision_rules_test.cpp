@@ -62,7 +62,7 @@ TEST(CollisionRules, TangentialRelativeVelocityIsUnchanged) {
   EXPECT_DOUBLE_EQ(tangential_y(), before);
 }
 
-// Why the paper's Eqs. (5)-(10), with the factor (1 + e)/2 for every pair,
+// Why the paper's Eqs. (4)-(9), with the factor (1 + e)/2 for every pair,
 // are not used: with m_A = 10 m_B they change the total momentum.
 TEST(CollisionRules, PapersEqualMassRuleCreatesMomentumForUnequalMasses) {
   TwoBody b;

@@ -9,7 +9,7 @@ namespace granmix::rules {
 // when approaching) is reversed and scaled by e:
 //   v_i' = v_i - (1 + e) m_j / (m_i + m_j) g_n n
 //   v_j' = v_j + (1 + e) m_i / (m_i + m_j) g_n n
-// This conserves momentum for any masses. (The paper's Eqs. (5)-(10) use the
+// This conserves momentum for any masses. (The paper's Eqs. (4)-(9) use the
 // factor (1 + e)/2 for every pair, which holds only for m_i = m_j: with
 // m_A = 10 m_B it would create momentum.) The kinetic energy lost is
 //   (1 - e^2) mu g_n^2 / 2,   mu = m_i m_j / (m_i + m_j).

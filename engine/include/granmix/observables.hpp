@@ -83,8 +83,8 @@ struct VacfResult {
   std::vector<double> lag;
   std::vector<double> raw;         // [w][k][a] flattened
   std::vector<double> normalized;  // [w][k][a] flattened
-  // The paper's form, Eq. (20) of the paper without its unpublished
-  // coefficients: chi_a(tau_w) * normalized * exp(int_{tau_w}^{tau} zeta ds),
+  // The paper's form, its Eq. (20) (its Eq. (14) without the unpublished
+  // coefficients): chi_a(tau_w) * normalized * exp(int_{tau_w}^{tau} zeta ds),
   // with chi_a = T_a / T and zeta the measured collisional cooling rate.
   std::vector<double> paper_form;  // [w][k][a] flattened
   std::vector<std::uint64_t> origins_used;  // per waiting time
