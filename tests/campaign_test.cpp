@@ -269,6 +269,10 @@ TEST(CampaignCommand, BadInputExitsWithStatus2AndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "out"));
   o.config = (d / "missing.toml").string();
   EXPECT_EQ(run_campaign_threads(o), 2);
+  o.config = write_file(d / "good.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n").string();
+  o.jobs = -1;
+  EXPECT_EQ(run_campaign_threads(o), 2);
+  EXPECT_FALSE(fs::exists(d / "out"));
 }
 
 // ---- Aggregation -------------------------------------------------------------------------

@@ -83,7 +83,8 @@ int load_plan(const CampaignOptions& o, std::optional<Plan>& plan, bool report) 
     if (fs::exists(o.output, ec) && !fs::is_directory(o.output, ec))
       throw CampaignError({"the output " + o.output + " exists and is not a directory"});
     if (!(o.checkpoint_every >= 0)) throw CampaignError({"--checkpoint-every must be zero or positive"});
-    if (o.jobs < 0) throw CampaignError({"--jobs must be positive"});
+    if (o.jobs < 0)
+      throw CampaignError({"--jobs must be 0 (one run per core) or more (got " + std::to_string(o.jobs) + ")"});
     plan.emplace(make_plan(o.config, o.overrides, o.output));
   } catch (const io::ConfigError& e) {
     if (report) print_error(e.what());
