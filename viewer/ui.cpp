@@ -729,9 +729,13 @@ bool Ui::run_frame() {
   ImGui::Begin("status", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   {
     const WorkerStatus& st = f.status;
-    ImGui::Text("tau %.3f (%s, %s) | %s collisions/s | %.1f frames/s | TC events %llu (%llu at walls) | %s tau/s | "
+    // "(finished)" once, not "(finished, finished)": a finished run's phase says it all
+    const std::string state = st.phase == Phase::finished && st.state == RunState::finished
+                                  ? std::string(phase_name(st.phase))
+                                  : std::string(phase_name(st.phase)) + ", " + run_state_name(st.state);
+    ImGui::Text("tau %.3f (%s) | %s collisions/s | %.1f frames/s | TC events %llu (%llu at walls) | %s tau/s | "
                 "batch %s events in %.0f ms | scene %.0f ms",
-                st.tau, phase_name(st.phase), run_state_name(st.state), si(st.collisions_per_second).c_str(), fps_,
+                st.tau, state.c_str(), si(st.collisions_per_second).c_str(), fps_,
                 static_cast<unsigned long long>(st.counters.tc_activations),
                 static_cast<unsigned long long>(st.counters.tc_wall_activations),
                 format("%.3g", st.tau_per_wall_second).c_str(),
