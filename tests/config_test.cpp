@@ -405,9 +405,9 @@ TEST(Config, OverrideLaterWins) {
 }
 
 TEST(Config, OverrideBareWordIsAString) {
-  const Spec s = spec_of("", {"system.boundary=periodic", "base.model=velocity-kick"});
+  const Spec s = spec_of("", {"system.boundary=periodic"});
   EXPECT_EQ(s.system.boundary, Boundary::periodic);
-  EXPECT_EQ(s.system.base.model, PlateModel::velocity_kick);
+  EXPECT_EQ(spec_of("", {"base.model=velocity-kick"}).system.base.model, PlateModel::velocity_kick);
   EXPECT_EQ(spec_of("", {"system.boundary=\"periodic\""}).system.boundary, Boundary::periodic);
 }
 
@@ -440,6 +440,20 @@ TEST(Config, OverrideIsValidatedAndNamed) {
               AllOf(HasSubstr("--set collisions.restitution=1.2"), HasSubstr("(got 1.2)")));
   EXPECT_THAT(error_of("", {"run.seed=x y"}), HasSubstr("not valid TOML"));
   EXPECT_THAT(error_of("", {"run.seed=abc"}), HasSubstr("run.seed must be an integer, got string \"abc\""));
+}
+
+// In a periodic box the plate and the lid do not exist: a --set of either is
+// refused like gravity there (it used to be ignored in silence). A [base]
+// table in the file stays allowed, so that a vibrated config can be run
+// periodic with --set system.boundary=periodic.
+TEST(Config, OverrideOfThePlateOrLidInAPeriodicBoxIsRefused) {
+  EXPECT_THAT(error_of("[system]\nboundary = \"periodic\"\n", {"base.amplitude=0.2"}),
+              AllOf(HasSubstr("--set base.amplitude=0.2"), HasSubstr("no effect"), HasSubstr("periodic")));
+  EXPECT_THAT(error_of("", {"system.boundary=periodic", "lid.restitution=0.5"}), HasSubstr("lid.restitution"));
+  EXPECT_THAT(error_of("", {"system.boundary=periodic", "base.restitution=[0.9,0.8]"}), HasSubstr("no effect"));
+  EXPECT_EQ(spec_of("[base]\namplitude = 0.2\n", {"system.boundary=periodic"}).system.boundary,
+            Boundary::periodic);
+  EXPECT_EQ(spec_of("", {"base.amplitude=0.2"}).system.base.amplitude, 0.2);
 }
 
 TEST(Config, OverrideKeyMustBeSpelledExactly) {

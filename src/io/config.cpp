@@ -294,6 +294,8 @@ class Loader {
   static constexpr std::uint64_t kOverrideOrder = std::uint64_t{1} << 41;
 
   void apply_override(const std::string& text);
+  // A --set of the plate or the lid in a periodic box would be ignored: say so.
+  void refuse_overrides_without_effect(const Spec& spec);
   void check_keys();
   Spec convert();
 
@@ -747,6 +749,16 @@ Spec Loader::convert() {
   return spec;
 }
 
+void Loader::refuse_overrides_without_effect(const Spec& spec) {
+  if (spec.system.boundary != Boundary::periodic) return;
+  for (const auto& [path, text] : overridden_) {
+    for (const std::string section : {"base", "lid"}) {
+      if (path == section || path.starts_with(section + "."))
+        error(path, path + " has no effect with system.boundary = \"periodic\" (no plate and no lid)");
+    }
+  }
+}
+
 Config Loader::load(std::string_view text, const std::vector<std::string>& overrides) {
   try {
     root_ = toml::parse(text, std::string_view(source_));
@@ -764,6 +776,7 @@ Config Loader::load(std::string_view text, const std::vector<std::string>& overr
   throw_if_errors();
   Config cfg;
   cfg.spec = convert();
+  refuse_overrides_without_effect(cfg.spec);
   throw_if_errors();
 
   for (const std::string& problem : validate(cfg.spec)) {
