@@ -162,9 +162,6 @@ TEST(Spec, ValidateNamesEveryBadField) {
               HasSubstr("run.snapshot_interval"));
   EXPECT_THAT(problems([](Spec& s) { s.run.vacf_waiting_times = {10, 1200}; }),
               HasSubstr("vacf.waiting_times: 1200 is beyond run.time = 100"));
-  // At the run's end only lag 0 would exist (A = 1 and nothing else).
-  EXPECT_THAT(problems([](Spec& s) { s.run.vacf_waiting_times = {10, 100}; }),
-              HasSubstr("vacf.waiting_times: 100 is the end of the run"));
   EXPECT_THAT(problems([](Spec& s) { s.run.vacf_origins = 0; }), HasSubstr("vacf.origins"));
   EXPECT_THAT(problems([](Spec& s) { s.run.vacf_origin_spacing = 0; }), HasSubstr("vacf.origin_spacing"));
   EXPECT_THAT(problems([](Spec& s) {

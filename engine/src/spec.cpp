@@ -329,9 +329,6 @@ std::vector<std::string> validate(const Spec& spec) {
     if (!seen.insert(tw).second) add("vacf.waiting_times: " + num(tw) + " appears twice");
     if (time_ok && tw > run.time) {
       add("vacf.waiting_times: " + num(tw) + " is beyond run.time = " + num(run.time));
-    } else if (time_ok && tw == run.time) {
-      add("vacf.waiting_times: " + num(tw) + " is the end of the run (run.time = " + num(run.time) +
-          "): no time is left to correlate over");
     } else if (sample_ok && !sampling_grid::contains(tw, run.sample_interval)) {
       add("vacf.waiting_times: " + num(tw) + " is not a multiple of run.sample_interval = " +
           num(run.sample_interval) + " (the velocities are correlated at the samples)");
