@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <vtkActor.h>
+#include <vtkAxis.h>
+#include <vtkDoubleArray.h>
 #include <vtkCamera.h>
 #include <vtkGL2PSExporter.h>
 #include <vtkContextActor.h>
@@ -347,6 +349,27 @@ Figure two_curve_figure(bool log_y) {
   }
   p.curves = {a, b};
   return Figure{"test", 1, {p}};
+}
+
+// A log axis spanning less than a factor of two gets several labels: the
+// 1-2-3-5-7 ticks left only "0.2" between 0.17 and 0.29 (fig6's T(z)).
+TEST(Plot, ANarrowLogAxisHasSeveralTickLabels) {
+  Panel p;
+  p.log_y = true;
+  p.y_min = 0.17;
+  p.y_max = 0.29;
+  Curve c{"c", {0.0, 1.0}, {0.18, 0.28}, {}, style::series(0)};
+  p.curves = {c};
+  vtkNew<vtkChartXY> chart;
+  fill_chart(chart, p, 1.0);
+  vtkDoubleArray* ticks = chart->GetAxis(vtkAxis::LEFT)->GetTickPositions();
+  ASSERT_NE(ticks, nullptr);
+  EXPECT_GE(ticks->GetNumberOfTuples(), 3);
+  for (vtkIdType k = 0; k < ticks->GetNumberOfTuples(); ++k) {
+    const double v = std::pow(10.0, ticks->GetValue(k));
+    EXPECT_GE(v, 0.17 * (1 - 1e-9));
+    EXPECT_LE(v, 0.29 * (1 + 1e-9));
+  }
 }
 
 TEST(Plot, CurvesAreDrawnInsideThePlotArea) {

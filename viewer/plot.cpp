@@ -118,6 +118,17 @@ void style_axis(vtkAxis* axis, const std::string& title, bool log, double lo, do
         std::snprintf(buf, sizeof buf, "%g", v);
         labels->InsertNextValue(buf);
       }
+    if (positions->GetNumberOfTuples() < 3) {
+      // A range narrower than 1 to 2 or so (0.17 to 0.29 gets only "0.2"):
+      // the linear axis's round ticks, placed on the log scale.
+      positions->Reset();
+      labels->Reset();
+      for (const auto& [v, text] : style::nice_ticks(lo, hi)) {
+        if (!(v > 0.0)) continue;
+        positions->InsertNextValue(std::log10(v));
+        labels->InsertNextValue(text);
+      }
+    }
     axis->SetCustomTickPositions(positions, labels);
   } else {
     // Our own round ticks: VTK's simple algorithm crowds them, its Wilkinson
