@@ -129,12 +129,18 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   const VacfResult& v = out.vacf;
   for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
     std::printf("  VACF tw=%-5g", v.waiting_times[w]);
+    int shown = 0;
     for (double lag : {1.0, 5.0, 20.0}) {
       const std::size_t k = static_cast<std::size_t>(std::lround(lag / spec.run.sample_interval));
       if (k >= v.lag.size()) continue;
+      bool inside = false;  // NaN for every species: tau_w + lag lies beyond the run
+      for (std::size_t a = 0; a < v.species; ++a) inside = inside || std::isfinite(v.at(v.normalized, w, k, a));
+      if (!inside) continue;
       std::printf("  A(+%g) =", lag);
       for (std::size_t a = 0; a < v.species; ++a) std::printf(" %.3f", v.at(v.normalized, w, k, a));
+      ++shown;
     }
+    if (shown == 0) std::printf("  (no lag of 1, 5 or 20 left before the end of the run)");
     std::printf("\n");
   }
   std::printf("  output      %s\n", path.c_str());

@@ -671,6 +671,22 @@ TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
 // A checkpoint at OUT.ckpt of another config (here another seed), or a file
 // that is no checkpoint at all, is not used: the run starts from the
 // beginning and says so.
+// A waiting time at the very end of the run has no lag after it: the summary
+// says so instead of printing A = nan.
+TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {
+  const fs::path d = work_dir("run_tw_end");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set",
+                            "run.time=20", "--set", "vacf.waiting_times=[2, 20]"},
+                           d / "run.log")),
+            0)
+      << read_text(d / "run.log");
+  const std::string log = read_text(d / "run.log");
+  EXPECT_THAT(log, HasSubstr("VACF tw=20     (no lag of 1, 5 or 20 left before the end of the run)"));
+  EXPECT_THAT(log, HasSubstr("VACF tw=2      A(+1) ="));
+  EXPECT_THAT(log, Not(HasSubstr("nan")));
+}
+
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
   const fs::path d = work_dir("run_foreign_ckpt");
   const fs::path cfg = write_file(d / "c.toml", kTiny);
