@@ -127,7 +127,8 @@ Panel vacf_panel(const FigurePoint& p, std::size_t a, double x_max) {
       y_lo = std::min(y_lo, y);
       if (!p.vacf_normalized_err.empty()) c.error.push_back(v.at(p.vacf_normalized_err, w, k, a));
     }
-    if (!c.x.empty()) panel.curves.push_back(std::move(c));
+    // A waiting time at the run's end has lag 0 alone: no curve, no legend entry
+    if (c.x.size() > 1) panel.curves.push_back(std::move(c));
   }
   panel.y_min = std::min(-0.1, std::floor(y_lo * 10.0) / 10.0);
   panel.y_max = 1.05;
