@@ -7,7 +7,7 @@
 //   fig3_vacf             A(tau_w, tau) for each waiting time, a panel per e
 //                         and species, e < 0.875 (paper Fig. 3: e = 0.80, 0.85)
 //   fig4_vacf             the same for e >= 0.875 (paper Fig. 4: 0.90, 0.95)
-//   fig5_temperature_ratio  T_A/T_B against tau, and its steady value against e
+//   fig5_temperature_ratio  T_A/T_B against tau, and its late-time mean against e
 //                         beside the Garzo-Dufty HCS prediction
 //   fig6_height_profiles  T(z) with the fit T0 exp(-lambda z), and n(z)
 // A figure with no data (fig3 when every e is >= 0.875, ...) is not written.
