@@ -153,17 +153,20 @@ MeanError late_time_ratio(const FigurePoint& p) {
   const double t_end = p.time.back();
   std::vector<double> v;
   double replica_error = 0.0;
-  const bool replicas = p.temperature_ratio_err.size() == p.time.size();
+  std::size_t replica_errors = 0;
   for (std::size_t k = 0; k < p.time.size(); ++k) {
     if (p.time[k] < 0.5 * t_end || !std::isfinite(p.temperature_ratio[k])) continue;
     v.push_back(p.temperature_ratio[k]);
-    if (replicas && std::isfinite(p.temperature_ratio_err[k])) replica_error += p.temperature_ratio_err[k];
+    if (k < p.temperature_ratio_err.size() && std::isfinite(p.temperature_ratio_err[k])) {
+      replica_error += p.temperature_ratio_err[k];
+      ++replica_errors;
+    }
   }
   if (v.empty()) return {};
   MeanError r;
   r.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  replica_error /= static_cast<double>(v.size());
-  if (replicas) r.error = replica_error;
+  const bool replicas = replica_errors > 0;
+  if (replicas) r.error = replica_error / static_cast<double>(replica_errors);
   const std::size_t blocks = std::min<std::size_t>(10, v.size());
   if (blocks < 2) return r;
   std::vector<double> means(blocks, 0.0);

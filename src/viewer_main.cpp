@@ -12,9 +12,11 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <thread>
@@ -101,7 +103,10 @@ int main(int argc, char** argv) {
   }
   if (!screenshot.empty()) {
     // Checked before the window opens, like every command's output.
-    if (!screenshot.ends_with(".png")) {
+    std::string extension = std::filesystem::path(screenshot).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".png") {
       error("--screenshot must name a .png file (got '" + screenshot + "')");
       return kExitBadInput;
     }

@@ -269,10 +269,6 @@ TEST(CampaignCommand, BadInputExitsWithStatus2AndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "out"));
   o.config = (d / "missing.toml").string();
   EXPECT_EQ(run_campaign_threads(o), 2);
-  o.config = write_file(d / "good.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n").string();
-  o.jobs = -1;
-  EXPECT_EQ(run_campaign_threads(o), 2);
-  EXPECT_FALSE(fs::exists(d / "out"));
 }
 
 // ---- Aggregation -------------------------------------------------------------------------
@@ -671,6 +667,16 @@ TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
 // A checkpoint at OUT.ckpt of another config (here another seed), or a file
 // that is no checkpoint at all, is not used: the run starts from the
 // beginning and says so.
+// --jobs -1: refused, and the message says that 0 (one run per core) is
+// allowed (it used to say "must be positive").
+TEST(CampaignCommand, NegativeJobsIsRefusedNamingTheAllowedValues) {
+  const fs::path d = work_dir("cmd_jobs");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");
+  EXPECT_EQ(wait_for(spawn({"campaign", cfg.string(), "-o", (d / "out").string(), "--jobs", "-1"}, d / "log")), 2);
+  EXPECT_THAT(read_text(d / "log"), HasSubstr("--jobs must be 0 (one run per core) or more (got -1)"));
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
 // A waiting time at the very end of the run has no lag after it: the summary
 // says so instead of printing A = nan.
 TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {

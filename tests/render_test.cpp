@@ -307,6 +307,11 @@ TEST(Scene, OrbitTurnsAboutTheVerticalWithoutRolling) {
     EXPECT_NEAR(p[2], start[2], 1e-9 * radius) << "step " << step;
     EXPECT_NEAR(std::hypot(p[0] - 15.0, p[1] - 15.0), radius, 1e-9 * radius) << "step " << step;
     EXPECT_NEAR(u[2], up[2], 1e-12) << "the view rolled at step " << step;
+    if (step == 8) {
+      // a quarter turn: (x, y) - centre rotated by +90 degrees
+      EXPECT_NEAR(p[0] - 15.0, -(start[1] - 15.0), 1e-9 * radius);
+      EXPECT_NEAR(p[1] - 15.0, start[0] - 15.0, 1e-9 * radius);
+    }
   }
   double end[3];
   cam->GetPosition(end);

@@ -20,7 +20,8 @@ set(cases
   "--speed -1|--speed"
   "--set system.particles=0|system.particles"
   "--screenshot /nonexistent-granmix-dir/s.png|does not exist"  # once created the directory, exit 0
-  "--screenshot shot.jpg|.png")
+  "--screenshot shot.jpg|.png"
+  "--screenshot shot|.png")
 foreach(case IN LISTS cases)
   string(FIND "${case}" "|" bar)
   string(SUBSTRING "${case}" 0 ${bar} shown)
