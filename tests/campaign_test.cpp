@@ -398,6 +398,22 @@ TEST_F(CampaignRun, ResumeKeepsDoneRunsAndExtendingReplicasReusesThem) {
   expect_same_ensemble(d / "out" / "ensemble.h5", d / "fresh" / "ensemble.h5");
 }
 
+// Fewer replicas than before: the ensemble is made of the plan's runs, and the
+// start line says that the other run files are kept but not used.
+TEST_F(CampaignRun, FewerReplicasThanBeforeNotesTheUnusedRunFiles) {
+  const fs::path d = work_dir("fewer");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 3\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  ::testing::internal::CaptureStdout();
+  const int status = campaign(cfg, d / "out", {"ensemble.replicas=2"});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  ASSERT_EQ(status, 0);
+  EXPECT_THAT(out, HasSubstr("note: 1 run file under"));
+  EXPECT_THAT(out, HasSubstr("kept, but not in the ensemble"));
+  EXPECT_TRUE(fs::exists(d / "out" / "runs" / "base" / "replica-2.h5"));
+  EXPECT_EQ(io::read_ensemble_index(d / "out" / "ensemble.h5").replicas, 2u);
+}
+
 TEST_F(CampaignRun, ADirectoryHoldingAnotherCampaignIsRefused) {
   const fs::path d = work_dir("mismatch");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 1\n");

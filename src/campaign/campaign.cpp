@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <set>
 #include <thread>
 
 #include "campaign/aggregate.hpp"
@@ -108,6 +109,20 @@ int prepare_campaign(const Plan& plan, std::optional<DirectoryLock>& lock, std::
   return cli::kExitOk;
 }
 
+// Run files under DIR/runs that this plan does not use (fewer replicas, or
+// a sweep value dropped since): kept, but not in the ensemble.
+std::size_t count_unused_run_files(const Plan& plan) {
+  std::set<fs::path> planned;
+  for (const RunPlan& run : plan.runs) planned.insert(run.file.lexically_normal());
+  std::size_t unused = 0;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(plan.dir / "runs", ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() == ".h5" && it->is_regular_file(ec) && !planned.count(it->path().lexically_normal()))
+      ++unused;
+  }
+  return unused;
+}
+
 void print_start(const Plan& plan, const std::vector<RunState>& state, const std::string& workers) {
   std::size_t done = 0, ckpt = 0;
   for (RunState s : state) {
@@ -123,6 +138,10 @@ void print_start(const Plan& plan, const std::vector<RunState>& state, const std
   if (ckpt) line += " (" + std::to_string(ckpt) + " from " + (ckpt == 1 ? "its checkpoint" : "their checkpoints") + ")";
   if (todo) line += " on " + workers;
   std::printf("%s\n", line.c_str());
+  if (const std::size_t unused = count_unused_run_files(plan))
+    std::printf("granmix campaign: note: %s under %s %s not in this plan (more replicas, or other sweep values, "
+                "than it has): kept, but not in the ensemble\n",
+                plural(unused, "run file").c_str(), (plan.dir / "runs").string().c_str(), unused == 1 ? "is" : "are");
   std::fflush(stdout);
 }
 
