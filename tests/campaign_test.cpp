@@ -683,6 +683,38 @@ TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
 // A checkpoint at OUT.ckpt of another config (here another seed), or a file
 // that is no checkpoint at all, is not used: the run starts from the
 // beginning and says so.
+// A second Ctrl-C stops at once and says so (it used to exit in silence); the
+// next start finishes the campaign.
+TEST(CampaignResume, ASecondInterruptStopsAtOnceWithAMessage) {
+  const fs::path d = work_dir("sigint2");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + kResumeEnsemble);
+  // Large enough runs that the first interrupt's clean stop (finish the
+  // batch, write the checkpoint) is still going when the second arrives; two
+  // signals sent at once would merge into one.
+  const std::vector<std::string> args = {"campaign", cfg.string(), "-o", (d / "out").string(), "--quiet",
+                                         "--jobs", "1", "--set", "system.particles=40000", "--set", "run.time=20",
+                                         "--set", "vacf.waiting_times=[2]"};
+  const pid_t pid = spawn(args, d / "stopped.log");
+  // the start line is printed just before the stop handlers are installed
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_text(d / "stopped.log").find("to run on") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const int status = wait_for(pid);
+  const std::string log = read_text(d / "stopped.log");
+  if (status == 0) GTEST_SKIP() << "the campaign finished before the interrupts arrived";
+  EXPECT_EQ(status, 128 + SIGINT) << log;
+  if (log.find("second interrupt") == std::string::npos && log.find("interrupted;") != std::string::npos)
+    GTEST_SKIP() << "the first interrupt's clean stop ended the process before the second arrived";
+  EXPECT_THAT(log, HasSubstr("second interrupt: stopped at once"));
+  ASSERT_EQ(wait_for(spawn(args, d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  EXPECT_TRUE(fs::exists(d / "out" / "ensemble.h5"));
+}
+
 // --jobs -1: refused, and the message says that 0 (one run per core) is
 // allowed (it used to say "must be positive").
 TEST(CampaignCommand, NegativeJobsIsRefusedNamingTheAllowedValues) {

@@ -1,6 +1,8 @@
 // `granmix campaign` on one machine, and the pieces the MPI driver shares.
 #include "campaign/campaign.hpp"
 
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +25,11 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 extern "C" void on_stop_signal(int sig) {
-  if (g_stop.load()) {  // the second one: stop now
+  if (g_stop.load()) {  // the second one: stop now (write(2) is safe in a handler; printf is not)
+    static const char kMessage[] =
+        "\ngranmix: error: second interrupt: stopped at once; the runs in progress lose what they did since "
+        "their last checkpoint, and the next start goes on from there\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
     std::signal(sig, SIG_DFL);
     std::raise(sig);
     return;
