@@ -519,7 +519,6 @@ bool Ui::run_frame() {
     ImGui::BeginDisabled(!have);
     if (ImGui::Button("Save config")) {
       try {  // under a temporary name, then renamed: never half a config
-        io::check_output_writable(m.save_config_path);
         io::write_text_atomically(m.save_config_path,
                                   io::to_toml(spec, "# saved by granmix-viewer at tau = " +
                                                         format("%.6g", f.status.tau) + " (current parameters)"));

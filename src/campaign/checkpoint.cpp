@@ -79,7 +79,6 @@ void write_checkpoint(const fs::path& file, const Checkpoint& c) {
   put_bytes(b, c.engine.data(), c.engine.size());
   put<std::uint64_t>(b, fnv1a(b.data(), b.size()));
 
-  io::check_output_writable(file);
   io::write_text_atomically(file, std::string_view(reinterpret_cast<const char*>(b.data()), b.size()));
 }
 

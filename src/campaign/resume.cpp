@@ -95,7 +95,6 @@ void prepare_directory(const Plan& plan, const std::vector<RunState>& state) {
     if (state.at(run.index) == RunState::done) fs::remove(run.checkpoint, ec);
   const fs::path toml = plan.dir / "campaign.toml";
   try {
-    io::check_output_writable(toml);
     io::write_text_atomically(toml, plan.campaign_toml());
   } catch (const io::OutputError& e) {
     throw CampaignError({e.what()});

@@ -105,6 +105,7 @@ void write_text(const AtomicFile& file, std::string_view text) {
 }
 
 void write_text_atomically(const fs::path& out, std::string_view text) {
+  check_output_writable(out);
   AtomicFile file(out);
   write_text(file, text);
   file.commit();

@@ -28,7 +28,8 @@ class OutputError : public std::runtime_error {
 void check_output_writable(const std::filesystem::path& out);
 
 // A whole file (a config, an index, a checkpoint's bytes), written through an
-// AtomicFile. Throws OutputError naming `out` when it cannot be written in full.
+// AtomicFile after check_output_writable(out). Throws OutputError naming `out`
+// when it cannot be written in full.
 void write_text_atomically(const std::filesystem::path& out, std::string_view text);
 
 class AtomicFile;
