@@ -35,7 +35,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 // A bad option or input file; check_input() turns it into exit status 2.
 class BadInput : public std::invalid_argument {
  public:

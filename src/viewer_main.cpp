@@ -36,7 +36,6 @@ constexpr int kExitBadInput = 2;
 
 void error(const std::string& message) { std::cerr << "granmix-viewer: error: " << message << "\n"; }
 
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());

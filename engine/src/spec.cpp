@@ -52,7 +52,6 @@ constexpr double kMaxAspect = 1e4;      // each box_aspect entry within [1/kMaxA
 constexpr double kMaxMassRatio = 1e6;   // heaviest / lightest species: beyond, the light ones'
                                         // speeds outrun the clock's resolution
 
-
 // Close packing of equal spheres, pi / (3 sqrt 2) = 0.74048...
 const double kClosePacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
 
