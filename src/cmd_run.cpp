@@ -201,6 +201,15 @@ void note_empty_species(const SystemSpec& sys) {
 
 // Where `granmix run -o OUT` keeps its checkpoint: OUT.ckpt beside OUT.
 std::filesystem::path run_checkpoint_path(const std::string& output) { return output + ".ckpt"; }
+
+// An earlier run of the same output killed with SIGKILL (out of memory, a
+// batch system's hard limit) left OUT.partial-<pid> and OUT.ckpt.partial-<pid>,
+// which nothing reads (a restart continues from OUT.ckpt): remove them.
+void remove_files_of_killed_runs(const std::string& output) {
+  for (const std::filesystem::path& file : {std::filesystem::path(output), run_checkpoint_path(output)})
+    for (const std::filesystem::path& stale : io::remove_stale_temporaries(file))
+      std::fprintf(stderr, "granmix run: note: removed %s, left by a run that was killed\n", stale.string().c_str());
+}
 }  // namespace
 
 int run(const RunOptions& options) {
@@ -216,6 +225,7 @@ int run(const RunOptions& options) {
   };
   if (const int status = check_input(load); status != kExitOk) return status;
   note_empty_species(config.spec.system);
+  remove_files_of_killed_runs(options.output);
   stop_on_interrupt();
   try {
     const auto started = std::chrono::steady_clock::now();

@@ -783,6 +783,26 @@ TEST(RunCommand, ASpeciesWithNoParticlesIsNotedAndCountsAreSummarised) {
   EXPECT_THAT(log, HasSubstr("N = 0 "));
 }
 
+// A run killed with SIGKILL leaves OUT.partial-<pid> (and perhaps
+// OUT.ckpt.partial-<pid>), 200 MB at the paper's size: the next run of the
+// same output removes them once that process is gone, and says so.
+TEST(RunCommand, TemporariesOfAKilledRunAreRemovedByTheNextRunWithANote) {
+  const fs::path d = work_dir("run_killed_leftovers");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  const pid_t gone = spawn({"--help"}, d / "help.log");
+  ASSERT_EQ(wait_for(gone), 0);  // reaped: no process has this pid now
+  const fs::path output = write_file(d / ("out.h5.partial-" + std::to_string(gone)), "half a file");
+  const fs::path checkpoint = write_file(d / ("out.h5.ckpt.partial-" + std::to_string(gone)), "half a checkpoint");
+  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet"}, d / "run.log")), 0)
+      << read_text(d / "run.log");
+  const std::string log = read_text(d / "run.log");
+  EXPECT_THAT(log, HasSubstr("note: removed " + output.string() + ", left by a run that was killed"));
+  EXPECT_THAT(log, HasSubstr("note: removed " + checkpoint.string() + ", left by a run that was killed"));
+  EXPECT_FALSE(fs::exists(output));
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_TRUE(fs::exists(d / "out.h5"));
+}
+
 TEST(MemoryCheck, ASmallRunFitsAndTheEstimateGrowsWithWhatItKeeps) {
   Spec spec = io::load_config_string(kTiny, {}, "tiny").spec;
   EXPECT_TRUE(cli::memory_problem(spec, 2).empty());

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -504,6 +505,31 @@ TEST_F(H5WriterTest, AtomicFileRemovesTemporaryUnlessCommitted) {
   // Committing without a temporary file is an error, not a silent success.
   AtomicFile g(dir_ / "b.dat");
   EXPECT_THROW(g.commit(), OutputError);
+}
+
+// A pid that no process has now: a child that has exited and been reaped.
+pid_t pid_of_a_finished_process() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST_F(H5WriterTest, TemporariesOfKilledProcessesAreRemovedAndOthersKept) {
+  const fs::path out = dir_ / "run.h5";
+  const auto make = [&](const std::string& name) {
+    std::ofstream(dir_ / name) << "half";
+    return dir_ / name;
+  };
+  const fs::path killed = make("run.h5.partial-" + std::to_string(pid_of_a_finished_process()));
+  const fs::path running = make("run.h5.partial-" + std::to_string(::getppid()));
+  const fs::path mine = make("run.h5.partial-" + std::to_string(::getpid()));
+  const fs::path other_output = make("other.h5.partial-" + std::to_string(pid_of_a_finished_process()));
+  const fs::path not_a_pid = make("run.h5.partial-12ab");
+
+  EXPECT_EQ(remove_stale_temporaries(out), std::vector<fs::path>{killed});
+  EXPECT_FALSE(fs::exists(killed));
+  for (const fs::path& kept : {running, mine, other_output, not_a_pid}) EXPECT_TRUE(fs::exists(kept)) << kept;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,7 +25,36 @@ fs::path directory_of(const fs::path& p) {
 // the latter with a false -Wrestrict, GCC bug 105329.)
 std::string quoted(const fs::path& p) { return std::string("'").append(p.string()).append("'"); }
 
+// The pid of a temporary "<final name>.partial-<pid>" of `final_name`, or 0.
+pid_t temporary_owner(const std::string& name, const std::string& final_name) {
+  const std::string prefix = final_name + ".partial-";
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return 0;
+  pid_t pid = 0;
+  for (std::size_t i = prefix.size(); i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9' || pid > 100'000'000) return 0;
+    pid = pid * 10 + (name[i] - '0');
+  }
+  return pid;
+}
+
+// kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it
+// exists, another user's).
+bool process_running(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
+
 }  // namespace
+
+std::vector<fs::path> remove_stale_temporaries(const fs::path& final_path) {
+  std::vector<fs::path> removed;
+  const std::string final_name = final_path.filename().string();
+  std::error_code ec;
+  for (fs::directory_iterator it(directory_of(final_path), ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t owner = temporary_owner(it->path().filename().string(), final_name);
+    if (owner <= 0 || owner == ::getpid() || process_running(owner)) continue;
+    std::error_code rm;
+    if (it->is_regular_file(rm) && fs::remove(it->path(), rm)) removed.push_back(it->path());
+  }
+  return removed;
+}
 
 void check_output_path(const fs::path& out) {
   const std::string head = "cannot write output " + quoted(out) + ": ";

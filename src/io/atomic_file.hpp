@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace granmix::io {
 
@@ -37,6 +38,12 @@ void make_output_dir(const std::filesystem::path& dir);
 // AtomicFile after check_output_writable(out). Throws OutputError naming `out`
 // when it cannot be written in full.
 void write_text_atomically(const std::filesystem::path& out, std::string_view text);
+
+// Removes the temporary files "OUT.partial-<pid>" that an AtomicFile for
+// `final_path` left when its process was killed (SIGKILL, a power cut): those
+// whose process <pid> is no longer running on this machine. A file of a
+// process still running is kept. Returns the paths removed, for a note.
+std::vector<std::filesystem::path> remove_stale_temporaries(const std::filesystem::path& final_path);
 
 class AtomicFile;
 // The same into `file`'s temporary path, left for the caller to commit.
