@@ -24,6 +24,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "charts.hpp"
 #include "commands.hpp"
@@ -178,7 +179,7 @@ MeanError late_time_ratio(const FigurePoint& p) {
   double ss = 0.0;
   for (double m : means) ss += (m - r.mean) * (m - r.mean);
   const double block_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
-  r.error = replicas ? std::max(block_error, replica_error) : block_error;
+  r.error = replicas ? std::max(block_error, r.error) : block_error;
   return r;
 }
 
@@ -234,6 +235,9 @@ std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& poin
   const double lo = std::clamp(std::min(0.7, e_min - 0.05), 0.3, 0.95);
   Curve gd{"Garz\xc3\xb3-Dufty HCS (Enskog)", {}, {}, {}, viewer::style::series(1)};
   try {
+    if (sys.species.size() != 2)  // the theory here is that of a binary mixture
+      throw std::invalid_argument("the theory is for two species; " + p0.label + " has " +
+                                  std::to_string(sys.species.size()));
     for (int k = 0; k <= 80; ++k) {
       const double e = lo + (1.0 - lo) * k / 80.0;
       const auto mix = theory::binary_mixture(sys.number_density, sys.species[0].fraction, sys.species[0].diameter,
@@ -327,7 +331,22 @@ std::vector<Panel> profile_panels(const std::vector<FigurePoint>& points) {
 struct Built {
   std::vector<Figure> figures;
   std::vector<std::string> notes;
+  std::vector<std::string> late_ratios;  // fig5(b)'s points, to quote
 };
+
+// fig5(b)'s point of each mixture as text, to quote:
+// "T_A/T_B at e = 0.80: 2.291 +- 0.04519 (mean over tau > 100)".
+std::vector<std::string> late_ratio_lines(const std::vector<FigurePoint>& points) {
+  std::vector<std::string> lines;
+  for (const FigurePoint& p : points) {
+    if (!is_mixture(p)) continue;
+    const MeanError r = late_time_ratio(p);
+    if (!std::isfinite(r.mean)) continue;
+    lines.push_back("T_" + p.species[0] + "/T_" + p.species[1] + " at " + p.label + ": " + num(r.mean, "%.4g") +
+                    " +- " + num(r.error, "%.4g") + " (mean over tau > " + num(0.5 * p.time.back(), "%.6g") + ")");
+  }
+  return lines;
+}
 
 std::string letter(std::size_t k) { return "(" + std::string(1, static_cast<char>('a' + k % 26)) + ") "; }
 
@@ -377,6 +396,7 @@ Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
     if (!note.empty()) b.notes.push_back(note);
     if (!single.empty()) b.notes.push_back("fig5_temperature_ratio: leaves out " + single + " (one species)");
     b.figures.push_back(std::move(f));
+    b.late_ratios = late_ratio_lines(points);
   } else {
     b.notes.push_back("fig5_temperature_ratio: one species only; not written");
   }
@@ -473,6 +493,7 @@ int figures(const FiguresOptions& o) {
                 points.size() == 1 ? "" : "s", kinds.c_str(), o.out_dir.c_str());
     for (const Figure& f : built.figures) std::printf("  %s\n", f.name.c_str());
     std::printf("  formats     %s (PNG at %g dpi)\n", o.formats.c_str(), o.dpi);
+    for (const std::string& line : built.late_ratios) std::printf("  fig5(b)     %s\n", line.c_str());
     for (const std::string& n : built.notes) std::printf("  note        %s\n", n.c_str());
     std::fflush(stdout);
     note_leftovers("figures", o.out_dir, leftover_files(o.out_dir, "fig", 0, {".png", ".pdf", ".svg", ".eps"}, written));

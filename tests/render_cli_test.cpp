@@ -13,6 +13,7 @@
 #include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -492,6 +493,32 @@ TEST(FiguresCommand, FromAnEnsembleWithErrorBands) {
   const Result r = granmix("figures ensemble.h5 --out figs3 --dpi 100 --format png,pdf");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("standard error"), std::string::npos) << r.output;
+  // fig5(b)'s bar is at least the mean of the replicas' standard errors over
+  // the late window and, here, no more than their largest (it was their sum,
+  // 100 times too large). The points are printed in order of e, as in `ens`.
+  const std::regex quoted("fig5\\(b\\) +T_A/T_B at [^:]+: ([0-9.e+-]+) \\+- ([0-9.e+-]+)");
+  std::vector<double> bars;
+  for (std::sregex_iterator m(r.output.begin(), r.output.end(), quoted), end; m != end; ++m)
+    bars.push_back(std::stod((*m)[2]));
+  ASSERT_EQ(bars.size(), ens.points.size()) << r.output;
+  for (std::size_t i = 0; i < ens.points.size(); ++i) {
+    const auto& obs = ens.points[i].observables;
+    const auto ratio =
+        std::find_if(obs.begin(), obs.end(), [](const auto& o) { return o.first == "temperature_ratio"; });
+    ASSERT_NE(ratio, obs.end());
+    const io::EnsembleSeries& series = ratio->second;
+    double sum = 0.0, largest = 0.0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < series.time.size(); ++k) {
+      if (series.time[k] < 0.5 * series.time.back()) continue;
+      sum += series.error_at(k);
+      largest = std::max(largest, series.error_at(k));
+      ++n;
+    }
+    ASSERT_GT(n, 1u);
+    EXPECT_GE(bars[i], 0.999 * sum / static_cast<double>(n)) << r.output;
+    EXPECT_LE(bars[i], largest) << r.output;
+  }
   const fs::path d = work() / "figs3";
   for (const char* stem : {"fig1_energy_semilog", "fig3_vacf", "fig4_vacf", "fig5_temperature_ratio",
                            "fig6_height_profiles"}) {
@@ -506,6 +533,28 @@ TEST(FiguresCommand, FromAnEnsembleWithErrorBands) {
     return t;
   };
   EXPECT_GT(test::count_pixels(img, test::near_color(tint(viewer::style::series(0)), 12)), 200u);
+}
+
+// Garzo-Dufty's HCS ratio here is that of a binary mixture: with a third
+// species fig5 draws no theory curve (it drew the first two species' mixture
+// as if it were this one) and says why.
+TEST(FiguresCommand, AThreeSpeciesRunGetsNoBinaryTheoryCurve) {
+  std::string config = tiny_config(0.9);
+  config.replace(config.find("fraction = 0.5"), 14, "fraction = 0.4");
+  config.replace(config.find("fraction = 0.5"), 14, "fraction = 0.4");
+  config.insert(config.find("[collisions]"), "[[species]]\nname = \"C\"\nmass = 0.5\ndiameter = 1.0\nfraction = 0.2\n");
+  const fs::path toml = work() / "three_species.toml", h5 = work() / "three_species.h5";
+  std::ofstream(toml) << config;
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
+  const Result r = granmix("figures '" + h5.string() + "' --out figs_three --dpi 100 --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("fig5: no Garzo-Dufty curve (the theory is for two species; e = 0.90 has 3)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("fig5(b)     T_A/T_B at e = 0.90: "), std::string::npos) << r.output;
+  EXPECT_EQ(test::count_pixels(viewer::read_png(work() / "figs_three" / "fig5_temperature_ratio.png"),
+                               test::near_color(viewer::style::series(1), 12)),
+            0u);
 }
 
 TEST(FiguresCommand, BadInput) {
