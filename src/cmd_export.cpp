@@ -13,9 +13,11 @@
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkErrorCode.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -100,6 +102,12 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
     pd->GetFieldData()->AddArray(scalar_field("plate_height", s.plate_height));
     pd->GetFieldData()->AddArray(scalar_field("plate_velocity", s.plate_velocity));
   }
+  // The names of the species indices, for a legend (ParaView shows the
+  // index as a number).
+  vtkNew<vtkStringArray> names;
+  names->SetName("species_names");
+  for (const SpeciesSpec& a : sp) names->InsertNextValue(a.name);
+  pd->GetFieldData()->AddArray(names);
   vtkNew<vtkDoubleArray> box;
   box->SetName("box");
   box->SetNumberOfValues(3);
@@ -156,6 +164,15 @@ std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
     std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), " plate_height=%.17g plate_velocity=%.17g",
                   s.plate_height, s.plate_velocity);
   return buf;
+}
+
+// A species name as one column of an XYZ line: white space (a config may
+// name a species "big grain") would split it, so it becomes '_'.
+std::string xyz_token(const std::string& name) {
+  std::string token = name;
+  for (char& c : token)
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  return token;
 }
 
 // SIGINT or SIGTERM between frames: unwinding removes the temporary files,
@@ -229,6 +246,9 @@ int export_snapshots(const ExportOptions& o) {
       }
     } else {
       const fs::path out = dir / (stem + ".xyz");
+      const auto& sp = spec.system.species;
+      std::vector<std::string> tokens;
+      for (const SpeciesSpec& a : sp) tokens.push_back(xyz_token(a.name));
       io::AtomicFile af(out);
       {
         std::FILE* f = std::fopen(af.temp_path().c_str(), "wb");
@@ -236,14 +256,14 @@ int export_snapshots(const ExportOptions& o) {
         std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, std::fclose);
         std::vector<char> buffer(1 << 20);
         std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
-        const auto& sp = spec.system.species;
         for (std::size_t k = 0; k < file->frames(); k += o.every) {
           throw_if_interrupted();
           const Snapshot s = file->read(k);
           std::fprintf(f, "%zu\n%s\n", s.species.size(), xyz_header(s, file->periodic()).c_str());
           for (std::size_t i = 0; i < s.species.size(); ++i) {
             const SpeciesSpec& a = sp[s.species[i]];  // SnapshotFile::read checked the index
-            std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", a.name.c_str(), s.position[3 * i],
+            std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", tokens[s.species[i]].c_str(),
+                         s.position[3 * i],
                          s.position[3 * i + 1], s.position[3 * i + 2], s.velocity[3 * i], s.velocity[3 * i + 1],
                          s.velocity[3 * i + 2], a.mass, 0.5 * a.diameter);
           }
@@ -252,9 +272,14 @@ int export_snapshots(const ExportOptions& o) {
         if (std::fflush(f) != 0 || std::ferror(f)) throw io::OutputError("cannot write '" + out.string() + "'");
       }
       af.commit();
-      if (!o.quiet)
+      if (!o.quiet) {
         std::printf("granmix export: %zu frames of %s particles to %s (extended XYZ, for OVITO)\n", frames,
                     grouped(file->particles()).c_str(), out.string().c_str());
+        for (std::size_t a = 0; a < sp.size(); ++a)
+          if (tokens[a] != sp[a].name)
+            std::printf("  note: species '%s' is written as %s (a column of an XYZ line holds no spaces)\n",
+                        sp[a].name.c_str(), tokens[a].c_str());
+      }
     }
   } catch (const BadSnapshot& e) {
     print_error(e.what());

@@ -9,6 +9,7 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
@@ -607,6 +608,12 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     EXPECT_EQ(pt->GetArray("mass")->GetTuple1(17), s.species[17] == 0 ? 1.0 : 0.1);
     ASSERT_NE(pd->GetFieldData()->GetArray("TimeValue"), nullptr);
     EXPECT_DOUBLE_EQ(pd->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), s.tau);
+    // The names of the species indices.
+    auto* names = vtkStringArray::SafeDownCast(pd->GetFieldData()->GetAbstractArray("species_names"));
+    ASSERT_NE(names, nullptr);
+    ASSERT_EQ(names->GetNumberOfValues(), 2);
+    EXPECT_EQ(names->GetValue(0), "A");
+    EXPECT_EQ(names->GetValue(1), "B");
   }
   // The .pvd: one DataSet per file, with its time.
   vtkNew<vtkXMLDataParser> parser;
@@ -671,6 +678,30 @@ TEST(ExportCommand, ExtendedXyzNamesThePlateOnlyInAVibratedBox) {
   std::getline(vibrated, count);
   std::getline(vibrated, header);
   EXPECT_NE(header.find("plate_height="), std::string::npos) << header;
+}
+
+// A species name may hold a space ("big grain"), which would split an XYZ
+// line into one column too many for its header: it is written with '_'.
+TEST(ExportCommand, ExtendedXyzWritesASpeciesNameWithASpaceAsOneColumn) {
+  std::string config = tiny_config(0.9);
+  config.replace(config.find("name = \"A\""), 10, "name = \"big grain\"");
+  const fs::path toml = work() / "spaced_name.toml", h5 = work() / "spaced_name.h5";
+  std::ofstream(toml) << config;
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
+  const Result r = granmix("export '" + h5.string() + "' --format xyz --out xyz_spaced --every 100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("species 'big grain' is written as big_grain"), std::string::npos) << r.output;
+  std::ifstream in(work() / "xyz_spaced" / "spaced_name.xyz");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 602u);
+  const std::regex particle(R"(^(big_grain|B)( \S+){8}$)");
+  std::size_t big = 0;
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    ASSERT_TRUE(std::regex_match(lines[i], particle)) << lines[i];
+    big += lines[i].rfind("big_grain ", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(big, 300u);
 }
 
 TEST(ExportCommand, BadInput) {
