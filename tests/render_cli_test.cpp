@@ -427,6 +427,19 @@ TEST(FiguresCommand, FromOneRun) {
   // A 2 x 2 grid for e = 0.9, species A and B: 2 columns, 1 row.
   const viewer::Image vacf = viewer::read_png(d / "fig4_vacf.png");
   EXPECT_GT(vacf.width, vacf.height);
+  // The PNG says its print resolution (pHYs, pixels per metre), so that LaTeX
+  // places it at its size: 100 dpi is 3937 per metre.
+  const std::string png = test::read_text(d / "fig1_energy_semilog.png");
+  const std::size_t phys = png.find("pHYs");
+  ASSERT_NE(phys, std::string::npos);
+  const auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(png[at + k]);
+    return v;
+  };
+  EXPECT_EQ(be32(phys + 4), 3937u);
+  EXPECT_EQ(be32(phys + 8), 3937u);
+  EXPECT_EQ(png[phys + 12], 1);  // the metre
 }
 
 // A run file written mid-run (completed = 0, as the viewer's Write HDF5 makes

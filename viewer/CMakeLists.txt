@@ -28,10 +28,11 @@ target_sources(granmix_viewer PRIVATE
   charts.cpp
   image.cpp
 )
+find_package(ZLIB REQUIRED)  # image.cpp: a figure PNG's pHYs chunk; pdf_compress.cpp
 target_include_directories(granmix_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granmix_viewer
   PUBLIC granmix_engine ${VTK_LIBRARIES}
-  PRIVATE granmix_io granmix_warnings)  # granmix_io: PNGs are written atomically (io/atomic_file.hpp)
+  PRIVATE granmix_io ZLIB::ZLIB granmix_warnings)  # granmix_io: PNGs are written atomically (io/atomic_file.hpp)
 # VTK's object factories (OpenGL2 classes, FreeType text, GL2PS) register
 # themselves in whatever links this library.
 vtk_module_autoinit(TARGETS granmix_viewer MODULES ${VTK_LIBRARIES})
@@ -46,7 +47,6 @@ target_sources(granmix_offscreen PRIVATE
   offscreen_window.cpp
   pdf_compress.cpp
 )
-find_package(ZLIB REQUIRED)  # pdf_compress.cpp (Debian's GL2PS writes raw PDF streams)
 target_include_directories(granmix_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
 # libOSMesa first: VTK's direct OpenGL 1.1 calls must reach it, not glvnd's libGL.
 target_link_libraries(granmix_offscreen

@@ -4,9 +4,13 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -54,7 +58,34 @@ Image downsample(const Image& image, int factor) {
   return out;
 }
 
-void write_png(const Image& image, const fs::path& file) {
+namespace {
+
+void put_be32(std::string& bytes, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) bytes.push_back(static_cast<char>((v >> shift) & 0xffu));
+}
+
+// A PNG's pHYs chunk (PNG specification, 11.3.5.3): the pixels per metre, so
+// that LaTeX or a word processor places a figure at its printed size. It goes
+// right after IHDR, which is the first chunk of every PNG (8 bytes of
+// signature, then 4 + 4 + 13 + 4 bytes).
+void insert_resolution(std::string& png, double dpi) {
+  constexpr std::size_t kAfterIhdr = 8 + 25;
+  if (png.size() < kAfterIhdr || png.compare(12, 4, "IHDR") != 0) return;
+  const auto per_metre = static_cast<std::uint32_t>(std::lround(dpi / 0.0254));
+  std::string chunk;
+  put_be32(chunk, 9);
+  chunk += "pHYs";
+  put_be32(chunk, per_metre);
+  put_be32(chunk, per_metre);
+  chunk.push_back(1);  // unit: the metre
+  const auto* typed = reinterpret_cast<const Bytef*>(chunk.data() + 4);
+  put_be32(chunk, static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), typed, 4 + 9)));
+  png.insert(kAfterIhdr, chunk);
+}
+
+}  // namespace
+
+void write_png(const Image& image, const fs::path& file, double dpi) {
   if (image.width <= 0 || image.height <= 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw std::runtime_error("cannot write '" + file.string() + "': empty image");
   io::check_output_path(file);  // names a missing directory (per frame: stats, no trial file)
@@ -65,13 +96,18 @@ void write_png(const Image& image, const fs::path& file) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 3;
   for (int y = 0; y < image.height; ++y)
     std::memcpy(dst + static_cast<std::size_t>(image.height - 1 - y) * row, &image.rgb[static_cast<std::size_t>(y) * row], row);
-  io::AtomicFile out(file);
   vtkNew<vtkPNGWriter> writer;
   writer->SetInputData(data);
-  writer->SetFileName(out.temp_path().c_str());
-  writer->Write();  // on a full disk VTK reports the error and deletes what it wrote
-  if (writer->GetErrorCode() != 0 || !fs::exists(out.temp_path()))
-    throw std::runtime_error("cannot write '" + file.string() + "'");
+  writer->WriteToMemoryOn();
+  writer->Write();
+  vtkUnsignedCharArray* encoded = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || encoded == nullptr || encoded->GetNumberOfValues() == 0)
+    throw std::runtime_error("cannot write '" + file.string() + "': PNG encoding failed");
+  std::string png(reinterpret_cast<const char*>(encoded->GetPointer(0)),
+                  static_cast<std::size_t>(encoded->GetNumberOfValues()));
+  if (dpi > 0.0) insert_resolution(png, dpi);
+  io::AtomicFile out(file);
+  io::write_text(out, png);  // throws OutputError (a std::runtime_error) naming `file`, e.g. on a full disk
   out.commit(io::AtomicFile::Sync::no);  // a frame per commit: renamed, not flushed to disk (see commit)
 }
 

@@ -32,7 +32,9 @@ Image downsample(const Image& image, int factor);
 // it (io::AtomicFile): a killed program never leaves a truncated PNG under the
 // final name, which a movie encoder reading frame_%05d.png would take for a
 // frame. The directory must exist. Throws std::runtime_error naming `file`.
-void write_png(const Image& image, const std::filesystem::path& file);
+// With `dpi` > 0 the file says its print resolution (a pHYs chunk), as a
+// figure's should; without, none (frames of a movie, screenshots).
+void write_png(const Image& image, const std::filesystem::path& file, double dpi = 0.0);
 // Does the name end in .png (in any case)?
 bool names_a_png(const std::filesystem::path& file);
 // Reads a PNG into RGB (an alpha channel is dropped). Throws std::runtime_error.
