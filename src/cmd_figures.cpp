@@ -94,7 +94,10 @@ Panel energy_panel(const std::vector<FigurePoint>& points, bool loglog) {
       for (std::size_t a = 0; a < S; ++a) {
         const double ea0 = p.kinetic_energy[i0 * S + a];
         if (!(ea0 > 0.0)) continue;
-        Curve c{"species " + p.species[a], {}, {}, {}, viewer::style::species(a), LineStyle::dashed};
+        // Each species against its own start, which the legend says (the
+        // axis names the total's ratio).
+        Curve c{"E_" + p.species[a] + " / E_" + p.species[a] + "(0)", {}, {}, {}, viewer::style::species(a),
+                LineStyle::dashed};
         for (std::size_t k = i0; k < p.time.size(); ++k) {
           c.x.push_back(p.time[k]);
           c.y.push_back(p.kinetic_energy[k * S + a] / ea0);
