@@ -76,7 +76,7 @@ Panel energy_panel(const std::vector<FigurePoint>& points, bool loglog) {
   panel.y_label = "E(" + kTau + ") / E(0)";
   panel.log_y = true;
   panel.log_x = loglog;
-  panel.legend = loglog ? LegendCorner::bottom_left : LegendCorner::top_right;
+  panel.legend = LegendCorner::top_right;  // both decay from 1 at the left: the top right is free (a bottom-left legend covered the axes)
   const bool one = points.size() == 1;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const FigurePoint& p = points[i];
