@@ -281,6 +281,26 @@ TEST(RunProtocol, SamplesSitOnTheSamplingGrid) {
   EXPECT_TRUE(sim.finished());
 }
 
+// The times in the output are the grid's, k * interval exactly: tau =
+// now - relax_time rounds them (11.3 - 10 = 1.2999999999999998), and a user
+// who picks the frame at tau == 1.3 must find it.
+TEST(RunProtocol, SampleAndSnapshotTimesAreExactMultiplesOfTheirIntervals) {
+  Spec spec = test::vibrated_binary(300, 0.9, 6);
+  spec.run.relax_time = 10.0;
+  spec.run.time = 6.0;
+  spec.run.sample_interval = 0.1;
+  spec.run.snapshot_interval = 1.3;
+  spec.run.vacf_waiting_times = {1.0};
+  Simulation sim(spec);
+  sim.advance_to(1e9);
+  const std::vector<Sample>& samples = sim.samples();
+  ASSERT_EQ(samples.size(), 161u);  // tau = -10, -9.9, ..., 6
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    EXPECT_EQ(samples[k].tau, static_cast<double>(static_cast<long>(k) - 100) * 0.1) << k;
+  ASSERT_EQ(sim.stored_snapshots().size(), 5u);  // tau = 0, 1.3, 2.6, 3.9, 5.2
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(sim.stored_snapshots()[k].tau, static_cast<double>(k) * 1.3) << k;
+}
+
 TEST(Steering, RestitutionChangeIsAppliedAndLogged) {
   Simulation sim(test::vibrated_binary(1000, 0.9, 2));
   sim.advance_to(5.0);

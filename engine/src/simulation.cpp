@@ -157,13 +157,15 @@ class Driver {
     const double now = engine_.now();
     if (phase_ == Phase::relaxation && now >= t_relax_) start_inelastic_phase();
     if (pending_plate_ && now >= plate_change_time_) apply_plate_change();
+    // Samples and snapshots are labelled with their grid time k * interval,
+    // not now() - t_relax, which rounds it (11.3 - 10 = 1.2999999999999998).
     while (sample_time(next_sample_) <= now) {
-      sampler_.sample(engine_, tau());
+      sampler_.sample(engine_, static_cast<double>(next_sample_) * spec_.run.sample_interval);
       ++next_sample_;
     }
     while (next_snapshot_ >= 0 &&
            t_relax_ + static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval <= now) {
-      snapshots_.push_back(snapshot());
+      snapshots_.push_back(snapshot(static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval));
       ++next_snapshot_;
       if (static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval > spec_.run.time + 1e-9) next_snapshot_ = -1;
     }
@@ -211,9 +213,10 @@ class Driver {
     plate_change_time_ = p.omega > 0.0 ? p.t0 + (cycles * two_pi - p.phase0) / p.omega : engine_.now();
   }
 
-  Snapshot snapshot() const {
+  Snapshot snapshot() const { return snapshot(tau()); }
+  Snapshot snapshot(double label) const {
     Snapshot s;
-    s.tau = tau();
+    s.tau = label;
     s.phase = phase_;
     s.box = model_.box;
     const std::size_t n = engine_.size();
