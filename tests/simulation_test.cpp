@@ -1,5 +1,6 @@
 // The whole engine on small systems: conservation, no overlaps, the Enskog
 // collision frequency, determinism, and the run protocol.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@ namespace granmix {
 namespace {
 
 using test::periodic_gas;
+using ::testing::HasSubstr;
 using test::total_kinetic;
 
 TEST(ElasticGas, ConservesEnergyAndMomentumOverAMillionCollisions) {
@@ -247,9 +249,37 @@ TEST(InitialState, DenseSystemsArePlacedOnALatticeWithoutOverlap) {
   EXPECT_GT(sim.min_gap(), -1e-12);
 }
 
-TEST(InitialState, TooDenseToPlaceIsASpecError) {
+TEST(InitialState, TooDenseToPlaceIsASpecErrorGivingThePackingFraction) {
   Spec spec = periodic_gas(2000, 1.40, 1.0, 3);  // packing fraction 0.733: no FCC lattice fits this box
-  EXPECT_THROW(Simulation sim(spec), SpecError);
+  try {
+    Simulation sim(spec);
+    ADD_FAILURE() << "placed";
+  } catch (const SpecError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the number density is too high (packing fraction 0.733)"));
+  }
+}
+
+// The insertion grid's cells were one diameter wide whatever the box:
+// (L / sigma)^3 of them, 10^10 for ten particles at n = 1e-9 (out of memory).
+TEST(InitialState, AVeryDiluteGasStartsWithoutAGridOfTheBoxInDiameters) {
+  Spec spec = periodic_gas(10, 1e-9, 1.0, 3);
+  Simulation sim(spec);
+  EXPECT_GT(sim.min_gap(), 0.0);
+  EXPECT_LT(sim.memory_bytes(), 1u << 20);
+}
+
+// A few big spheres among many small ones: the small ones used to be placed
+// first (the species' order), after which the big ones found no room long
+// before the gas was dense. Largest first, both orders place.
+TEST(InitialState, UnequalSizesArePlacedLargestFirstWhateverTheSpeciesOrder) {
+  for (const bool small_first : {true, false}) {
+    Spec spec = periodic_gas(2000, 0.03, 1.0, 3);  // packing fraction 0.21
+    const SpeciesSpec small{"small", 1.0, 1.0, 0.9}, big{"big", 1.0, 5.0, 0.1};
+    spec.system.species = small_first ? std::vector<SpeciesSpec>{small, big} : std::vector<SpeciesSpec>{big, small};
+    spec.system.restitution = {1.0, 1.0, 1.0, 1.0};
+    Simulation sim(spec);
+    EXPECT_GT(sim.min_gap(), -1e-12) << small_first;
+  }
 }
 
 TEST(RunProtocol, TauIsNegativeDuringRelaxationAndRelaxationIsElastic) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "granmix/simulation.hpp"
@@ -32,9 +33,15 @@ Region placement_region(const Model& model) {
 // A hash grid for the overlap test while inserting.
 class InsertionGrid {
  public:
+  // Cells at least one largest diameter wide (so that a sphere's overlaps
+  // are in the 27 cells around it), and no more of them than about two per
+  // particle: cells of one diameter in a dilute box or for small spheres
+  // would be (L / sigma)^3, 10^10 at n = 1e-9.
   InsertionGrid(const Model& model, std::size_t n) {
+    const double volume = model.box[0] * model.box[1] * model.box[2];
+    const double width = std::max(model.max_diameter, std::cbrt(volume / (2.0 * static_cast<double>(std::max<std::size_t>(n, 1)))));
     for (int d = 0; d < 3; ++d) {
-      count_[d] = std::max(1, static_cast<int>(std::floor(model.box[d] / model.max_diameter)));
+      count_[d] = std::max(1, static_cast<int>(std::floor(model.box[d] / width)));
       width_[d] = model.box[d] / count_[d];
     }
     head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], -1);
@@ -95,7 +102,16 @@ bool insert_randomly(const Model& model, Random& rng, InitialState& s) {
   const std::size_t n = model.particles;
   InsertionGrid grid(model, n);
   constexpr int kAttempts = 2000;
-  for (std::size_t i = 0; i < n; ++i) {
+  // The largest spheres first: a big sphere finds no room among many small
+  // ones long before the gas is dense (diameters 5 and 1, small ones first:
+  // refused at packing fraction 0.175). Stable, so that equal diameters keep
+  // the particles' order (and every earlier trajectory).
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return model.diameter[s.species[a]] > model.diameter[s.species[b]];
+  });
+  for (const std::size_t i : order) {
     const double sigma = model.diameter[s.species[i]];
     bool placed = false;
     for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
@@ -197,8 +213,14 @@ InitialState make_initial_state(const Model& model, const RunSpec& run) {
   const auto counts = species_counts(model.particles, model.fraction);
   for (std::size_t a = 0; a < counts.size(); ++a) s.species.insert(s.species.end(), counts[a], static_cast<std::uint8_t>(a));
   if (!insert_randomly(model, rng, s) && !place_on_lattice(model, rng, s)) {
+    double occupied = 0.0;  // volume of the spheres
+    for (std::size_t a = 0; a < counts.size(); ++a)
+      occupied += static_cast<double>(counts[a]) * M_PI / 6.0 * std::pow(model.diameter[a], 3);
+    char fraction[32];
+    std::snprintf(fraction, sizeof fraction, "%.3g", occupied / (model.box[0] * model.box[1] * model.box[2]));
     throw SpecError("cannot place " + std::to_string(n) +
-                    " non-overlapping particles in the box: the number density is too high");
+                    " non-overlapping particles in the box: the number density is too high (packing fraction " +
+                    fraction + ")");
   }
   draw_velocities(model, run.initial_temperature, rng, s);
   return s;

@@ -246,6 +246,17 @@ std::vector<std::string> validate(const Spec& spec) {
             ", from system.particles, number_density and box_aspect) must be at least base.amplitude + 2 "
             "diameters");
     }
+    // A cell edge chosen by hand in a dilute box: every cell costs memory,
+    // occupied or not (the automatic edge makes about 2.6 cells per particle).
+    if (std::isfinite(sys.cell_size) && sys.cell_size >= 1.0) {
+      double cells = 1.0;
+      for (double edge : edges) cells *= std::max(1.0, std::floor(edge / (sys.cell_size * max_diameter)));
+      const double most = 64.0 * static_cast<double>(sys.particles) + 1e6;
+      if (cells > most)
+        add("system.cell_size = " + num(sys.cell_size) + " diameters makes " + brief(cells) + " cells for " +
+            std::to_string(sys.particles) + " particles, more than 64 per particle + 1e6 (0 chooses the edge "
+            "from the density)");
+    }
   }
 
   // ---- collisions ---------------------------------------------------------
