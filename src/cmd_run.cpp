@@ -96,6 +96,13 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   for (const Sample& s : samples)
     if (s.tau <= 0.0) at_zero = &s;
   const double e0 = total_energy(*at_zero);
+  // run.time need not be a multiple of sample_interval: then the last sample,
+  // which the lines below quote as tau_end, comes before the run's end (the
+  // counts on the events line are the end's).
+  if (std::abs(last.tau - spec.run.time) > 1e-9 * std::max(1.0, spec.run.time))
+    std::printf("  samples     the last at tau = %g, before the end (run.time = %g, sample_interval = %g): tau_end "
+                "below is %g\n",
+                last.tau, spec.run.time, spec.run.sample_interval, last.tau);
   const double balance = (total_energy(last) + last.potential_energy) - (total_energy(first) + first.potential_energy) -
                          (last.counters.energy_injected - first.counters.energy_injected) +
                          (last.counters.energy_dissipated - first.counters.energy_dissipated);
@@ -136,13 +143,17 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
     std::printf("  VACF tw=%-5g", v.waiting_times[w]);
     int shown = 0;
+    std::size_t previous = 0;
     for (double lag : {1.0, 5.0, 20.0}) {
-      const std::size_t k = static_cast<std::size_t>(std::lround(lag / spec.run.sample_interval));
-      if (k >= v.lag.size()) continue;
+      // The sampled lag nearest to 1, 5, 20 (never 0, where A = 1), labelled
+      // with its own value: with sample_interval = 3 they are 3 and 6.
+      const auto k = static_cast<std::size_t>(std::max(1L, std::lround(lag / spec.run.sample_interval)));
+      if (k >= v.lag.size() || k == previous) continue;
+      previous = k;
       bool inside = false;  // NaN for every species: tau_w + lag lies beyond the run
       for (std::size_t a = 0; a < v.species; ++a) inside = inside || std::isfinite(v.at(v.normalized, w, k, a));
       if (!inside) continue;
-      std::printf("  A(+%g) =", lag);
+      std::printf("  A(+%g) =", v.lag[k]);
       for (std::size_t a = 0; a < v.species; ++a) std::printf(" %.3f", v.at(v.normalized, w, k, a));
       ++shown;
     }

@@ -827,6 +827,26 @@ TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {
   EXPECT_THAT(log, Not(HasSubstr("nan")));
 }
 
+// With sample_interval = 3 the summary's VACF lags are 3 and 6, and say so
+// (they read A(+1), which was lag 0, and A(+5), which was lag 6); a last
+// sample before the run's end is said to be what tau_end means.
+TEST(RunCommand, TheSummaryLabelsTheLagsAndTheLastSampleItQuotes) {
+  const fs::path d = work_dir("run_coarse_samples");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "run.time=10",
+                            "--set", "run.relax_time=3", "--set", "run.sample_interval=3", "--set",
+                            "vacf.waiting_times=[0, 3]"},
+                           d / "run.log")),
+            0)
+      << read_text(d / "run.log");
+  const std::string log = read_text(d / "run.log");
+  EXPECT_THAT(log, HasSubstr("VACF tw=0      A(+3) ="));
+  EXPECT_THAT(log, HasSubstr(" A(+6) ="));
+  EXPECT_THAT(log, Not(HasSubstr("A(+1)")));
+  EXPECT_THAT(log, Not(HasSubstr("A(+5)")));
+  EXPECT_THAT(log, HasSubstr("samples     the last at tau = 9, before the end (run.time = 10, sample_interval = 3)"));
+}
+
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
   const fs::path d = work_dir("run_foreign_ckpt");
   const fs::path cfg = write_file(d / "c.toml", kTiny);

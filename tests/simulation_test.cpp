@@ -228,6 +228,26 @@ TEST(Observables, TemperatureRatioIsUndefinedForOneSpecies) {
   EXPECT_TRUE(std::isnan(sim.samples().front().temperature_ratio));
 }
 
+// A species whose fraction rounds to no particle has no temperature: the
+// Enskog rate is that of the species present, at their actual density (it
+// was 0 for the whole gas).
+TEST(Observables, TheEnskogCoolingRateLeavesOutASpeciesWithNoParticles) {
+  Spec spec = periodic_gas(200, 0.05, 0.8, 8);
+  spec.system.species = {SpeciesSpec{"A", 1.0, 1.0, 0.999}, SpeciesSpec{"B", 0.1, 1.0, 0.001}};
+  spec.system.restitution = restitution_from_like({0.8, 0.8});
+  Simulation sim(spec);
+  sim.advance_to(1.0);
+  const Sample& s = sim.samples().back();
+  ASSERT_EQ(s.temperature[1], 0.0);  // species B: no particle
+  theory::Mixture one;
+  one.number_density = {0.05};  // all 200 particles are A
+  one.diameter = {1.0};
+  one.mass = {1.0};
+  one.restitution = {0.8};
+  EXPECT_GT(s.enskog_cooling_rate, 0.0);
+  EXPECT_DOUBLE_EQ(s.enskog_cooling_rate, theory::total_cooling_rate(one, {s.temperature[0]}));
+}
+
 TEST(Observables, AHeightProfileOfTwoBinsHasNoFit) {
   // a line through two points is no fit of T(z): NaN, not T0 = 0 and lambda = 0
   Spec spec = test::vibrated_binary(500, 0.9, 8);

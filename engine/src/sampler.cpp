@@ -322,15 +322,25 @@ std::size_t Sampler::memory_bytes() const {
 // cooling rate a homogeneous gas at the measured T_a would have.
 double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature,
                            const std::vector<double>& restitution) {
+  // The mixture of the species that have particles, at their actual number
+  // densities: a species whose fraction rounds to no particle has no
+  // temperature and takes no part (it made the whole rate 0).
+  const std::vector<std::size_t> counts = species_counts(model.particles, model.fraction);
+  std::vector<std::size_t> present;
+  for (std::size_t a = 0; a < model.species; ++a)
+    if (counts[a] > 0) present.push_back(a);
   theory::Mixture mix;
-  const double n = static_cast<double>(model.particles) / model.volume();
-  for (std::size_t a = 0; a < model.species; ++a) mix.number_density.push_back(n * model.fraction[a]);
-  mix.diameter = model.diameter;
-  mix.mass = model.mass;
-  mix.restitution = restitution;
-  for (double t : temperature)
-    if (!(t > 0.0)) return 0.0;
-  return theory::total_cooling_rate(mix, temperature);
+  std::vector<double> t;
+  for (const std::size_t a : present) {
+    if (!(temperature[a] > 0.0)) return 0.0;  // a species at rest: no rate to speak of
+    mix.number_density.push_back(static_cast<double>(counts[a]) / model.volume());
+    mix.diameter.push_back(model.diameter[a]);
+    mix.mass.push_back(model.mass[a]);
+    t.push_back(temperature[a]);
+  }
+  for (const std::size_t a : present)
+    for (const std::size_t b : present) mix.restitution.push_back(restitution[a * model.species + b]);
+  return theory::total_cooling_rate(mix, t);
 }
 
 }  // namespace granmix
