@@ -41,9 +41,14 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
   Progress progress(quiet, -run.relax_time, run.time);
   progress.resumed_at(sim.tau(), sim.counters().pair_collisions);
   bool reported = false;
+  WallStallWatch stall(sim.counters());
   const bool done = run_to_end(
       sim, [] { return !interrupted(); },
       [&] {
+        if (const std::string note = stall.check(sim); !note.empty()) {
+          progress.finish();
+          std::fprintf(stderr, "granmix run: %s\n", note.c_str());
+        }
         progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
         checkpoints.tick(sim);
         if (!reported && !checkpoints.error().empty()) {

@@ -1,5 +1,7 @@
 #include "run_one.hpp"
 
+#include <cstdio>
+
 namespace granmix::cli {
 
 bool run_to_end(Simulation& sim, const std::function<bool()>& keep_going,
@@ -10,6 +12,26 @@ bool run_to_end(Simulation& sim, const std::function<bool()>& keep_going,
     after_batch();
   }
   return true;
+}
+
+std::string WallStallWatch::check(const Simulation& sim) {
+  const Counters& now = sim.counters();
+  const std::uint64_t events = now.events - window_start_.events;
+  if (said_ || events < kWindow) return {};
+  const std::uint64_t stuck = (now.tc_wall_activations - window_start_.tc_wall_activations) +
+                              (now.kick_reversals - window_start_.kick_reversals);
+  window_start_ = now;
+  if (2 * stuck <= events) return {};
+  said_ = true;
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "note: %.0f%% of the last %.3g events were wall contacts made elastic by the TC model (or "
+                "velocity-kick reversals): particles are resting on the plate and the run crawls, some 1/tc = %.3g "
+                "bounces per such particle per unit time. A plate acceleration A omega^2 below the gravity, or a "
+                "very inelastic wall, does this; a larger collisions.tc shortens it (docs/model.md)",
+                100.0 * static_cast<double>(stuck) / static_cast<double>(events), static_cast<double>(events),
+                1.0 / sim.spec().system.tc);
+  return text;
 }
 
 io::RunOutput make_run_output(const Simulation& sim, const std::string& config_text, double wall_seconds) {

@@ -23,6 +23,25 @@ inline constexpr std::uint64_t kEventBatch = 200000;
 bool run_to_end(Simulation& sim, const std::function<bool()>& keep_going,
                 const std::function<void()>& after_batch);
 
+// Watches a run for the state in which it crawls: most of its events are
+// wall contacts that the TC model makes elastic (or, for the velocity-kick
+// plate, kicks that would point into the plate). Particles then rest on the
+// plate, bouncing at a height that no longer shrinks, some 1/tc times per unit
+// time each: a plate whose acceleration A omega^2 is below the gravity, or a
+// very inelastic wall, does this.
+class WallStallWatch {
+ public:
+  explicit WallStallWatch(const Counters& start) : window_start_(start) {}
+  // After a batch: the note to give, once, the first time that over at least
+  // kWindow events more than half were such contacts; "" otherwise.
+  std::string check(const Simulation& sim);
+
+ private:
+  static constexpr std::uint64_t kWindow = 5'000'000;
+  Counters window_start_;
+  bool said_ = false;
+};
+
 // Everything write_run writes, taken from `sim` (normally finished).
 // `config_text` is the resolved TOML (io::Config::resolved_toml);
 // `wall_seconds` the time spent simulating (collisions/s follows from it).

@@ -847,6 +847,23 @@ TEST(RunCommand, TheSummaryLabelsTheLagsAndTheLastSampleItQuotes) {
   EXPECT_THAT(log, HasSubstr("samples     the last at tau = 9, before the end (run.time = 10, sample_interval = 3)"));
 }
 
+// Under gravity with a plate too weak to lift them (A omega^2 = 3.9 < g = 5)
+// and e = 0.5, particles come to rest on the plate; the TC model keeps them
+// bouncing elastically at a height that no longer shrinks, and the run
+// crawls. It says why, while running, instead of seeming to hang.
+TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
+  const fs::path d = work_dir("run_resting");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  const pid_t pid = spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "system.particles=200",
+                           "--set", "run.time=100", "--set", "system.gravity=5", "--set", "collisions.restitution=0.5"},
+                          d / "run.log");
+  const std::string note = "were wall contacts made elastic by the TC model";
+  wait_until([&] { return read_text(d / "run.log").find(note) != std::string::npos; });
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_for(pid), 130);
+  EXPECT_THAT(read_text(d / "run.log"), HasSubstr("particles are resting on the plate and the run crawls"));
+}
+
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
   const fs::path d = work_dir("run_foreign_ckpt");
   const fs::path cfg = write_file(d / "c.toml", kTiny);

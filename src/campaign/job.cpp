@@ -100,9 +100,11 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
     if (!start.note.empty()) add_message(result, start.note);
     checkpoints.emplace(run.checkpoint, run.config.spec, options.checkpoint_every, start.wall_before, started);
     if (progress) progress(run_fraction(sim));
+    cli::WallStallWatch stall(sim.counters());
     const bool finished = cli::run_to_end(
         sim, [&] { return !(options.stop && options.stop->load()); },
         [&] {
+          if (const std::string note = stall.check(sim); !note.empty()) add_message(result, note);
           if (progress) progress(run_fraction(sim));
           checkpoints->tick(sim);
         });
