@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
@@ -47,8 +48,11 @@ vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
 // Surface and Points representations show them; Point Gaussian with the
 // `radius` array draws them as spheres). Written to the file's temporary
 // path: the caller commits it.
+// Writes `pd` to `file`'s temporary path (VTK XML, zlib-compressed raw
+// binary). Throws io::OutputError naming the file.
+void write_polydata(vtkPolyData* pd, const io::AtomicFile& file);
+
 void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) {
-  const fs::path& out = file.final_path();
   const std::size_t n = s.species.size();
   const auto N = static_cast<vtkIdType>(n);
   vtkNew<vtkPoints> points;
@@ -113,7 +117,48 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
   box->SetNumberOfValues(3);
   for (int d = 0; d < 3; ++d) box->SetValue(d, s.box[static_cast<std::size_t>(d)]);
   pd->GetFieldData()->AddArray(box);
+  write_polydata(pd, file);
+}
 
+// The box's twelve edges and, in a vibrated box, the plate at this frame's
+// height, as lines and a quad (cell data `part`: 0 box, 1 plate): what
+// ParaView's Outline of the particles cannot show (it outlines the particles).
+void write_walls_vtp(const Snapshot& s, bool vibrated, const io::AtomicFile& file) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int k = 0; k < 8; ++k)
+    points->InsertNextPoint((k & 1) ? s.box[0] : 0.0, (k & 2) ? s.box[1] : 0.0, (k & 4) ? s.box[2] : 0.0);
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> part;
+  part->SetName("part");
+  for (int a = 0; a < 8; ++a)
+    for (int bit : {1, 2, 4})
+      if (!(a & bit)) {  // the edge from corner a along the axis of `bit`
+        const vtkIdType edge[2] = {a, a | bit};
+        lines->InsertNextCell(2, edge);
+        part->InsertNextValue(0);
+      }
+  vtkNew<vtkPolyData> pd;
+  pd->SetPoints(points);
+  pd->SetLines(lines);
+  if (vibrated) {
+    vtkNew<vtkCellArray> quad;
+    vtkIdType corners[4];
+    for (int k = 0; k < 4; ++k) {
+      const double x = (k == 1 || k == 2) ? s.box[0] : 0.0, y = k >= 2 ? s.box[1] : 0.0;
+      corners[k] = points->InsertNextPoint(x, y, s.plate_height);
+    }
+    quad->InsertNextCell(4, corners);
+    pd->SetPolys(quad);
+    part->InsertNextValue(1);  // cell data run over the lines, then the polygons
+  }
+  pd->GetCellData()->AddArray(part);
+  pd->GetFieldData()->AddArray(scalar_field("TimeValue", s.tau));
+  write_polydata(pd, file);
+}
+
+void write_polydata(vtkPolyData* pd, const io::AtomicFile& file) {
+  const fs::path& out = file.final_path();
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(pd);
   writer->SetFileName(file.temp_path().string().c_str());
@@ -217,29 +262,43 @@ int export_snapshots(const ExportOptions& o) {
       // previous set in place; only a failing rename, after everything was
       // written, could leave the set mixed. The disk must hold both sets
       // meanwhile.
-      std::vector<std::unique_ptr<io::AtomicFile>> written;
+      std::string walls_pvd = pvd;
+      std::vector<std::unique_ptr<io::AtomicFile>> written, walls;
+      const auto dataset = [](double tau, const std::string& leaf) {
+        return "    <DataSet timestep=\"" + num(tau, "%.17g") + "\" group=\"\" part=\"0\" file=\"" + xml_escape(leaf) +
+               "\"/>\n";
+      };
+      const bool vibrated = spec.system.boundary == Boundary::vibrated;
       for (std::size_t k = 0; k < file->frames(); k += o.every) {
         throw_if_interrupted();
         const Snapshot s = file->read(k);
         char name[64];
         std::snprintf(name, sizeof name, "_%05zu.vtp", k);
-        const std::string leaf = stem + name;
+        const std::string leaf = stem + name, walls_leaf = stem + "_walls" + name;
         written.push_back(std::make_unique<io::AtomicFile>(dir / leaf));
         write_vtp(s, spec, *written.back());
-        pvd += "    <DataSet timestep=\"" + num(s.tau, "%.17g") + "\" group=\"\" part=\"0\" file=\"" +
-               xml_escape(leaf) + "\"/>\n";
+        walls.push_back(std::make_unique<io::AtomicFile>(dir / walls_leaf));
+        write_walls_vtp(s, vibrated, *walls.back());
+        pvd += dataset(s.tau, leaf);
+        walls_pvd += dataset(s.tau, walls_leaf);
         ++frames;
       }
       pvd += "  </Collection>\n</VTKFile>\n";
-      io::AtomicFile index(dir / (stem + ".pvd"));
+      walls_pvd += "  </Collection>\n</VTKFile>\n";
+      io::AtomicFile index(dir / (stem + ".pvd")), walls_index(dir / (stem + "_walls.pvd"));
       io::write_text(index, pvd);
+      io::write_text(walls_index, walls_pvd);
       throw_if_interrupted();
+      for (const auto& f : walls) f->commit();
+      walls_index.commit();
       for (const auto& f : written) f->commit();
       index.commit();
       if (!o.quiet) {
-        std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView\n", frames,
-                    grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),
-                    (dir / (stem + ".pvd")).string().c_str());
+        std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView, and %s "
+                    "for the box%s\n",
+                    frames, grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),
+                    (dir / (stem + ".pvd")).string().c_str(), (dir / (stem + "_walls.pvd")).string().c_str(),
+                    vibrated ? " and the plate" : "");
         std::vector<std::string> names;
         for (const auto& f : written) names.push_back(f->final_path().filename().string());
         note_leftovers("export", dir, leftover_files(dir, stem + "_", 5, {".vtp"}, names));

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
+#include <vtkCell.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
@@ -374,7 +376,7 @@ TEST(ExportCommand, AFailedVtpExportLeavesTheEarlierSetAsItWas) {
   fs::copy_file(tiny_run(0.9), late, fs::copy_options::overwrite_existing);
   ASSERT_EQ(granmix("export '" + late.string() + "' --format vtp --out late --every 8 -q").status, 0);
   const auto before = listing(work() / "late");
-  ASSERT_EQ(before.size(), 6u) << "frames 0, 8, ..., 32 and the .pvd";
+  ASSERT_EQ(before.size(), 12u) << "frames 0, 8, ..., 32 and the .pvd, and the same of the walls";
   // frame 6 is damaged: frames 0-5 were written as .vtp files without a .pvd
   const double inf = HUGE_VAL;
   damaged_copy("late_damage.h5", "velocity", H5T_NATIVE_DOUBLE, 0, &inf, 6);
@@ -596,8 +598,8 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path d = work() / "vtp";
   const std::string stem = run.stem().string();
-  // Snapshots 0, 4, ..., 32.
-  ASSERT_EQ(count_files(d, ".vtp"), 9u);
+  // Snapshots 0, 4, ..., 32, and the walls of each.
+  ASSERT_EQ(count_files(d, ".vtp"), 18u);
   const io::RunOutput out = io::read_run(run);
   for (std::size_t k : {0u, 4u, 32u}) {
     char name[64];
@@ -628,15 +630,35 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     EXPECT_EQ(names->GetValue(0), "A");
     EXPECT_EQ(names->GetValue(1), "B");
   }
-  // The .pvd: one DataSet per file, with its time.
-  vtkNew<vtkXMLDataParser> parser;
-  parser->SetFileName((d / (stem + ".pvd")).c_str());
-  ASSERT_EQ(parser->Parse(), 1);
-  vtkXMLDataElement* collection = parser->GetRootElement()->GetNestedElement(0);
-  ASSERT_STREQ(collection->GetName(), "Collection");
-  ASSERT_EQ(collection->GetNumberOfNestedElements(), 9);
-  EXPECT_STREQ(collection->GetNestedElement(1)->GetAttribute("timestep"), "1");
-  EXPECT_TRUE(fs::exists(d / collection->GetNestedElement(8)->GetAttribute("file")));
+  // The .pvd: one DataSet per file, with its time; the same for the walls.
+  for (const std::string& index : {stem + ".pvd", stem + "_walls.pvd"}) {
+    vtkNew<vtkXMLDataParser> parser;
+    parser->SetFileName((d / index).c_str());
+    ASSERT_EQ(parser->Parse(), 1) << index;
+    vtkXMLDataElement* collection = parser->GetRootElement()->GetNestedElement(0);
+    ASSERT_STREQ(collection->GetName(), "Collection");
+    ASSERT_EQ(collection->GetNumberOfNestedElements(), 9);
+    EXPECT_STREQ(collection->GetNestedElement(1)->GetAttribute("timestep"), "1");
+    EXPECT_TRUE(fs::exists(d / collection->GetNestedElement(8)->GetAttribute("file")));
+  }
+  // The walls of snapshot 4: the box's 12 edges and the plate as a quad at
+  // its height then.
+  vtkNew<vtkXMLPolyDataReader> walls;
+  walls->SetFileName((d / (stem + "_walls_00004.vtp")).c_str());
+  walls->Update();
+  vtkPolyData* w = walls->GetOutput();
+  EXPECT_EQ(w->GetNumberOfLines(), 12);
+  ASSERT_EQ(w->GetNumberOfPolys(), 1);
+  double bounds[6];
+  w->GetBounds(bounds);
+  EXPECT_DOUBLE_EQ(bounds[1], out.box[0]);
+  EXPECT_DOUBLE_EQ(bounds[5], out.box[2]);
+  const vtkIdType quad = w->GetNumberOfLines();  // cells: the lines first, then the quad
+  vtkCell* plate = w->GetCell(quad);
+  ASSERT_EQ(plate->GetNumberOfPoints(), 4);
+  for (vtkIdType k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(w->GetPoint(plate->GetPointId(k))[2], out.snapshots[4].plate_height);
+  EXPECT_EQ(w->GetCellData()->GetArray("part")->GetTuple1(quad), 1.0);
+  EXPECT_EQ(w->GetCellData()->GetArray("part")->GetTuple1(0), 0.0);
 }
 
 TEST(ExportCommand, ExtendedXyzForOvito) {
