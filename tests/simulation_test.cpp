@@ -494,6 +494,29 @@ TEST(Vacf, StartsAtOneAndItsRawValueIsTheMeanSquareVelocity) {
   EXPECT_LT(v.at(v.normalized, 0, 5, 1), v.at(v.normalized, 0, 5, 0));
 }
 
+// In a periodic box only collisions change the energy, dE/dt = -zeta E, so
+// the paper form's factor exp(integral of zeta from tau_w to tau) must be
+// E(tau_w) / E(tau). (It averaged the rates at the ends of each interval,
+// each the rate of the interval before: 1.3% off here at tau = 10.)
+TEST(Vacf, ThePaperFormsCoolingFactorIsTheEnergyRatioInAPeriodicBox) {
+  Spec spec = periodic_gas(3000, 0.1, 0.8, 14);
+  spec.run.time = 10.0;
+  spec.run.sample_interval = 0.5;
+  spec.run.vacf_waiting_times = {1.0};
+  Simulation sim(spec);
+  sim.advance_to(1e9);
+  const VacfResult v = sim.vacf();
+  const auto energy = [&](std::size_t k) { return sim.samples()[k].kinetic_energy[0]; };
+  const std::size_t first = 2;  // tau = 1
+  ASSERT_DOUBLE_EQ(sim.samples()[first].tau, 1.0);
+  ASSERT_LT(energy(sim.samples().size() - 1), 0.6 * energy(first));  // it did cool
+  for (std::size_t k = 1; k < v.lag.size(); ++k) {
+    // one species: chi = 1, so paper_form / A is the cooling factor alone
+    const double factor = v.at(v.paper_form, 0, k, 0) / v.at(v.normalized, 0, k, 0);
+    EXPECT_NEAR(factor / (energy(first) / energy(first + k)), 1.0, 1e-3) << "lag " << v.lag[k];  // trapezoid error: 1.3e-4
+  }
+}
+
 TEST(HeightProfiles, DensityIntegratesToTheNumberDensityAndTheFitIsFinite) {
   Spec spec = test::vibrated_binary(4000, 0.9, 13);
   spec.run.time = 40.0;

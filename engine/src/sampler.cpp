@@ -12,6 +12,20 @@
 namespace granmix {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The integral of the measured collisional cooling rate zeta = (dE_diss/dt)/E
+// over one sample interval (a, b]: the energy lost in pair collisions meanwhile
+// times the mean of 1/E at its ends (the trapezoid rule in 1/E; exact to
+// second order, where the mean of the rates at a and b, each the rate of the
+// interval before it, lagged by half an interval).
+double integrated_cooling(const Sample& a, const Sample& b) {
+  double ea = 0.0, eb = 0.0;
+  for (double e : a.kinetic_energy) ea += e;
+  for (double e : b.kinetic_energy) eb += e;
+  if (!(ea > 0.0) || !(eb > 0.0)) return 0.0;
+  const double lost = b.counters.pair_energy_dissipated - a.counters.pair_energy_dissipated;
+  return lost * 0.5 * (1.0 / ea + 1.0 / eb);
+}
 }  // namespace
 
 Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(run) {
@@ -162,11 +176,8 @@ VacfResult Sampler::vacf() const {
     double integral = 0.0;
     for (std::size_t k = 0; k < lags_.size(); ++k) {
       const std::size_t sample_index = have_origin_sample ? static_cast<std::size_t>(first) + k : samples_.size();
-      if (k > 0 && sample_index < samples_.size()) {
-        const Sample& a = samples_[sample_index - 1];
-        const Sample& b = samples_[sample_index];
-        integral += 0.5 * (a.cooling_rate + b.cooling_rate) * (b.tau - a.tau);
-      }
+      if (k > 0 && sample_index < samples_.size())
+        integral += integrated_cooling(samples_[sample_index - 1], samples_[sample_index]);
       for (std::size_t a = 0; a < s; ++a) {
         const double c0 = out.raw[(w * lags_.size()) * s + a];
         const std::size_t slot = (w * lags_.size() + k) * s + a;
@@ -174,8 +185,9 @@ VacfResult Sampler::vacf() const {
         out.normalized[slot] = out.raw[slot] / c0;
         if (have_origin_sample) {
           const Sample& at_wait = samples_[static_cast<std::size_t>(first)];
-          double mean_t = 0.0;
-          for (std::size_t b = 0; b < s; ++b) mean_t += model_.fraction[b] * at_wait.temperature[b];
+          double mean_t = 0.0;  // T = sum_b x_b T_b, x_b the actual number fractions
+          for (std::size_t b = 0; b < s; ++b)
+            mean_t += static_cast<double>(species_count_[b]) / static_cast<double>(model_.particles) * at_wait.temperature[b];
           const double chi = mean_t > 0.0 ? at_wait.temperature[a] / mean_t : kNaN;
           out.paper_form[slot] = chi * out.normalized[slot] * std::exp(integral);
         }
