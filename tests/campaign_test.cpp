@@ -864,6 +864,31 @@ TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
   EXPECT_THAT(read_text(d / "run.log"), HasSubstr("particles are resting on the plate and the run crawls"));
 }
 
+// A campaign extended with a newer build reuses the older run files, whose
+// sample times were now - relax_time (last bits off k * interval): times equal
+// but for rounding aggregate; other times are still refused.
+TEST(Aggregate, RunFilesWhoseSampleTimesDifferOnlyInTheLastBitsAggregate) {
+  const fs::path d = work_dir("aggregate_rounding");
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "a.h5").string(), "--quiet"}, d / "a.log")), 0)
+      << read_text(d / "a.log");
+  const auto shifted_copy = [&](const std::string& name, double shift) {
+    io::RunOutput out = io::read_run(d / "a.h5");
+    for (Sample& s : out.samples)
+      if (s.tau != 0.0) s.tau = shift == 0.0 ? std::nextafter(s.tau, HUGE_VAL) : s.tau + shift;
+    io::write_run(d / name, out);
+    return d / name;
+  };
+  const fs::path rounded = shifted_copy("rounded.h5", 0.0), later = shifted_copy("later.h5", 0.01);
+  EXPECT_NO_THROW(campaign::aggregate_runs({d / "a.h5", rounded}));
+  try {
+    campaign::aggregate_runs({d / "a.h5", later});
+    ADD_FAILURE() << "aggregated runs sampled at other times";
+  } catch (const io::OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the sample times of"));
+  }
+}
+
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {
   const fs::path d = work_dir("run_foreign_ckpt");
   const fs::path cfg = write_file(d / "c.toml", kTiny);

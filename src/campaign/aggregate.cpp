@@ -1,5 +1,6 @@
 #include "campaign/aggregate.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "granmix/statistics.hpp"
@@ -16,6 +17,16 @@ namespace {
   throw io::OutputError("cannot aggregate '" + b.string() + "' with '" + a.string() + "': " + what);
 }
 
+// The same samples: equal steps, and times equal but for rounding. Files of
+// builds before 24c7a51 hold tau as now - relax_time, which differs from
+// today's k * interval in the last bits (a campaign extended across the two
+// reuses the older files).
+bool same_times(const io::Series& a, const io::Series& b) {
+  if (a.step != b.step || a.time.size() != b.time.size()) return false;
+  for (std::size_t k = 0; k < a.time.size(); ++k)
+    if (std::abs(a.time[k] - b.time[k]) > 1e-9 * std::max(1.0, std::abs(a.time[k]))) return false;
+  return true;
+}
 }  // namespace
 
 io::EnsemblePoint aggregate_runs(const std::vector<fs::path>& files) {
@@ -46,7 +57,7 @@ io::EnsemblePoint aggregate_runs(const std::vector<fs::path>& files) {
       s.push_back(io::read_series(f, name));
       const io::Series& a = s.front();
       const io::Series& b = s.back();
-      if (b.time != a.time || b.step != a.step) disagree(files[0], f, "the sample times of " + name + " differ");
+      if (!same_times(a, b)) disagree(files[0], f, "the sample times of " + name + " differ");
       if (b.shape != a.shape) disagree(files[0], f, "the shape of " + name + " differs");
     }
     std::vector<const std::vector<double>*> v;
