@@ -11,6 +11,7 @@
 #include "granmix/simulation.hpp"
 #include "granmix/statistics.hpp"
 #include "granmix/theory.hpp"
+#include "initial_state.hpp"
 #include "test_support.hpp"
 
 namespace granmix {
@@ -281,11 +282,20 @@ TEST(InitialState, TooDenseToPlaceIsASpecErrorGivingThePackingFraction) {
 
 // The insertion grid's cells were one diameter wide whatever the box:
 // (L / sigma)^3 of them, 10^10 for ten particles at n = 1e-9 (out of memory).
-TEST(InitialState, AVeryDiluteGasStartsWithoutAGridOfTheBoxInDiameters) {
-  Spec spec = periodic_gas(10, 1e-9, 1.0, 3);
-  Simulation sim(spec);
-  EXPECT_GT(sim.min_gap(), 0.0);
-  EXPECT_LT(sim.memory_bytes(), 1u << 20);
+TEST(InitialState, TheInsertionGridHasAboutTwoCellsPerParticleInADiluteGas) {
+  for (const double density : {1e-9, 1e-6}) {
+    Spec spec = periodic_gas(10, density, 1.0, 3);
+    const Model model = Model::from_spec(spec);
+    const std::array<int, 3> counts = insertion_grid_counts(model, 10);
+    EXPECT_LE(static_cast<double>(counts[0]) * counts[1] * counts[2], 20.0) << density;
+    for (int d = 0; d < 3; ++d) EXPECT_GE(model.box[d] / counts[d], 1.0) << density;  // at least a diameter
+    Simulation sim(spec);
+    EXPECT_GT(sim.min_gap(), 0.0);
+  }
+  // A dense gas keeps cells of about one diameter.
+  const Spec dense = periodic_gas(2000, 0.5, 1.0, 3);
+  const Model model = Model::from_spec(dense);
+  EXPECT_EQ(insertion_grid_counts(model, 2000)[0], static_cast<int>(std::floor(model.box[0])));
 }
 
 // A few big spheres among many small ones: the small ones used to be placed

@@ -30,20 +30,24 @@ Region placement_region(const Model& model) {
   return reg;
 }
 
+}  // namespace
+
+std::array<int, 3> insertion_grid_counts(const Model& model, std::size_t n) {
+  const double volume = model.box[0] * model.box[1] * model.box[2];
+  const double width = std::max(model.max_diameter, std::cbrt(volume / (2.0 * static_cast<double>(std::max<std::size_t>(n, 1)))));
+  std::array<int, 3> count{};
+  for (int d = 0; d < 3; ++d) count[d] = std::max(1, static_cast<int>(std::floor(model.box[d] / width)));
+  return count;
+}
+
+namespace {
+
 // A hash grid for the overlap test while inserting.
 class InsertionGrid {
  public:
-  // Cells at least one largest diameter wide (so that a sphere's overlaps
-  // are in the 27 cells around it), and no more of them than about two per
-  // particle: cells of one diameter in a dilute box or for small spheres
-  // would be (L / sigma)^3, 10^10 at n = 1e-9.
   InsertionGrid(const Model& model, std::size_t n) {
-    const double volume = model.box[0] * model.box[1] * model.box[2];
-    const double width = std::max(model.max_diameter, std::cbrt(volume / (2.0 * static_cast<double>(std::max<std::size_t>(n, 1)))));
-    for (int d = 0; d < 3; ++d) {
-      count_[d] = std::max(1, static_cast<int>(std::floor(model.box[d] / width)));
-      width_[d] = model.box[d] / count_[d];
-    }
+    count_ = insertion_grid_counts(model, n);
+    for (int d = 0; d < 3; ++d) width_[d] = model.box[d] / count_[d];
     head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], -1);
     next_.assign(n, -1);
   }

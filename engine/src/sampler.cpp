@@ -104,7 +104,7 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   // relaxation is elastic: no cooling
   const std::vector<double> elastic(model_.species * model_.species, 1.0);
   out.enskog_cooling_rate =
-      enskog_cooling_rate(model_, out.temperature, tau < 0.0 ? elastic : engine.model().restitution);
+      enskog_cooling_rate(model_, species_count_, out.temperature, tau < 0.0 ? elastic : engine.model().restitution);
   return out;
 }
 
@@ -332,12 +332,11 @@ std::size_t Sampler::memory_bytes() const {
 
 // The mixture at the mean density of the box: in the vibrated box this is the
 // cooling rate a homogeneous gas at the measured T_a would have.
-double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature,
-                           const std::vector<double>& restitution) {
+double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts,
+                           const std::vector<double>& temperature, const std::vector<double>& restitution) {
   // The mixture of the species that have particles, at their actual number
   // densities: a species whose fraction rounds to no particle has no
   // temperature and takes no part (it made the whole rate 0).
-  const std::vector<std::size_t> counts = species_counts(model.particles, model.fraction);
   std::vector<std::size_t> present;
   for (std::size_t a = 0; a < model.species; ++a)
     if (counts[a] > 0) present.push_back(a);

@@ -67,8 +67,9 @@ class Sampler {
   std::vector<double> block_mv2_;      // [block][bin][a]
 };
 
-
-// Enskog cooling rate of the mixture at per-species temperatures T_a.
-double enskog_cooling_rate(const Model& model, const std::vector<double>& temperature, const std::vector<double>& restitution);
+// Enskog cooling rate of the mixture at per-species temperatures T_a, of the
+// species that have particles (`counts`, per species) at their densities.
+double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts,
+                           const std::vector<double>& temperature, const std::vector<double>& restitution);
 
 }  // namespace granmix
