@@ -18,6 +18,7 @@
 #include <vtkErrorCode.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <fstream>
@@ -211,13 +212,21 @@ std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
   return buf;
 }
 
-// A species name as one column of an XYZ line: white space (a config may
-// name a species "big grain") would split it, so it becomes '_'.
-std::string xyz_token(const std::string& name) {
-  std::string token = name;
-  for (char& c : token)
-    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
-  return token;
+// The species' names as columns of XYZ lines: white space (a config may
+// name a species "big grain") would split a line, so it becomes '_'; a name
+// that then equals another's ("big_grain") gets its species index appended.
+std::vector<std::string> xyz_tokens(const std::vector<SpeciesSpec>& species) {
+  std::vector<std::string> tokens;
+  for (const SpeciesSpec& a : species) {
+    std::string token = a.name;
+    for (char& c : token)
+      if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+    tokens.push_back(token);
+  }
+  for (std::size_t a = 0; a < tokens.size(); ++a)
+    if (tokens[a] != species[a].name && std::count(tokens.begin(), tokens.end(), tokens[a]) > 1)
+      tokens[a] += "_" + std::to_string(a);
+  return tokens;
 }
 
 // SIGINT or SIGTERM between frames: unwinding removes the temporary files,
@@ -257,11 +266,14 @@ int export_snapshots(const ExportOptions& o) {
           "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
           "  <Collection>\n";
       // Every .vtp and the .pvd stay under their temporary names until all
-      // are written, then they are renamed, the .pvd last. A failure while
-      // writing (a full disk, a damaged frame, an interrupt) leaves the
-      // previous set in place; only a failing rename, after everything was
-      // written, could leave the set mixed. The disk must hold both sets
-      // meanwhile.
+      // are written, then they are renamed, the walls' set first and the
+      // particles' .pvd last. A failure while writing (a full disk, a damaged
+      // frame, an interrupt) leaves the previous sets in place; only a
+      // failing rename, after everything was written, could leave them
+      // mixed. The disk must hold both sets meanwhile. The walls go in their
+      // own folder, walls/, so that RUN_*.vtp are the particles' frames alone.
+      const fs::path walls_dir = dir / "walls";
+      io::make_output_dir(walls_dir);
       std::string walls_pvd = pvd;
       std::vector<std::unique_ptr<io::AtomicFile>> written, walls;
       const auto dataset = [](double tau, const std::string& leaf) {
@@ -274,18 +286,18 @@ int export_snapshots(const ExportOptions& o) {
         const Snapshot s = file->read(k);
         char name[64];
         std::snprintf(name, sizeof name, "_%05zu.vtp", k);
-        const std::string leaf = stem + name, walls_leaf = stem + "_walls" + name;
+        const std::string leaf = stem + name;
         written.push_back(std::make_unique<io::AtomicFile>(dir / leaf));
         write_vtp(s, spec, *written.back());
-        walls.push_back(std::make_unique<io::AtomicFile>(dir / walls_leaf));
+        walls.push_back(std::make_unique<io::AtomicFile>(walls_dir / leaf));
         write_walls_vtp(s, vibrated, *walls.back());
         pvd += dataset(s.tau, leaf);
-        walls_pvd += dataset(s.tau, walls_leaf);
+        walls_pvd += dataset(s.tau, leaf);
         ++frames;
       }
       pvd += "  </Collection>\n</VTKFile>\n";
       walls_pvd += "  </Collection>\n</VTKFile>\n";
-      io::AtomicFile index(dir / (stem + ".pvd")), walls_index(dir / (stem + "_walls.pvd"));
+      io::AtomicFile index(dir / (stem + ".pvd")), walls_index(walls_dir / (stem + ".pvd"));
       io::write_text(index, pvd);
       io::write_text(walls_index, walls_pvd);
       throw_if_interrupted();
@@ -297,17 +309,17 @@ int export_snapshots(const ExportOptions& o) {
         std::printf("granmix export: %zu snapshots of %s particles to %s (%s_*.vtp); open %s in ParaView, and %s "
                     "for the box%s\n",
                     frames, grouped(file->particles()).c_str(), dir.string().c_str(), stem.c_str(),
-                    (dir / (stem + ".pvd")).string().c_str(), (dir / (stem + "_walls.pvd")).string().c_str(),
+                    index.final_path().string().c_str(), walls_index.final_path().string().c_str(),
                     vibrated ? " and the plate" : "");
         std::vector<std::string> names;
         for (const auto& f : written) names.push_back(f->final_path().filename().string());
         note_leftovers("export", dir, leftover_files(dir, stem + "_", 5, {".vtp"}, names));
+        note_leftovers("export", walls_dir, leftover_files(walls_dir, stem + "_", 5, {".vtp"}, names));
       }
     } else {
       const fs::path out = dir / (stem + ".xyz");
       const auto& sp = spec.system.species;
-      std::vector<std::string> tokens;
-      for (const SpeciesSpec& a : sp) tokens.push_back(xyz_token(a.name));
+      const std::vector<std::string> tokens = xyz_tokens(sp);
       io::AtomicFile af(out);
       {
         std::FILE* f = std::fopen(af.temp_path().c_str(), "wb");
@@ -336,8 +348,9 @@ int export_snapshots(const ExportOptions& o) {
                     grouped(file->particles()).c_str(), out.string().c_str());
         for (std::size_t a = 0; a < sp.size(); ++a)
           if (tokens[a] != sp[a].name)
-            std::printf("  note: species '%s' is written as %s (a column of an XYZ line holds no spaces)\n",
-                        sp[a].name.c_str(), tokens[a].c_str());
+            std::fprintf(stderr, "granmix export: note: species '%s' is written as %s (a column of an XYZ line "
+                         "holds no spaces, and each species needs its own name)\n",
+                         sp[a].name.c_str(), tokens[a].c_str());
       }
     }
   } catch (const BadSnapshot& e) {

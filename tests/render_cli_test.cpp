@@ -362,11 +362,12 @@ TEST(RenderCommand, ADamagedFrameIsRefusedNamingTheParticle) {
       << r.output;
 }
 
-// Every file of a directory with its size and time of change.
+// Every file under a directory (its path below it) with its size and time of change.
 std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> listing(const fs::path& dir) {
   std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    out[e.path().filename().string()] = {fs::file_size(e.path()), fs::last_write_time(e.path())};
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file())
+      out[fs::relative(e.path(), dir).string()] = {fs::file_size(e.path()), fs::last_write_time(e.path())};
   return out;
 }
 
@@ -376,7 +377,7 @@ TEST(ExportCommand, AFailedVtpExportLeavesTheEarlierSetAsItWas) {
   fs::copy_file(tiny_run(0.9), late, fs::copy_options::overwrite_existing);
   ASSERT_EQ(granmix("export '" + late.string() + "' --format vtp --out late --every 8 -q").status, 0);
   const auto before = listing(work() / "late");
-  ASSERT_EQ(before.size(), 12u) << "frames 0, 8, ..., 32 and the .pvd, and the same of the walls";
+  ASSERT_EQ(before.size(), 12u) << "frames 0, 8, ..., 32 and the .pvd, and the same of the walls in walls/";
   // frame 6 is damaged: frames 0-5 were written as .vtp files without a .pvd
   const double inf = HUGE_VAL;
   damaged_copy("late_damage.h5", "velocity", H5T_NATIVE_DOUBLE, 0, &inf, 6);
@@ -598,8 +599,9 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path d = work() / "vtp";
   const std::string stem = run.stem().string();
-  // Snapshots 0, 4, ..., 32, and the walls of each.
-  ASSERT_EQ(count_files(d, ".vtp"), 18u);
+  // Snapshots 0, 4, ..., 32, and the walls of each in their own folder.
+  ASSERT_EQ(count_files(d, ".vtp"), 9u);
+  ASSERT_EQ(count_files(d / "walls", ".vtp"), 9u);
   const io::RunOutput out = io::read_run(run);
   for (std::size_t k : {0u, 4u, 32u}) {
     char name[64];
@@ -631,20 +633,20 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     EXPECT_EQ(names->GetValue(1), "B");
   }
   // The .pvd: one DataSet per file, with its time; the same for the walls.
-  for (const std::string& index : {stem + ".pvd", stem + "_walls.pvd"}) {
+  for (const fs::path& folder : {d, d / "walls"}) {
     vtkNew<vtkXMLDataParser> parser;
-    parser->SetFileName((d / index).c_str());
-    ASSERT_EQ(parser->Parse(), 1) << index;
+    parser->SetFileName((folder / (stem + ".pvd")).c_str());
+    ASSERT_EQ(parser->Parse(), 1) << folder;
     vtkXMLDataElement* collection = parser->GetRootElement()->GetNestedElement(0);
     ASSERT_STREQ(collection->GetName(), "Collection");
     ASSERT_EQ(collection->GetNumberOfNestedElements(), 9);
     EXPECT_STREQ(collection->GetNestedElement(1)->GetAttribute("timestep"), "1");
-    EXPECT_TRUE(fs::exists(d / collection->GetNestedElement(8)->GetAttribute("file")));
+    EXPECT_TRUE(fs::exists(folder / collection->GetNestedElement(8)->GetAttribute("file")));
   }
   // The walls of snapshot 4: the box's 12 edges and the plate as a quad at
   // its height then.
   vtkNew<vtkXMLPolyDataReader> walls;
-  walls->SetFileName((d / (stem + "_walls_00004.vtp")).c_str());
+  walls->SetFileName((d / "walls" / (stem + "_00004.vtp")).c_str());
   walls->Update();
   vtkPolyData* w = walls->GetOutput();
   EXPECT_EQ(w->GetNumberOfLines(), 12);
@@ -716,27 +718,32 @@ TEST(ExportCommand, ExtendedXyzNamesThePlateOnlyInAVibratedBox) {
 }
 
 // A species name may hold a space ("big grain"), which would split an XYZ
-// line into one column too many for its header: it is written with '_'.
+// line into one column too many for its header: it is written with '_', and
+// with its index appended when that makes it another species' name.
 TEST(ExportCommand, ExtendedXyzWritesASpeciesNameWithASpaceAsOneColumn) {
-  std::string config = tiny_config(0.9);
-  config.replace(config.find("name = \"A\""), 10, "name = \"big grain\"");
-  const fs::path toml = work() / "spaced_name.toml", h5 = work() / "spaced_name.h5";
-  std::ofstream(toml) << config;
-  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
-  const Result r = granmix("export '" + h5.string() + "' --format xyz --out xyz_spaced --every 100");
-  ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("species 'big grain' is written as big_grain"), std::string::npos) << r.output;
-  std::ifstream in(work() / "xyz_spaced" / "spaced_name.xyz");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 602u);
-  const std::regex particle(R"(^(big_grain|B)( \S+){8}$)");
-  std::size_t big = 0;
-  for (std::size_t i = 2; i < lines.size(); ++i) {
-    ASSERT_TRUE(std::regex_match(lines[i], particle)) << lines[i];
-    big += lines[i].rfind("big_grain ", 0) == 0 ? 1 : 0;
+  for (const std::string other : {"B", "big_grain"}) {
+    std::string config = tiny_config(0.9);
+    config.replace(config.find("name = \"A\""), 10, "name = \"big grain\"");
+    config.replace(config.find("name = \"B\""), 10, "name = \"" + other + "\"");
+    const fs::path toml = work() / "spaced_name.toml", h5 = work() / "spaced_name.h5";
+    std::ofstream(toml) << config;
+    ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
+    const Result r = granmix("export '" + h5.string() + "' --format xyz --out xyz_spaced --every 100");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string token = other == "B" ? "big_grain" : "big_grain_0";
+    EXPECT_NE(r.output.find("species 'big grain' is written as " + token + " "), std::string::npos) << r.output;
+    std::ifstream in(work() / "xyz_spaced" / "spaced_name.xyz");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 602u);
+    std::map<std::string, std::size_t> count;
+    for (std::size_t i = 2; i < lines.size(); ++i) {
+      ASSERT_TRUE(std::regex_match(lines[i], std::regex(R"(^\S+( \S+){8}$)"))) << lines[i];
+      ++count[lines[i].substr(0, lines[i].find(' '))];
+    }
+    EXPECT_EQ(count[token], 300u) << other;
+    EXPECT_EQ(count[other], 300u) << other;
   }
-  EXPECT_EQ(big, 300u);
 }
 
 TEST(ExportCommand, BadInput) {
