@@ -45,14 +45,14 @@ vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
   return a;
 }
 
-// One snapshot as PolyData: points with a vertex each (so that ParaView's
-// Surface and Points representations show them; Point Gaussian with the
-// `radius` array draws them as spheres). Written to the file's temporary
-// path: the caller commits it.
 // Writes `pd` to `file`'s temporary path (VTK XML, zlib-compressed raw
 // binary). Throws io::OutputError naming the file.
 void write_polydata(vtkPolyData* pd, const io::AtomicFile& file);
 
+// One snapshot as PolyData: points with a vertex each (so that ParaView's
+// Surface and Points representations show them; Point Gaussian with the
+// `radius` array draws them as spheres). Written to the file's temporary
+// path: the caller commits it.
 void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) {
   const std::size_t n = s.species.size();
   const auto N = static_cast<vtkIdType>(n);

@@ -156,13 +156,13 @@ MeanError late_time_ratio(const FigurePoint& p) {
   if (p.time.empty()) return {};
   const double t_end = p.time.back();
   std::vector<double> v;
-  double replica_error = 0.0;
+  double replica_error_sum = 0.0;
   std::size_t replica_errors = 0;
   for (std::size_t k = 0; k < p.time.size(); ++k) {
     if (p.time[k] < 0.5 * t_end || !std::isfinite(p.temperature_ratio[k])) continue;
     v.push_back(p.temperature_ratio[k]);
     if (k < p.temperature_ratio_err.size() && std::isfinite(p.temperature_ratio_err[k])) {
-      replica_error += p.temperature_ratio_err[k];
+      replica_error_sum += p.temperature_ratio_err[k];
       ++replica_errors;
     }
   }
@@ -170,7 +170,7 @@ MeanError late_time_ratio(const FigurePoint& p) {
   MeanError r;
   r.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
   const bool replicas = replica_errors > 0;
-  if (replicas) r.error = replica_error / static_cast<double>(replica_errors);
+  if (replicas) r.error = replica_error_sum / static_cast<double>(replica_errors);  // their mean
   const std::size_t blocks = std::min<std::size_t>(10, v.size());
   if (blocks < 2) return r;
   std::vector<double> means(blocks, 0.0);
@@ -338,7 +338,7 @@ struct Built {
 };
 
 // fig5(b)'s point of each mixture as text, to quote:
-// "T_A/T_B at e = 0.80: 2.291 +- 0.04519 (mean over tau > 100)".
+// "T_A/T_B at e = 0.80: 2.291 +- 0.04519 (mean over tau >= 100)".
 std::vector<std::string> late_ratio_lines(const std::vector<FigurePoint>& points) {
   std::vector<std::string> lines;
   for (const FigurePoint& p : points) {
@@ -346,7 +346,7 @@ std::vector<std::string> late_ratio_lines(const std::vector<FigurePoint>& points
     const MeanError r = late_time_ratio(p);
     if (!std::isfinite(r.mean)) continue;
     lines.push_back("T_" + p.species[0] + "/T_" + p.species[1] + " at " + p.label + ": " + num(r.mean, "%.4g") +
-                    " +- " + num(r.error, "%.4g") + " (mean over tau > " + num(0.5 * p.time.back(), "%.6g") + ")");
+                    " +- " + num(r.error, "%.4g") + " (mean over tau >= " + num(0.5 * p.time.back(), "%.6g") + ")");
   }
   return lines;
 }

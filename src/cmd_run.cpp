@@ -105,9 +105,9 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   // which the lines below quote as tau_end, comes before the run's end (the
   // counts on the events line are the end's).
   if (std::abs(last.tau - spec.run.time) > 1e-9 * std::max(1.0, spec.run.time))
-    std::printf("  samples     the last at tau = %g, before the end (run.time = %g, sample_interval = %g): tau_end "
-                "below is %g\n",
-                last.tau, spec.run.time, spec.run.sample_interval, last.tau);
+    std::printf("  samples     the last at tau = %g, before the end (run.time = %g, sample_interval = %g): it is the "
+                "tau_end below\n",
+                last.tau, spec.run.time, spec.run.sample_interval);
   const double balance = (total_energy(last) + last.potential_energy) - (total_energy(first) + first.potential_energy) -
                          (last.counters.energy_injected - first.counters.energy_injected) +
                          (last.counters.energy_dissipated - first.counters.energy_dissipated);
@@ -162,7 +162,7 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
       for (std::size_t a = 0; a < v.species; ++a) std::printf(" %.3f", v.at(v.normalized, w, k, a));
       ++shown;
     }
-    if (shown == 0) std::printf("  (no lag of 1, 5 or 20 left before the end of the run)");
+    if (shown == 0) std::printf("  (no lag near 1, 5 or 20 left before the end of the run)");
     std::printf("\n");
   }
   std::printf("  output      %s\n", path.c_str());

@@ -18,19 +18,27 @@ std::string WallStallWatch::check(const Simulation& sim) {
   const Counters& now = sim.counters();
   const std::uint64_t events = now.events - window_start_.events;
   if (said_ || events < kWindow) return {};
-  const std::uint64_t stuck = (now.tc_wall_activations - window_start_.tc_wall_activations) +
-                              (now.kick_reversals - window_start_.kick_reversals);
+  const std::uint64_t elastic = now.tc_wall_activations - window_start_.tc_wall_activations;
+  const std::uint64_t reversals = now.kick_reversals - window_start_.kick_reversals;
   window_start_ = now;
-  if (2 * stuck <= events) return {};
+  if (2 * (elastic + reversals) <= events) return {};
   said_ = true;
-  char text[512];
-  std::snprintf(text, sizeof text,
-                "note: %.0f%% of the last %.3g events were wall contacts made elastic by the TC model (or "
-                "velocity-kick reversals): particles are resting on the plate and the run crawls, some 1/tc = %.3g "
-                "bounces per such particle per unit time. A plate acceleration A omega^2 below the gravity, or a "
-                "very inelastic wall, does this; a larger collisions.tc shortens it (docs/model.md)",
-                100.0 * static_cast<double>(stuck) / static_cast<double>(events), static_cast<double>(events),
-                1.0 / sim.spec().system.tc);
+  char text[640];
+  if (elastic >= reversals) {
+    std::snprintf(text, sizeof text,
+                  "note: %.0f%% of the last %.3g events were wall contacts made elastic by the TC model: particles "
+                  "are resting on the plate and the run crawls, some 1/tc = %.3g bounces per such particle per unit "
+                  "time. A plate acceleration A omega^2 below the gravity, or a very inelastic wall, does this; a "
+                  "larger collisions.tc shortens it (docs/model.md)",
+                  100.0 * static_cast<double>(elastic) / static_cast<double>(events), static_cast<double>(events),
+                  1.0 / sim.spec().system.tc);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "note: %.0f%% of the last %.3g events were velocity-kick contacts that would have sent a particle "
+                  "into the plate (reversed instead): particles are resting on the plate and the run crawls. A plate "
+                  "acceleration A omega^2 below the gravity, or a very inelastic wall, does this (docs/model.md)",
+                  100.0 * static_cast<double>(reversals) / static_cast<double>(events), static_cast<double>(events));
+  }
   return text;
 }
 

@@ -822,7 +822,7 @@ TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {
             0)
       << read_text(d / "run.log");
   const std::string log = read_text(d / "run.log");
-  EXPECT_THAT(log, HasSubstr("VACF tw=20     (no lag of 1, 5 or 20 left before the end of the run)"));
+  EXPECT_THAT(log, HasSubstr("VACF tw=20     (no lag near 1, 5 or 20 left before the end of the run)"));
   EXPECT_THAT(log, HasSubstr("VACF tw=2      A(+1) ="));
   EXPECT_THAT(log, Not(HasSubstr("nan")));
 }
@@ -851,17 +851,26 @@ TEST(RunCommand, TheSummaryLabelsTheLagsAndTheLastSampleItQuotes) {
 // and e = 0.5, particles come to rest on the plate; the TC model keeps them
 // bouncing elastically at a height that no longer shrinks, and the run
 // crawls. It says why, while running, instead of seeming to hang.
+// (With the velocity-kick plate the same particles show as kicks that would
+// point into the plate, reversed instead.)
 TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
-  const fs::path d = work_dir("run_resting");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
-  const pid_t pid = spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "system.particles=200",
-                           "--set", "run.time=100", "--set", "system.gravity=5", "--set", "collisions.restitution=0.5"},
-                          d / "run.log");
-  const std::string note = "were wall contacts made elastic by the TC model";
-  wait_until([&] { return read_text(d / "run.log").find(note) != std::string::npos; });
-  ::kill(pid, SIGTERM);
-  EXPECT_EQ(wait_for(pid), 130);
-  EXPECT_THAT(read_text(d / "run.log"), HasSubstr("particles are resting on the plate and the run crawls"));
+  for (const std::string model : {"moving", "velocity-kick"}) {
+    const fs::path d = work_dir("run_resting_" + model);
+    const fs::path cfg = write_file(d / "c.toml", kTiny);
+    const pid_t pid =
+        spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "system.particles=200", "--set",
+               "run.time=100", "--set", "system.gravity=5", "--set", "collisions.restitution=0.5", "--set",
+               "base.model=\"" + model + "\""},
+              d / "run.log");
+    const std::string note = model == "moving" ? "were wall contacts made elastic by the TC model"
+                                               : "were velocity-kick contacts that would have sent a particle into";
+    wait_until([&] { return read_text(d / "run.log").find(note) != std::string::npos; });
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(wait_for(pid), 130);
+    const std::string log = read_text(d / "run.log");
+    EXPECT_THAT(log, HasSubstr(note)) << model;
+    EXPECT_THAT(log, HasSubstr("particles are resting on the plate and the run crawls")) << model;
+  }
 }
 
 // A campaign extended with a newer build reuses the older run files, whose

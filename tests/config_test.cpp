@@ -129,13 +129,13 @@ TEST(Spec, ValidateNamesEveryBadField) {
               HasSubstr("system.gravity applies only"));
   EXPECT_THAT(problems([](Spec& s) { s.system.cell_size = 0.5; }), HasSubstr("system.cell_size"));
   // A hand-chosen edge of one diameter for spheres of 0.01 in a box of 37:
-  // 5e10 cells, which the engine would try to allocate.
+  // 5e10 cells, far beyond what the grid can hold.
   EXPECT_THAT(problems([](Spec& s) {
                 s.system.particles = 1000;
                 for (SpeciesSpec& a : s.system.species) a.diameter = 0.01;
                 s.system.cell_size = 1.0;
               }),
-              HasSubstr("system.cell_size = 1 diameters makes 5e+10 cells for 1000 particles"));
+              HasSubstr("system.cell_size = 1 diameters asks for 5e+10 cells for 1000 particles"));
   EXPECT_THAT(problems([](Spec& s) { s.system.species[1].mass = -1; }),
               HasSubstr("species[1].mass must be positive"));
   EXPECT_THAT(problems([](Spec& s) { s.system.species[0].diameter = 0; }),

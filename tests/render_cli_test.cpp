@@ -440,9 +440,18 @@ TEST(FiguresCommand, FromOneRun) {
     for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(png[at + k]);
     return v;
   };
+  EXPECT_EQ(phys, 8u + 25u + 4u);  // right after IHDR (signature, IHDR chunk, this chunk's length)
+  EXPECT_EQ(be32(phys - 4), 9u);   // its length
   EXPECT_EQ(be32(phys + 4), 3937u);
   EXPECT_EQ(be32(phys + 8), 3937u);
   EXPECT_EQ(png[phys + 12], 1);  // the metre
+  // Its CRC-32 (PNG specification, annex D) over the type and the data.
+  std::uint32_t crc = 0xffffffffu;
+  for (std::size_t k = phys; k < phys + 4 + 9; ++k) {
+    crc ^= static_cast<unsigned char>(png[k]);
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  EXPECT_EQ(be32(phys + 13), crc ^ 0xffffffffu);
 }
 
 // A run file written mid-run (completed = 0, as the viewer's Write HDF5 makes

@@ -341,9 +341,9 @@ TEST(RunProtocol, SamplesSitOnTheSamplingGrid) {
   EXPECT_TRUE(sim.finished());
 }
 
-// The times in the output are the grid's, k * interval exactly: tau =
-// now - relax_time rounds them (11.3 - 10 = 1.2999999999999998), and a user
-// who picks the frame at tau == 1.3 must find it.
+// The times in the output are the grid's, k * interval as a script computes
+// them: tau = now - relax_time rounds them (11.3 - 10 = 1.2999999999999998,
+// where 1 * 1.3 is 1.3).
 TEST(RunProtocol, SampleAndSnapshotTimesAreExactMultiplesOfTheirIntervals) {
   Spec spec = test::vibrated_binary(300, 0.9, 6);
   spec.run.relax_time = 10.0;

@@ -253,7 +253,7 @@ std::vector<std::string> validate(const Spec& spec) {
       for (double edge : edges) cells *= std::max(1.0, std::floor(edge / (sys.cell_size * max_diameter)));
       const double most = 64.0 * static_cast<double>(sys.particles) + 1e6;
       if (cells > most)
-        add("system.cell_size = " + num(sys.cell_size) + " diameters makes " + brief(cells) + " cells for " +
+        add("system.cell_size = " + num(sys.cell_size) + " diameters asks for " + brief(cells) + " cells for " +
             std::to_string(sys.particles) + " particles, more than 64 per particle + 1e6 (0 chooses the edge "
             "from the density)");
     }
