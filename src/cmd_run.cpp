@@ -47,7 +47,7 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
       [&] {
         if (const std::string note = stall.check(sim); !note.empty()) {
           progress.finish();
-          std::fprintf(stderr, "granmix run: %s\n", note.c_str());
+          std::fprintf(stderr, "granmix run: note: %s\n", note.c_str());
         }
         progress.update(phase_name(sim.phase()), sim.tau(), sim.counters().pair_collisions);
         checkpoints.tick(sim);

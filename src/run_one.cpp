@@ -26,7 +26,7 @@ std::string WallStallWatch::check(const Simulation& sim) {
   char text[640];
   if (elastic >= reversals) {
     std::snprintf(text, sizeof text,
-                  "note: %.0f%% of the last %.3g events were wall contacts made elastic by the TC model: particles "
+                  "%.0f%% of the last %.3g events were wall contacts made elastic by the TC model: particles "
                   "are resting on the plate and the run crawls, some 1/tc = %.3g bounces per such particle per unit "
                   "time. A plate acceleration A omega^2 below the gravity, or a very inelastic wall, does this; a "
                   "larger collisions.tc shortens it (docs/model.md)",
@@ -34,7 +34,7 @@ std::string WallStallWatch::check(const Simulation& sim) {
                   1.0 / sim.spec().system.tc);
   } else {
     std::snprintf(text, sizeof text,
-                  "note: %.0f%% of the last %.3g events were velocity-kick contacts that would have sent a particle "
+                  "%.0f%% of the last %.3g events were velocity-kick contacts that would have sent a particle "
                   "into the plate (reversed instead): particles are resting on the plate and the run crawls. A plate "
                   "acceleration A omega^2 below the gravity, or a very inelastic wall, does this (docs/model.md)",
                   100.0 * static_cast<double>(reversals) / static_cast<double>(events), static_cast<double>(events));

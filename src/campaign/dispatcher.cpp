@@ -115,6 +115,7 @@ void Dispatcher::finished_on(std::size_t run, const RunResult& result, int rank)
       std::string line = name + where + " stopped at tau = " + buf;
       line += result.checkpoint_saved ? "; its checkpoint keeps the progress"
                                       : "; no checkpoint (" + result.message + "): it starts again next time";
+      if (result.checkpoint_saved && !result.message.empty()) line += " (note: " + result.message + ")";
       log_locked(line, false);
       break;
     }
