@@ -73,12 +73,6 @@ double mean_over_last_half(const std::vector<Sample>& samples, double time, doub
   return n ? sum / n : NAN;
 }
 
-double total_energy(const Sample& s) {
-  double e = 0.0;
-  for (double k : s.kinetic_energy) e += k;
-  return e;
-}
-
 void print_summary(const Simulation& sim, const io::RunOutput& out, const std::string& path) {
   const Spec& spec = sim.spec();
   const Counters& c = out.counters;
@@ -100,7 +94,7 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   const Sample* at_zero = &first;
   for (const Sample& s : samples)
     if (s.tau <= 0.0) at_zero = &s;
-  const double e0 = total_energy(*at_zero);
+  const double e0 = at_zero->total_kinetic_energy();
   // run.time need not be a multiple of sample_interval: then the last sample,
   // which the lines below quote as tau_end, comes before the run's end (the
   // counts on the events line are the end's).
@@ -108,16 +102,17 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
     std::printf("  samples     the last at tau = %g, before the end (run.time = %g, sample_interval = %g): it is the "
                 "tau_end below\n",
                 last.tau, spec.run.time, spec.run.sample_interval);
-  const double balance = (total_energy(last) + last.potential_energy) - (total_energy(first) + first.potential_energy) -
+  const double balance = (last.total_kinetic_energy() + last.potential_energy) -
+                         (first.total_kinetic_energy() + first.potential_energy) -
                          (last.counters.energy_injected - first.counters.energy_injected) +
                          (last.counters.energy_dissipated - first.counters.energy_dissipated);
   if (e0 > 0.0) {
     std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
-                total_energy(last) / e0, last.counters.energy_injected, last.counters.energy_dissipated,
+                last.total_kinetic_energy() / e0, last.counters.energy_injected, last.counters.energy_dissipated,
                 balance / e0);
   } else {  // e.g. initial_temperature = 0
     std::printf("  energy      E(0) = 0 (no motion at tau = 0); E(tau_end) = %.4g, injected %.4g, dissipated %.4g\n",
-                total_energy(last), last.counters.energy_injected, last.counters.energy_dissipated);
+                last.total_kinetic_energy(), last.counters.energy_injected, last.counters.energy_dissipated);
   }
   const std::vector<std::size_t> counts = species_counts(spec.system);
   for (std::size_t a = 0; a < spec.system.species.size(); ++a) {

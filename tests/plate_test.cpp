@@ -10,16 +10,16 @@
 namespace granmix {
 namespace {
 
-using test::total_kinetic;
 
 // E(t) + U(t) - E(0) - U(0) = injected - dissipated, relative to E(0).
 double balance_residual(const Simulation& sim) {
   const Sample& first = sim.samples().front();
   const Sample& last = sim.samples().back();
-  const double change = total_kinetic(last) + last.potential_energy - total_kinetic(first) - first.potential_energy;
+  const double change =
+      last.total_kinetic_energy() + last.potential_energy - first.total_kinetic_energy() - first.potential_energy;
   const double books = (last.counters.energy_injected - first.counters.energy_injected) -
                        (last.counters.energy_dissipated - first.counters.energy_dissipated);
-  return (change - books) / total_kinetic(first);
+  return (change - books) / first.total_kinetic_energy();
 }
 
 // A small, tall box so that many particles meet the plate.
@@ -94,12 +94,12 @@ TEST(Lid, InelasticLidDissipatesAndElasticLidDoesNot) {
   spec.system.base.restitution = {1.0, 1.0};
   Simulation elastic(spec);
   elastic.advance_to(1e9);
-  EXPECT_NEAR(elastic.kinetic_energy() / total_kinetic(elastic.samples().front()), 1.0, 1e-12);
+  EXPECT_NEAR(elastic.kinetic_energy() / elastic.samples().front().total_kinetic_energy(), 1.0, 1e-12);
   spec.system.lid_restitution = 0.5;
   Simulation lossy(spec);
   lossy.advance_to(1e9);
   EXPECT_GT(lossy.counters().lid_contacts, 100u);
-  EXPECT_LT(lossy.kinetic_energy(), 0.9 * total_kinetic(lossy.samples().front()));
+  EXPECT_LT(lossy.kinetic_energy(), 0.9 * lossy.samples().front().total_kinetic_energy());
 }
 
 }  // namespace

@@ -19,7 +19,6 @@ namespace {
 
 using test::periodic_gas;
 using ::testing::HasSubstr;
-using test::total_kinetic;
 
 TEST(ElasticGas, ConservesEnergyAndMomentumOverAMillionCollisions) {
   Spec spec = periodic_gas(10000, 0.05, 1.0, 11);
@@ -35,7 +34,7 @@ TEST(ElasticGas, ConservesEnergyAndMomentumOverAMillionCollisions) {
     worst_gap = std::min(worst_gap, sim.min_gap());
   }
   const auto& last = sim.samples().back();
-  EXPECT_NEAR(total_kinetic(last) / e0, 1.0, 1e-10);
+  EXPECT_NEAR(last.total_kinetic_energy() / e0, 1.0, 1e-10);
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(last.momentum[d] - p0[d], 0.0, 1e-10 * std::sqrt(2 * e0));
   EXPECT_GT(worst_gap, -1e-9) << "spheres overlapped";
 }
@@ -66,7 +65,7 @@ TEST(ElasticGas, ABoxOfFewCellsConservesEnergyWithoutOverlaps) {
     ASSERT_GT(sim.min_gap(), -1e-9) << "at tau = " << sim.tau();
   }
   EXPECT_GT(sim.counters().pair_collisions, 1000u);
-  EXPECT_NEAR(total_kinetic(sim.samples().back()) / e0, 1.0, 1e-12);
+  EXPECT_NEAR(sim.samples().back().total_kinetic_energy() / e0, 1.0, 1e-12);
 }
 
 // Collision frequency per particle against Enskog's nu = 4 sqrt(pi) n sigma^2
@@ -200,7 +199,7 @@ TEST(InitialState, HasZeroMomentumAndExactlyTheInitialTemperature) {
   spec.run.initial_temperature = 2.5;
   Simulation sim(spec);
   const Sample& s = sim.samples().front();
-  EXPECT_NEAR(total_kinetic(s) / (1.5 * 5000), 2.5, 1e-12);
+  EXPECT_NEAR(s.total_kinetic_energy() / (1.5 * 5000), 2.5, 1e-12);
   for (double p : s.momentum) EXPECT_NEAR(p, 0.0, 1e-9);
 }
 
@@ -209,7 +208,7 @@ TEST(InitialState, ASingleParticleMovesAtTheInitialTemperature) {
   Spec spec = test::vibrated_binary(1, 0.9, 8);
   spec.run.initial_temperature = 2.5;
   Simulation sim(spec);
-  EXPECT_NEAR(total_kinetic(sim.samples().front()) / 1.5, 2.5, 1e-12);
+  EXPECT_NEAR(sim.samples().front().total_kinetic_energy() / 1.5, 2.5, 1e-12);
 }
 
 TEST(Observables, TemperatureRatioIsUndefinedWhenASpeciesIsEmpty) {

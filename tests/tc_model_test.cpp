@@ -73,7 +73,7 @@ TEST(TcModel, HalvingTcDoesNotChangeTheObservables) {
     int n = 0;
     for (const Sample& s : sim.samples()) {
       if (s.tau < 50.0) continue;
-      energy += test::total_kinetic(s) / test::total_kinetic(sim.samples().front());
+      energy += s.total_kinetic_energy() / sim.samples().front().total_kinetic_energy();
       ratio += s.temperature_ratio;
       ++n;
     }

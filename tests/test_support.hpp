@@ -59,10 +59,4 @@ inline std::uint64_t state_hash(const Snapshot& s) {
   return h;
 }
 
-inline double total_kinetic(const Sample& s) {
-  double e = 0.0;
-  for (double k : s.kinetic_energy) e += k;
-  return e;
-}
-
 }  // namespace granmix::test

@@ -38,8 +38,7 @@ Panel energy_panel(const ChartData& d, AxisScale scale) {
   const std::size_t i0 = inelastic_start(d.samples);
   const Sample& s0 = d.samples[i0];
   const std::size_t S = s0.kinetic_energy.size();
-  double e0 = 0.0;
-  for (double e : s0.kinetic_energy) e0 += e;
+  const double e0 = s0.total_kinetic_energy();
   Curve total{"total", {}, {}, {}, style::kBlack};
   std::vector<Curve> per(S);
   for (std::size_t a = 0; a < S; ++a) {

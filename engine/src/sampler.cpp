@@ -19,9 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // second order, where the mean of the rates at a and b, each the rate of the
 // interval before it, lagged by half an interval).
 double integrated_cooling(const Sample& a, const Sample& b) {
-  double ea = 0.0, eb = 0.0;
-  for (double e : a.kinetic_energy) ea += e;
-  for (double e : b.kinetic_energy) eb += e;
+  const double ea = a.total_kinetic_energy(), eb = b.total_kinetic_energy();
   if (!(ea > 0.0) || !(eb > 0.0)) return 0.0;
   const double lost = b.counters.pair_energy_dissipated - a.counters.pair_energy_dissipated;
   return lost * 0.5 * (1.0 / ea + 1.0 / eb);
@@ -59,8 +57,7 @@ void Sampler::sample(const Engine& engine, double tau) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
     const Sample& prev = samples_.back();
     const double dt = tau - prev.tau;
-    double energy = 0.0;
-    for (double e : sample.kinetic_energy) energy += e;
+    const double energy = sample.total_kinetic_energy();
     const double lost = sample.counters.pair_energy_dissipated - prev.counters.pair_energy_dissipated;
     sample.cooling_rate = (dt > 0.0 && energy > 0.0) ? lost / dt / energy : 0.0;
   }

@@ -152,9 +152,7 @@ class RunWriter {
     };
 
     per_species("kinetic_energy", &Sample::kinetic_energy);
-    scalar("kinetic_energy_total", [](const Sample& s) {
-      return std::accumulate(s.kinetic_energy.begin(), s.kinetic_energy.end(), 0.0);
-    });
+    scalar("kinetic_energy_total", [](const Sample& s) { return s.total_kinetic_energy(); });
     per_species("temperature", &Sample::temperature);
     per_species("mean_square_velocity", &Sample::mean_square_velocity);
     scalar("temperature_ratio", [](const Sample& s) { return s.temperature_ratio; });

@@ -4,8 +4,8 @@
 #pragma once
 
 #include <array>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granmix {
@@ -47,11 +47,19 @@ struct Sample {
   double cooling_rate = 0.0;
   // Enskog cooling rate of the mixture at the current T_a (Garzo & Dufty,
   // PRE 60, 5706 (1999), Maxwellian approximation, Carnahan-Starling/
-  // Boublik contact values at the mean density).
+  // Boublik contact values), of the species that have particles, each at its
+  // mean density in the box.
   double enskog_cooling_rate = 0.0;
   Counters counters;
   double plate_height = 0.0;
   double plate_velocity = 0.0;
+
+  // Sum over the species of kinetic_energy.
+  double total_kinetic_energy() const {
+    double e = 0.0;
+    for (double k : kinetic_energy) e += k;
+    return e;
+  }
 };
 
 // Height profiles over the inelastic phase (vibrated box), averaged over the
