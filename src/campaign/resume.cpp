@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -33,7 +32,7 @@ bool complete(const fs::path& file) {
 
 bool is_temporary(const fs::path& p) {
   const std::string name = p.filename().string();
-  return name.find(".partial-") != std::string::npos || name.rfind(".granmix-write-test-", 0) == 0;
+  return name.find(io::kTemporaryMark) != std::string::npos || name.starts_with(io::kWriteProbePrefix);
 }
 
 void remove_temporaries(const fs::path& dir) {
@@ -127,8 +126,7 @@ std::string lock_holder(const fs::path& dir) {
   if (std::sscanf(holder.c_str(), "pid %ld on %255s", &pid, host) != 2 || pid <= 0) return {};
   ::gethostname(here, sizeof here - 1);
   if (std::string(host) != here) return holder;
-  const bool alive = ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
-  return alive ? holder : std::string();
+  return io::process_running(pid) ? holder : std::string();
 }
 
 DirectoryLock::DirectoryLock(const fs::path& dir) {

@@ -31,15 +31,15 @@ std::vector<RunState> scan_runs(const Plan& plan);
 // Throws CampaignError.
 void prepare_directory(const Plan& plan, const std::vector<RunState>& state);
 
+// Who holds DIR's campaign lock ("pid 123 on host"), or empty when no
+// campaign runs there. Creates nothing.
+std::string lock_holder(const std::filesystem::path& dir);
+
 // An exclusive lock on DIR (flock on DIR/.campaign.lock) for as long as the
 // object lives, so that two campaigns do not write into one directory at
 // once. Released by the kernel when the process dies (kill -9 included).
 // flock may not be shared between the nodes of a network file system: there
 // it only guards against two campaigns started from the same node.
-// Who holds DIR's campaign lock ("pid 123 on host"), or empty when no
-// campaign runs there. Creates nothing.
-std::string lock_holder(const std::filesystem::path& dir);
-
 class DirectoryLock {
  public:
   // Creates DIR if needed. Throws CampaignError when another process holds

@@ -27,7 +27,7 @@ std::string quoted(const fs::path& p) { return std::string("'").append(p.string(
 
 // The pid of a temporary "<final name>.partial-<pid>" of `final_name`, or 0.
 pid_t temporary_owner(const std::string& name, const std::string& final_name) {
-  const std::string prefix = final_name + ".partial-";
+  const std::string prefix = final_name + std::string(kTemporaryMark);
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return 0;
   pid_t pid = 0;
   for (std::size_t i = prefix.size(); i < name.size(); ++i) {
@@ -37,11 +37,9 @@ pid_t temporary_owner(const std::string& name, const std::string& final_name) {
   return pid;
 }
 
-// kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it
-// exists, another user's).
-bool process_running(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
-
 }  // namespace
+
+bool process_running(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH; }
 
 std::vector<fs::path> remove_stale_temporaries(const fs::path& final_path) {
   std::vector<fs::path> removed;
@@ -79,7 +77,7 @@ void check_output_writable(const fs::path& out) {
 
   // Permissions alone do not tell (root, read-only mounts): try to create a
   // file in the directory.
-  const fs::path probe = dir / (".granmix-write-test-" + std::to_string(::getpid()));
+  const fs::path probe = dir / (std::string(kWriteProbePrefix) + std::to_string(::getpid()));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) {
     const int err = errno;
@@ -101,7 +99,7 @@ void make_output_dir(const fs::path& dir) {
 
 AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {
   temp_ = final_;
-  temp_ += ".partial-" + std::to_string(::getpid());
+  temp_ += std::string(kTemporaryMark) + std::to_string(::getpid());
   std::error_code ec;
   fs::remove(temp_, ec);
 }

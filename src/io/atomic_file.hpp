@@ -39,6 +39,17 @@ void make_output_dir(const std::filesystem::path& dir);
 // when it cannot be written in full.
 void write_text_atomically(const std::filesystem::path& out, std::string_view text);
 
+// What an AtomicFile's temporary name adds to the final one, before the pid:
+// "OUT.h5" is written as "OUT.h5.partial-<pid>".
+inline constexpr std::string_view kTemporaryMark = ".partial-";
+// The start of the trial file's name that check_output_writable creates and
+// removes in the output's directory.
+inline constexpr std::string_view kWriteProbePrefix = ".granmix-write-test-";
+
+// Is process `pid` running on this machine? (kill(pid, 0): only "no such
+// process" says no; a process of another user counts as running.)
+bool process_running(long pid);
+
 // Removes the temporary files "OUT.partial-<pid>" that an AtomicFile for
 // `final_path` left when its process was killed (SIGKILL, a power cut): those
 // whose process <pid> is no longer running on this machine. A file of a
