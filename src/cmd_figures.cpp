@@ -189,10 +189,27 @@ MeanError late_time_ratio(const FigurePoint& p) {
 // T_A/T_B needs two species.
 bool is_mixture(const FigurePoint& p) { return p.species_count() >= 2; }
 
+// fig5(b)'s points: the mixtures' late-time means (those defined), computed
+// once for the panel and for the lines the summary quotes.
+struct LatePoint {
+  const FigurePoint* point;
+  MeanError ratio;
+};
+std::vector<LatePoint> late_points(const std::vector<FigurePoint>& points) {
+  std::vector<LatePoint> out;
+  for (const FigurePoint& p : points) {
+    if (!is_mixture(p)) continue;
+    const MeanError r = late_time_ratio(p);
+    if (std::isfinite(r.mean)) out.push_back({&p, r});
+  }
+  return out;
+}
+
 // Runs of one species have no T_A/T_B and are skipped; each curve keeps the
 // colour its run has in the other figures (its index in `points`). At least
 // one point must be a mixture.
-std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& points, std::string* note) {
+std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& points,
+                                            const std::vector<LatePoint>& late, std::string* note) {
   const FigurePoint& p0 = *std::find_if(points.begin(), points.end(), is_mixture);
   const std::string ylab = "T_" + p0.species[0] + " / T_" + p0.species[1];
   Panel in_time;
@@ -223,14 +240,11 @@ std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& poin
   double e_min = 1.0;
   Curve sim{"simulation, " + kTau + " > " + kTau + "_end / 2", {}, {}, {}, viewer::style::kBlack};
   sim.markers = true;
-  for (const FigurePoint& p : points) {
-    if (!is_mixture(p)) continue;
-    const MeanError r = late_time_ratio(p);
-    if (!std::isfinite(r.mean)) continue;
-    sim.x.push_back(p.e);
+  for (const auto& [p, r] : late) {
+    sim.x.push_back(p->e);
     sim.y.push_back(r.mean);
     sim.error.push_back(std::isfinite(r.error) ? r.error : 0.0);
-    e_min = std::min(e_min, p.e);
+    e_min = std::min(e_min, p->e);
   }
   // Garzo & Dufty (1999): the homogeneous cooling state of the same mixture
   // (composition, masses, sizes, mean density) with e_ij = e for every pair.
@@ -337,17 +351,13 @@ struct Built {
   std::vector<std::string> late_ratios;  // fig5(b)'s points, to quote
 };
 
-// fig5(b)'s point of each mixture as text, to quote:
+// fig5(b)'s points as text, to quote:
 // "T_A/T_B at e = 0.80: 2.291 +- 0.04519 (mean over tau >= 100)".
-std::vector<std::string> late_ratio_lines(const std::vector<FigurePoint>& points) {
+std::vector<std::string> late_ratio_lines(const std::vector<LatePoint>& late) {
   std::vector<std::string> lines;
-  for (const FigurePoint& p : points) {
-    if (!is_mixture(p)) continue;
-    const MeanError r = late_time_ratio(p);
-    if (!std::isfinite(r.mean)) continue;
-    lines.push_back("T_" + p.species[0] + "/T_" + p.species[1] + " at " + p.label + ": " + num(r.mean, "%.4g") +
-                    " +- " + num(r.error, "%.4g") + " (mean over tau >= " + num(0.5 * p.time.back(), "%.6g") + ")");
-  }
+  for (const auto& [p, r] : late)
+    lines.push_back("T_" + p->species[0] + "/T_" + p->species[1] + " at " + p->label + ": " + num(r.mean, "%.4g") +
+                    " +- " + num(r.error, "%.4g") + " (mean over tau >= " + num(0.5 * p->time.back(), "%.6g") + ")");
   return lines;
 }
 
@@ -395,11 +405,12 @@ Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
     if (!is_mixture(p)) single += (single.empty() ? "" : ", ") + p.label;
   if (std::any_of(points.begin(), points.end(), is_mixture)) {
     std::string note;
-    Figure f{"fig5_temperature_ratio", 2, temperature_ratio_panels(points, &note)};
+    const std::vector<LatePoint> late = late_points(points);
+    Figure f{"fig5_temperature_ratio", 2, temperature_ratio_panels(points, late, &note)};
     if (!note.empty()) b.notes.push_back(note);
     if (!single.empty()) b.notes.push_back("fig5_temperature_ratio: leaves out " + single + " (one species)");
     b.figures.push_back(std::move(f));
-    b.late_ratios = late_ratio_lines(points);
+    b.late_ratios = late_ratio_lines(late);
   } else {
     b.notes.push_back("fig5_temperature_ratio: one species only; not written");
   }
