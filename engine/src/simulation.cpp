@@ -137,7 +137,7 @@ class Driver {
     double t = t_end_;
     if (phase_ == Phase::relaxation) t = std::min(t, t_relax_);
     t = std::min(t, sample_time(next_sample_));
-    if (next_snapshot_ >= 0) t = std::min(t, t_relax_ + static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval);
+    if (next_snapshot_ >= 0) t = std::min(t, t_relax_ + snapshot_tau(next_snapshot_));
     if (pending_plate_) t = std::min(t, plate_change_time_);
     return t;
   }
@@ -160,14 +160,13 @@ class Driver {
     // Samples and snapshots are labelled with their grid time k * interval,
     // not now() - t_relax, which rounds it (11.3 - 10 = 1.2999999999999998).
     while (sample_time(next_sample_) <= now) {
-      sampler_.sample(engine_, static_cast<double>(next_sample_) * spec_.run.sample_interval);
+      sampler_.sample(engine_, sample_tau(next_sample_));
       ++next_sample_;
     }
-    while (next_snapshot_ >= 0 &&
-           t_relax_ + static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval <= now) {
-      snapshots_.push_back(snapshot(static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval));
+    while (next_snapshot_ >= 0 && t_relax_ + snapshot_tau(next_snapshot_) <= now) {
+      snapshots_.push_back(snapshot(snapshot_tau(next_snapshot_)));
       ++next_snapshot_;
-      if (static_cast<double>(next_snapshot_) * spec_.run.snapshot_interval > spec_.run.time + 1e-9) next_snapshot_ = -1;
+      if (snapshot_tau(next_snapshot_) > spec_.run.time + 1e-9) next_snapshot_ = -1;
     }
     if (now >= t_end_) phase_ = Phase::finished;
   }
@@ -242,8 +241,11 @@ class Driver {
   std::size_t memory_bytes() const { return engine_.memory_bytes() + sampler_.memory_bytes(); }
 
  private:
+  // The grid times of sample and snapshot k, tau = k * interval.
+  double sample_tau(long k) const { return static_cast<double>(k) * spec_.run.sample_interval; }
+  double snapshot_tau(long k) const { return static_cast<double>(k) * spec_.run.snapshot_interval; }
   double sample_time(long k) const {
-    const double tau = static_cast<double>(k) * spec_.run.sample_interval;
+    const double tau = sample_tau(k);
     return tau > spec_.run.time + sampling_grid::kTolerance * spec_.run.sample_interval ? motion::kNever : t_relax_ + tau;
   }
 
