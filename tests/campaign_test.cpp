@@ -672,6 +672,17 @@ TEST(CampaignResume, ASignalDeliveredTwiceAtOnceIsOneCleanStop) {
   EXPECT_TRUE(fs::exists(d / "out" / "runs" / "base" / "replica-1.ckpt"));
 }
 
+// `granmix run` of kTiny in `d` (config d/c.toml, output d/out.h5) with
+// `args` after it: its exit status, and its stderr and stdout in `log`.
+int run_tiny(const fs::path& d, const std::vector<std::string>& args, std::string& log) {
+  const fs::path cfg = write_file(d / "c.toml", kTiny);
+  std::vector<std::string> command = {"run", cfg.string(), "-o", (d / "out.h5").string()};
+  command.insert(command.end(), args.begin(), args.end());
+  const int status = wait_for(spawn(command, d / "run.log"));
+  log = read_text(d / "run.log");
+  return status;
+}
+
 // `granmix run` keeps a checkpoint beside its output (OUT.ckpt, shared code
 // with the campaign's runs): interrupted, it keeps the progress there, and
 // the same command continues from it to the same file as an uninterrupted run.
@@ -771,13 +782,8 @@ TEST(RunCommand, ASystemTooLargeForTheMachinesMemoryIsRefused) {
 // every species' count.
 TEST(RunCommand, ASpeciesWithNoParticlesIsNotedAndCountsAreSummarised) {
   const fs::path d = work_dir("empty_species");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
-  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--set", "species[0].fraction=0.999",
-                            "--set", "species[1].fraction=0.001"},
-                           d / "log")),
-            0)
-      << read_text(d / "log");
-  const std::string log = read_text(d / "log");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--set", "species[0].fraction=0.999", "--set", "species[1].fraction=0.001"}, log), 0) << log;
   EXPECT_THAT(log, HasSubstr("note: species B gets no particles (fraction 0.001 of 400)"));
   EXPECT_THAT(log, HasSubstr("N = 400 "));
   EXPECT_THAT(log, HasSubstr("N = 0 "));
@@ -788,14 +794,12 @@ TEST(RunCommand, ASpeciesWithNoParticlesIsNotedAndCountsAreSummarised) {
 // same output removes them once that process is gone, and says so.
 TEST(RunCommand, TemporariesOfAKilledRunAreRemovedByTheNextRunWithANote) {
   const fs::path d = work_dir("run_killed_leftovers");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
   const pid_t gone = spawn({"--help"}, d / "help.log");
   ASSERT_EQ(wait_for(gone), 0);  // reaped: no process has this pid now
   const fs::path output = write_file(d / ("out.h5.partial-" + std::to_string(gone)), "half a file");
   const fs::path checkpoint = write_file(d / ("out.h5.ckpt.partial-" + std::to_string(gone)), "half a checkpoint");
-  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet"}, d / "run.log")), 0)
-      << read_text(d / "run.log");
-  const std::string log = read_text(d / "run.log");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
   EXPECT_THAT(log, HasSubstr("note: removed " + output.string() + ", left by a run that was killed"));
   EXPECT_THAT(log, HasSubstr("note: removed " + checkpoint.string() + ", left by a run that was killed"));
   EXPECT_FALSE(fs::exists(output));
@@ -815,13 +819,8 @@ TEST(MemoryCheck, ASmallRunFitsAndTheEstimateGrowsWithWhatItKeeps) {
 // says so instead of printing A = nan.
 TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {
   const fs::path d = work_dir("run_tw_end");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
-  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set",
-                            "run.time=20", "--set", "vacf.waiting_times=[2, 20]"},
-                           d / "run.log")),
-            0)
-      << read_text(d / "run.log");
-  const std::string log = read_text(d / "run.log");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "run.time=20", "--set", "vacf.waiting_times=[2, 20]"}, log), 0) << log;
   EXPECT_THAT(log, HasSubstr("VACF tw=20     (no lag near 1, 5 or 20 left before the end of the run)"));
   EXPECT_THAT(log, HasSubstr("VACF tw=2      A(+1) ="));
   EXPECT_THAT(log, Not(HasSubstr("nan")));
@@ -832,14 +831,13 @@ TEST(RunCommand, AWaitingTimeAtTheEndOfTheRunIsSummarisedWithoutNan) {
 // sample before the run's end is said to be what tau_end means.
 TEST(RunCommand, TheSummaryLabelsTheLagsAndTheLastSampleItQuotes) {
   const fs::path d = work_dir("run_coarse_samples");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
-  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "run.time=10",
-                            "--set", "run.relax_time=3", "--set", "run.sample_interval=3", "--set",
-                            "vacf.waiting_times=[0, 3]"},
-                           d / "run.log")),
+  std::string log;
+  ASSERT_EQ(run_tiny(d,
+                     {"--quiet", "--set", "run.time=10", "--set", "run.relax_time=3", "--set", "run.sample_interval=3",
+                      "--set", "vacf.waiting_times=[0, 3]"},
+                     log),
             0)
-      << read_text(d / "run.log");
-  const std::string log = read_text(d / "run.log");
+      << log;
   EXPECT_THAT(log, HasSubstr("VACF tw=0      A(+3) ="));
   EXPECT_THAT(log, HasSubstr(" A(+6) ="));
   EXPECT_THAT(log, Not(HasSubstr("A(+1)")));
@@ -878,20 +876,19 @@ TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
 // but for rounding aggregate; other times are still refused.
 TEST(Aggregate, RunFilesWhoseSampleTimesDifferOnlyInTheLastBitsAggregate) {
   const fs::path d = work_dir("aggregate_rounding");
-  const fs::path cfg = write_file(d / "c.toml", kTiny);
-  ASSERT_EQ(wait_for(spawn({"run", cfg.string(), "-o", (d / "a.h5").string(), "--quiet"}, d / "a.log")), 0)
-      << read_text(d / "a.log");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
   const auto shifted_copy = [&](const std::string& name, double shift) {
-    io::RunOutput out = io::read_run(d / "a.h5");
+    io::RunOutput out = io::read_run(d / "out.h5");
     for (Sample& s : out.samples)
       if (s.tau != 0.0) s.tau = shift == 0.0 ? std::nextafter(s.tau, HUGE_VAL) : s.tau + shift;
     io::write_run(d / name, out);
     return d / name;
   };
   const fs::path rounded = shifted_copy("rounded.h5", 0.0), later = shifted_copy("later.h5", 0.01);
-  EXPECT_NO_THROW(campaign::aggregate_runs({d / "a.h5", rounded}));
+  EXPECT_NO_THROW(campaign::aggregate_runs({d / "out.h5", rounded}));
   try {
-    campaign::aggregate_runs({d / "a.h5", later});
+    campaign::aggregate_runs({d / "out.h5", later});
     ADD_FAILURE() << "aggregated runs sampled at other times";
   } catch (const io::OutputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("the sample times of"));
