@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "charts.hpp"
+#include "gl2ps_page.hpp"
 #include "offscreen_window.hpp"
 #include "osmesa_context.hpp"
 #include "pdf_compress.hpp"
@@ -683,6 +684,49 @@ TEST(Plot, VectorFilesParse) {
   EXPECT_THROW(window.write_vector(dir / "f.jpg"), std::runtime_error);
 }
 
+// Vector files on a transparent page (no raster under the charts), each
+// panel's text in its own panel (GL2PS takes text in window coordinates,
+// the charts' painter gives them in the viewport's), Greek kept: as text in
+// SVG, as glyph outlines in PDF and EPS.
+TEST(Plot, VectorFilesHaveATransparentPageAndEachPanelsTextInItsPanel) {
+  const fs::path dir = work_dir("vector_panels");
+  Figure f = two_curve_figure(false);
+  f.columns = 2;
+  f.panels.push_back(f.panels[0]);
+  f.panels[0].title = "(a) left";
+  f.panels[1].title = "(b) right tau";
+  OffscreenWindow window(510, 191);
+  FigureView view;
+  view.show(window.window(), f, figure_scale(1.0));
+  window.render();
+  window.write_vector(dir / "f.svg");
+  window.write_vector(dir / "f.pdf");
+  window.write_vector(dir / "f.eps");
+  const std::string svg = test::read_text(dir / "f.svg");
+  EXPECT_EQ(svg.find("<image"), std::string::npos);
+  const auto text_x = [&](const std::string& text) {
+    const std::size_t at = svg.find(">" + text + "<");
+    if (at == std::string::npos) return -1.0;
+    const std::size_t x = svg.rfind(" x=\"", at);
+    return std::stod(svg.substr(x + 4));
+  };
+  EXPECT_GT(text_x("(a) left"), 0.0);
+  EXPECT_LT(text_x("(a) left"), 255.0);
+  EXPECT_GT(text_x("(b) right \xcf\x84"), 255.0);  // in the right-hand panel, Greek as text
+  const std::string pdf = test::read_text(dir / "f.pdf");
+  EXPECT_EQ(pdf.find("/Subtype /Image"), std::string::npos);
+  EXPECT_EQ(pdf.find("/Subtype/Image"), std::string::npos);
+  std::size_t outlines = 0;
+  for (const std::string& stream : pdf_streams(pdf).decoded)
+    for (std::size_t at = stream.find("f\nQ"); at != std::string::npos; at = stream.find("f\nQ", at + 1)) ++outlines;
+  EXPECT_GT(outlines, 20u);  // one filled outline per run of text
+  const std::string eps = test::read_text(dir / "f.eps");
+  EXPECT_EQ(eps.rfind("%!PS-Adobe", 0), 0u);
+  EXPECT_EQ(eps.find(" image"), std::string::npos);
+  EXPECT_EQ(eps.find("colorimage"), std::string::npos);
+  EXPECT_NE(eps.find("fill\ngrestore"), std::string::npos);
+}
+
 TEST(Plot, PdfStreamsAreDeflatedWithoutChangingTheDrawing) {
   const fs::path dir = work_dir("deflate");
   OffscreenWindow window(680, 540);
@@ -693,18 +737,12 @@ TEST(Plot, PdfStreamsAreDeflatedWithoutChangingTheDrawing) {
   view.show(window.window(), f, figure_scale(1.0));
   window.render();
   // GL2PS's own output, raw.
-  vtkNew<vtkGL2PSExporter> exporter;
-  exporter->SetRenderWindow(window.window());
-  exporter->SetFilePrefix((dir / "raw").c_str());
-  exporter->SetFileFormatToPDF();
-  exporter->CompressOff();
-  exporter->TextAsPathOn();
-  exporter->Write();
+  ASSERT_TRUE(write_gl2ps_page(window.window(), dir / "raw.pdf", VectorFormat::pdf, "raw"));
   const std::string raw = test::read_text(dir / "raw.pdf");
   const std::string packed = deflate_pdf_streams(raw);
   EXPECT_LT(packed.size() * 4, raw.size());
   const PdfStreams a = pdf_streams(raw), b = pdf_streams(packed);
-  EXPECT_GE(a.decoded.size(), 2u);  // the page's content and the background raster
+  EXPECT_GE(a.decoded.size(), 2u);  // the page's content and what else GL2PS writes as streams
   EXPECT_EQ(a.unfiltered, a.decoded.size());
   EXPECT_EQ(b.unfiltered, 0u);
   EXPECT_TRUE(a.decoded == b.decoded);  // the same streams, inflated, byte for byte

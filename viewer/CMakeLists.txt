@@ -28,15 +28,20 @@ target_sources(granmix_viewer PRIVATE
   sphere_mapper.cpp
   plot.cpp
   plot_layout.cpp
+  glyph_outlines.cpp
   charts.cpp
   series.cpp
   image.cpp
 )
 find_package(PNG REQUIRED)  # image.cpp writes PNGs with libpng (Debian's libpng-dev)
-target_include_directories(granmix_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# GL2PS (Debian's libgl2ps-dev, which VTK's exporter uses too): glyph_outlines.cpp
+# and gl2ps_page.cpp write vector pages through it.
+find_path(GL2PS_INCLUDE_DIR gl2ps.h REQUIRED)
+find_library(GL2PS_LIBRARY NAMES gl2ps REQUIRED)
+target_include_directories(granmix_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GL2PS_INCLUDE_DIR})
 target_link_libraries(granmix_viewer
   PUBLIC granmix_engine ${VTK_LIBRARIES}
-  PRIVATE granmix_io PNG::PNG granmix_warnings)  # granmix_io: PNGs are written atomically (io/atomic_file.hpp)
+  PRIVATE granmix_io PNG::PNG ${GL2PS_LIBRARY} granmix_warnings)  # granmix_io: PNGs are written atomically (io/atomic_file.hpp)
 # VTK's object factories (OpenGL2 classes, FreeType text, GL2PS) register
 # themselves in whatever links this library.
 vtk_module_autoinit(TARGETS granmix_viewer MODULES ${VTK_LIBRARIES})
@@ -50,14 +55,15 @@ target_sources(granmix_offscreen PRIVATE
   osmesa_context.cpp
   offscreen_window.cpp
   pdf_compress.cpp
+  gl2ps_page.cpp
 )
-target_include_directories(granmix_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
+target_include_directories(granmix_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR} ${GL2PS_INCLUDE_DIR})
 # libOSMesa first: VTK's direct OpenGL 1.1 calls must reach it, not glvnd's libGL.
 find_package(qpdf REQUIRED)  # pdf_compress.cpp: Debian's libqpdf-dev
 target_compile_definitions(granmix_offscreen PRIVATE POINTERHOLDER_TRANSITION=4)  # qpdf without its old PointerHolder
 target_link_libraries(granmix_offscreen
   PUBLIC ${OSMESA_LIBRARY} granmix_viewer ${CMAKE_DL_LIBS}
-  PRIVATE qpdf::libqpdf granmix_warnings)
+  PRIVATE qpdf::libqpdf ${GL2PS_LIBRARY} granmix_warnings)
 vtk_module_autoinit(TARGETS granmix_offscreen MODULES ${VTK_LIBRARIES})  # GL2PS exporter, PNG
 # The GLX stand-ins must be visible to libGLEW: export them from every
 # executable that links this (see osmesa_context.cpp).

@@ -2,7 +2,6 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
-#include <vtkGL2PSExporter.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -22,6 +21,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "gl2ps_page.hpp"
 #include "osmesa_context.hpp"
 #include "pdf_compress.hpp"
 
@@ -126,51 +126,17 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   const std::string ext = lower(file.extension().string());
   const fs::path temp = file.parent_path() / (".partial-" + std::to_string(::getpid()) + "-" + file.filename().string());
   RemoveUnlessKept cleanup{temp};
-  vtkSmartPointer<vtkGL2PSExporter> exporter = vtkSmartPointer<vtkGL2PSExporter>::New();
-  if (!exporter)  // an object factory override that was not registered
-    throw std::runtime_error("cannot write '" + file.string() + "': VTK's GL2PS exporter is not available");
-  exporter->SetRenderWindow(impl_->window);
-  fs::path prefix = temp;
-  prefix.replace_extension();
-  exporter->SetFilePrefix(prefix.string().c_str());
-  exporter->SetTitle(file.stem().string().c_str());
-  exporter->DrawBackgroundOn();  // (always, in VTK 9.1's OpenGL2 backend)
-  exporter->CompressOff();
-  exporter->SetSortToBSP();
-  if (ext == ".pdf") {
-    exporter->SetFileFormatToPDF();
-    exporter->TextAsPathOn();  // Greek letters and the chosen font survive in any PDF reader
-  } else if (ext == ".svg") {
-    exporter->SetFileFormatToSVG();
-    exporter->TextAsPathOff();  // editable text (UTF-8)
-  } else if (ext == ".eps") {
-    exporter->SetFileFormatToEPS();
-    exporter->TextAsPathOn();
-  } else if (ext == ".ps") {
-    exporter->SetFileFormatToPS();
-    exporter->TextAsPathOn();
-  } else {
-    throw std::runtime_error("cannot write '" + file.string() + "': vector formats are .pdf, .svg, .eps and .ps");
-  }
+  VectorFormat format = VectorFormat::pdf;
+  if (ext == ".pdf") format = VectorFormat::pdf;
+  else if (ext == ".svg") format = VectorFormat::svg;
+  else if (ext == ".eps") format = VectorFormat::eps;
+  else if (ext == ".ps") format = VectorFormat::ps;
+  else throw std::runtime_error("cannot write '" + file.string() + "': vector formats are .pdf, .svg, .eps and .ps");
   impl_->context.make_current();
-  if (ext == ".svg") {
-    // GL2PS writes the 3-D layer (here just the white page) as an image, which
-    // Debian's GL2PS cannot embed in SVG (no PNG support), and says so on
-    // stderr for every file. The page is white without it: keep stderr quiet.
-    std::fflush(stderr);
-    const int saved = dup(2);
-    const int devnull = open("/dev/null", O_WRONLY);
-    if (saved >= 0 && devnull >= 0) dup2(devnull, 2);
-    exporter->Write();
-    std::fflush(stderr);
-    if (saved >= 0) {
-      dup2(saved, 2);
-      close(saved);
-    }
-    if (devnull >= 0) close(devnull);
-  } else {
-    exporter->Write();
-  }
+  // A transparent page (no raster background), text placed in its panel,
+  // as text in SVG and as glyph outlines in PDF and PostScript (gl2ps_page.hpp).
+  if (!write_gl2ps_page(impl_->window, temp, format, file.stem().string().c_str()))
+    throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed or the disk is full)");
   std::string text;
   {
     std::ifstream in(temp, std::ios::binary);
@@ -190,7 +156,6 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   }
   fs::rename(temp, file);
   cleanup.path.clear();
-  // The exporter leaves the window in its own state; draw once normally.
   render();
 }
 

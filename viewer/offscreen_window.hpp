@@ -37,9 +37,9 @@ class OffscreenWindow {
   // Renders and writes a PNG. Throws std::runtime_error when it cannot.
   void write_png(const std::filesystem::path& file);
   // Writes what the window draws as a vector file, by its extension: .pdf,
-  // .svg, .eps or .ps. Charts, lines and text become vector paths (PDF, EPS:
-  // text as outlines in the window's fonts; SVG: text as text); 3-D
-  // geometry, if any, becomes an embedded image. Throws std::runtime_error.
+  // .svg, .eps or .ps, on a transparent page. Charts, lines and text become
+  // vector paths (PDF, EPS, PS: text as glyph outlines in the window's
+  // fonts; SVG: text as text); 3-D geometry is left out. Throws std::runtime_error.
   void write_vector(const std::filesystem::path& file);
 
   // "OSMesa llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6".

@@ -344,6 +344,7 @@ void FigureView::show(vtkRenderWindow* window, const Figure& figure, double scal
                           static_cast<double>(c + 1) / cols, 1.0 - static_cast<double>(r) / rows);
     auto chart = vtkSmartPointer<PanelChart>::New();
     fill_chart(chart, figure.panels[k], scale);
+    chart->set_viewport(renderer);
     vtkNew<vtkContextActor> actor;
     actor->GetScene()->AddItem(chart);
     renderer->AddActor(actor);

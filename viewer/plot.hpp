@@ -25,6 +25,7 @@
 class vtkContext2D;
 class vtkRenderWindow;
 class vtkRenderer;
+class vtkViewport;
 
 namespace granmix::viewer {
 
@@ -85,6 +86,9 @@ class PanelChart : public vtkChartXY {
   // an element covers) the axes with the data only, the legend only, or neither.
   enum class Layers { all, data, legend, axes };
   void set_layers(Layers layers);
+  // The renderer whose viewport the chart fills: a vector capture needs its
+  // corner in the window to place text (FigureView sets it).
+  void set_viewport(vtkViewport* viewport);
   // Where the last Paint put them, in the chart's pixels.
   Box plot_box() const;
   Box legend_box() const;       // empty without a legend

@@ -9,6 +9,7 @@
 #include "plot.hpp"
 
 class vtkPlot;
+class vtkViewport;
 
 namespace granmix::viewer {
 
@@ -43,6 +44,7 @@ struct PanelChart::State {
   std::vector<Tick> x_ticks, y_ticks;
   std::vector<vtkPlot*> data_plots;  // every plot fill_chart added (owned by the chart)
   Layers layers = Layers::all;
+  vtkViewport* viewport = nullptr;  // not owned: the renderer that holds the chart
   // The last layout.
   Box plot, legend;
   bool legend_inside = true;

@@ -11,6 +11,7 @@
 #include <vtkRect.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkViewport.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,7 @@ PanelChart::PanelChart() : state_(std::make_unique<State>()) {}
 PanelChart::~PanelChart() = default;
 
 void PanelChart::set_layers(Layers layers) { state_->layers = layers; }
+void PanelChart::set_viewport(vtkViewport* viewport) { state_->viewport = viewport; }
 Box PanelChart::plot_box() const { return state_->plot; }
 Box PanelChart::legend_box() const { return state_->legend; }
 bool PanelChart::legend_inside() const { return state_->legend_inside; }
@@ -356,6 +358,11 @@ bool PanelChart::Paint(vtkContext2D* painter) {
   const bool legend = st.layers == Layers::all || st.layers == Layers::legend;
   for (vtkPlot* p : st.data_plots) p->SetVisible(data);
   const bool painted = vtkChartXY::Paint(painter);
+  std::array<double, 2> origin{0.0, 0.0};
+  if (st.viewport) origin = {static_cast<double>(st.viewport->GetOrigin()[0]), static_cast<double>(st.viewport->GetOrigin()[1])};
+  const auto text = [&](const rich::Layout& l, const rich::Placement& where) {
+    return to_box(rich::draw(painter, l, where, style::kText, origin));
+  };
 
   // The texts.
   st.texts.clear();
@@ -368,27 +375,26 @@ bool PanelChart::Paint(vtkContext2D* painter) {
     const Box b = to_box(rich::box(t.x_ticks[k], where));
     if (b.x0 < last_x1 + pad) continue;  // would touch the label before it
     last_x1 = b.x1;
-    st.texts.push_back(to_box(rich::draw(painter, t.x_ticks[k], where)));
+    st.texts.push_back(text(t.x_ticks[k], where));
   }
   for (std::size_t k = 0; k < t.y_ticks.size(); ++k) {
     if (t.y_ticks[k].runs.empty()) continue;
     const rich::Placement where{plot.x0 - tick_gap, m.y(st.y_ticks[k].at), rich::HAlign::right, rich::VAlign::middle};
-    st.texts.push_back(to_box(rich::draw(painter, t.y_ticks[k], where)));
+    st.texts.push_back(text(t.y_ticks[k], where));
   }
   const double mid_x = 0.5 * (plot.x0 + plot.x1), mid_y = 0.5 * (plot.y0 + plot.y1);
   if (!t.x_label.runs.empty())
-    st.texts.push_back(to_box(rich::draw(painter, t.x_label, {mid_x, pad, rich::HAlign::center, rich::VAlign::bottom})));
+    st.texts.push_back(text(t.x_label, {mid_x, pad, rich::HAlign::center, rich::VAlign::bottom}));
   if (!t.y_label.runs.empty())
-    st.texts.push_back(
-        to_box(rich::draw(painter, t.y_label, {pad, mid_y, rich::HAlign::center, rich::VAlign::top, true})));
+    st.texts.push_back(text(t.y_label, {pad, mid_y, rich::HAlign::center, rich::VAlign::top, true}));
   double top = H - pad;
   if (!t.title.runs.empty()) {
-    const Box b = to_box(rich::draw(painter, t.title, {mid_x, top, rich::HAlign::center, rich::VAlign::top}));
+    const Box b = text(t.title, {mid_x, top, rich::HAlign::center, rich::VAlign::top});
     st.texts.push_back(b);
     top = b.y0 - pad;
   }
   if (!t.note.runs.empty())
-    st.texts.push_back(to_box(rich::draw(painter, t.note, {mid_x, top, rich::HAlign::center, rich::VAlign::top})));
+    st.texts.push_back(text(t.note, {mid_x, top, rich::HAlign::center, rich::VAlign::top}));
 
   // The legend.
   if (legend && !t.entries.empty()) {
@@ -413,7 +419,7 @@ bool PanelChart::Paint(vtkContext2D* painter) {
       const double y_mid = y_top - 0.5 * lg.row;
       const std::size_t c = t.entry_curve[e];
       draw_sample(painter, st.panel.curves[c], st.cleaned[c], s, x, x + lg.sample, y_mid);
-      rich::draw(painter, t.entries[e], {x + lg.sample + lg.gap, y_mid, rich::HAlign::left, rich::VAlign::middle});
+      text(t.entries[e], {x + lg.sample + lg.gap, y_mid, rich::HAlign::left, rich::VAlign::middle});
     }
   }
   return painted;

@@ -1,6 +1,7 @@
 #include "rich_text.hpp"
 
 #include <vtkContext2D.h>
+#include <vtkOpenGLGL2PSHelper.h>
 #include <vtkNew.h>
 #include <vtkStdString.h>
 #include <vtkTextProperty.h>
@@ -9,6 +10,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+
+#include "glyph_outlines.hpp"
 
 namespace granmix::viewer::rich {
 namespace {
@@ -264,16 +267,23 @@ std::array<double, 4> box(const Layout& l, const Placement& p) {
   return {p.x - dv - l.ascent, p.y + du, p.x - dv + l.descent, p.y + du + l.width};
 }
 
-std::array<double, 4> draw(vtkContext2D* painter, const Layout& l, const Placement& p, const style::Rgb& color) {
+std::array<double, 4> draw(vtkContext2D* painter, const Layout& l, const Placement& p, const style::Rgb& color,
+                           const std::array<double, 2>& page_origin) {
   const auto [du, dv] = anchor_offsets(l, p);
   vtkTextProperty* t = painter->GetTextProp();
+  // A vector capture takes text in window pixels; the painter's are the viewport's.
+  vtkOpenGLGL2PSHelper* gl2ps = vtkOpenGLGL2PSHelper::GetInstance();
+  const bool capture = gl2ps && gl2ps->GetActiveState() == vtkOpenGLGL2PSHelper::Capture;
+  const double ox = capture ? page_origin[0] : 0.0, oy = capture ? page_origin[1] : 0.0;
+  const bool outlines = capture && glyph_outlines_wanted();
   for (const PlacedRun& r : l.runs) {
     set_font(t, r.font_px, color, p.vertical);
     // DrawString's anchor (left, bottom) is the bottom of the run's box, its
     // descent below its baseline.
     const double u = du + r.x, v = dv + r.rise - r.descent;
-    if (p.vertical) painter->DrawString(static_cast<float>(p.x - v), static_cast<float>(p.y + u), r.text);
-    else painter->DrawString(static_cast<float>(p.x + u), static_cast<float>(p.y + v), r.text);
+    const double x = ox + (p.vertical ? p.x - v : p.x + u), y = oy + (p.vertical ? p.y + u : p.y + v);
+    if (outlines) draw_glyph_outlines(t, r.text, x, y, 72);
+    else painter->DrawString(static_cast<float>(x), static_cast<float>(y), r.text);
   }
   t->SetOrientation(0.0);
   return box(l, p);

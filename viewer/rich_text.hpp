@@ -81,8 +81,11 @@ struct Placement {
 
 // Draws `layout` in `color` (the painter's text property is changed).
 // Returns the box it covers, {x0, y0, x1, y1} in pixels (y up).
+// `page_origin`: the viewport's corner in the window, which a vector
+// capture (GL2PS) needs for text (its lines and areas are placed by VTK);
+// in PDF and PostScript the text is written as glyph outlines.
 std::array<double, 4> draw(vtkContext2D* painter, const Layout& layout, const Placement& where,
-                           const style::Rgb& color = style::kText);
+                           const style::Rgb& color = style::kText, const std::array<double, 2>& page_origin = {0, 0});
 
 // The box draw() would cover, without drawing.
 std::array<double, 4> box(const Layout& layout, const Placement& where);
