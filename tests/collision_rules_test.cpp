@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "collision_rules.hpp"
 
@@ -108,6 +109,200 @@ TEST(CollisionRules, VelocityKickNeverSendsAParticleIntoThePlane) {
   EXPECT_TRUE(reversed);
   EXPECT_GT(vz, 0.0);
   EXPECT_NEAR(0.5 * vz * vz - before, x.work - x.dissipated, 1e-15);
+}
+
+// ---------------------------------------------------------------------------
+// Rough spheres (Luding, Huthmann, McNamara & Zippelius, PRE 58, 3416 (1998)),
+// here with unequal masses, diameters and moments of inertia.
+
+struct RoughPair {
+  double vi[3] = {0.3, -0.4, 0.7};
+  double vj[3] = {-0.9, 0.5, -0.2};
+  double wi[3] = {1.1, -0.6, 0.25};
+  double wj[3] = {-0.35, 0.8, -1.4};
+  double n[3] = {0.48, -0.6, 0.64};  // unit, from j to i
+  double mi = 1.0, mj = 0.1;
+  double ai = 0.5, aj = 1.0;  // radii
+  double qi = 0.4, qj = 0.25;
+  double ri[3], rj[3];  // centres at contact: r_i - r_j = (a_i + a_j) n
+  RoughPair() {
+    for (int d = 0; d < 3; ++d) {
+      rj[d] = 0.3 * (d + 1);
+      ri[d] = rj[d] + (ai + aj) * n[d];
+    }
+  }
+  rules::Spin spin_i() { return {wi, ai, qi}; }
+  rules::Spin spin_j() { return {wj, aj, qj}; }
+  double Ii() const { return qi * mi * ai * ai; }
+  double Ij() const { return qj * mj * aj * aj; }
+  // velocity of the contact point on i relative to j
+  void contact_velocity(double* gc) const {
+    double s[3], sxn[3];
+    for (int d = 0; d < 3; ++d) s[d] = ai * wi[d] + aj * wj[d];
+    sxn[0] = s[1] * n[2] - s[2] * n[1];
+    sxn[1] = s[2] * n[0] - s[0] * n[2];
+    sxn[2] = s[0] * n[1] - s[1] * n[0];
+    for (int d = 0; d < 3; ++d) gc[d] = vi[d] - vj[d] - sxn[d];
+  }
+  double normal_contact_velocity() const {
+    double gc[3];
+    contact_velocity(gc);
+    return gc[0] * n[0] + gc[1] * n[1] + gc[2] * n[2];
+  }
+  void tangential_contact_velocity(double* gt) const {
+    double gc[3];
+    contact_velocity(gc);
+    const double gn = gc[0] * n[0] + gc[1] * n[1] + gc[2] * n[2];
+    for (int d = 0; d < 3; ++d) gt[d] = gc[d] - gn * n[d];
+  }
+  double energy() const {
+    double e = 0.0;
+    for (int d = 0; d < 3; ++d)
+      e += 0.5 * (mi * vi[d] * vi[d] + mj * vj[d] * vj[d] + Ii() * wi[d] * wi[d] + Ij() * wj[d] * wj[d]);
+    return e;
+  }
+  // total angular momentum about the origin: orbital plus spin
+  void angular_momentum(double* L) const {
+    for (int d = 0; d < 3; ++d) {
+      const int a = (d + 1) % 3, b = (d + 2) % 3;
+      L[d] = mi * (ri[a] * vi[b] - ri[b] * vi[a]) + mj * (rj[a] * vj[b] - rj[b] * vj[a]) + Ii() * wi[d] + Ij() * wj[d];
+    }
+  }
+  double mu() const { return mi * mj / (mi + mj); }
+  double mu_t() const { return 1.0 / (1.0 / mi + 1.0 / mj + 1.0 / (qi * mi) + 1.0 / (qj * mj)); }
+};
+
+double norm2(const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; }
+
+TEST(RoughCollision, ConservesLinearAndAngularMomentum) {
+  for (double beta : {-1.0, -0.3, 0.0, 0.6, 1.0}) {
+    RoughPair p;
+    double p0[3], L0[3], L1[3];
+    for (int d = 0; d < 3; ++d) p0[d] = p.mi * p.vi[d] + p.mj * p.vj[d];
+    p.angular_momentum(L0);
+    rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, 0.8, beta);
+    p.angular_momentum(L1);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(p.mi * p.vi[d] + p.mj * p.vj[d], p0[d], 1e-15) << "beta " << beta;
+      EXPECT_NEAR(L1[d], L0[d], 1e-14) << "beta " << beta;
+    }
+  }
+}
+
+TEST(RoughCollision, ContactVelocityChangesByMinusOnePlusEAndMinusOnePlusBeta) {
+  RoughPair p;
+  const double e = 0.7, beta = 0.4;
+  const double gn = p.normal_contact_velocity();
+  double gt[3], gt_after[3];
+  p.tangential_contact_velocity(gt);
+  rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
+  EXPECT_NEAR(p.normal_contact_velocity(), -e * gn, 1e-14);
+  p.tangential_contact_velocity(gt_after);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(gt_after[d], -beta * gt[d], 1e-14);
+}
+
+TEST(RoughCollision, EnergyLostIsTheNormalPlusTheTangentialLoss) {
+  RoughPair p;
+  const double e = 0.85, beta = 0.2;
+  const double gn = p.normal_contact_velocity();
+  double gt[3];
+  p.tangential_contact_velocity(gt);
+  const double expected = 0.5 * (1 - e * e) * p.mu() * gn * gn + 0.5 * (1 - beta * beta) * p.mu_t() * norm2(gt);
+  const double before = p.energy();
+  const double reported = rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
+  EXPECT_NEAR(before - p.energy(), expected, 1e-14);
+  EXPECT_NEAR(reported, expected, 1e-14);
+}
+
+TEST(RoughCollision, BetaMinusOneIsTheSmoothRuleBitForBit) {
+  RoughPair rough, smooth;
+  double impulse_rough = 0.0, impulse_smooth = 0.0;
+  const double lost_rough = rules::collide_rough_pair(rough.vi, rough.vj, rough.mi, rough.mj, rough.spin_i(),
+                                                      rough.spin_j(), rough.n, 0.9, -1.0, &impulse_rough);
+  const double lost_smooth = rules::collide_pair(smooth.vi, smooth.vj, smooth.mi, smooth.mj, smooth.n, 0.9,
+                                                 &impulse_smooth);
+  EXPECT_EQ(std::memcmp(rough.vi, smooth.vi, sizeof rough.vi), 0);
+  EXPECT_EQ(std::memcmp(rough.vj, smooth.vj, sizeof rough.vj), 0);
+  EXPECT_EQ(std::memcmp(rough.wi, smooth.wi, sizeof rough.wi), 0);  // spins untouched
+  EXPECT_EQ(std::memcmp(rough.wj, smooth.wj, sizeof rough.wj), 0);
+  EXPECT_EQ(lost_rough, lost_smooth);
+  EXPECT_EQ(impulse_rough, impulse_smooth);
+}
+
+TEST(RoughCollision, BetaPlusOneReversesTheTangentialContactVelocityAndElasticConservesEnergy) {
+  RoughPair p;
+  double gt[3], gt_after[3];
+  p.tangential_contact_velocity(gt);
+  ASSERT_GT(norm2(gt), 0.1);
+  const double before = p.energy();
+  const double lost = rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, 1.0, 1.0);
+  p.tangential_contact_velocity(gt_after);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(gt_after[d], -gt[d], 1e-14);
+  EXPECT_NEAR(p.energy(), before, 1e-14);
+  EXPECT_EQ(lost, 0.0);
+}
+
+// A wall is the pair rule's infinitely heavy partner that does not spin.
+struct RoughOnWall {
+  double v[3] = {0.6, -0.3, -0.8};
+  double w[3] = {0.9, 1.7, -0.4};
+  double m = 0.1, a = 0.5, q = 0.4;
+  rules::Spin spin() { return {w, a, q}; }
+  double I() const { return q * m * a * a; }
+  void tangential_contact_velocity(const double* n, double* gt) const {
+    // contact point at -a n from the centre: v + w x (-a n)
+    double wxn[3] = {w[1] * n[2] - w[2] * n[1], w[2] * n[0] - w[0] * n[2], w[0] * n[1] - w[1] * n[0]};
+    double gc[3];
+    for (int d = 0; d < 3; ++d) gc[d] = v[d] - a * wxn[d];
+    const double gn = gc[0] * n[0] + gc[1] * n[1] + gc[2] * n[2];
+    for (int d = 0; d < 3; ++d) gt[d] = gc[d] - gn * n[d];
+  }
+  double energy() const { return 0.5 * m * norm2(v) + 0.5 * I() * norm2(w); }
+};
+
+TEST(RoughWall, TangentialContactVelocityIsScaledByMinusBetaAndTheLossBooked) {
+  for (const double nz : {1.0, -1.0}) {  // the plate below, the lid above
+    RoughOnWall s;
+    const double n[3] = {0.0, 0.0, nz};
+    const double beta = 0.3;
+    double gt[3], gt_after[3];
+    s.tangential_contact_velocity(n, gt);
+    const double vz = s.v[2], before = s.energy();
+    const double mu_t = s.m * s.q / (1.0 + s.q);
+    const double lost = rules::collide_rough_wall_tangential(s.v, s.m, s.spin(), n, beta);
+    s.tangential_contact_velocity(n, gt_after);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(gt_after[d], -beta * gt[d], 1e-14) << "wall normal " << nz;
+    EXPECT_EQ(s.v[2], vz);  // the normal part is the wall rule's
+    EXPECT_NEAR(lost, 0.5 * (1 - beta * beta) * mu_t * norm2(gt), 1e-15);
+    EXPECT_NEAR(before - s.energy(), lost, 1e-15);
+  }
+}
+
+TEST(RoughWall, ConservesAngularMomentumAboutTheContactPoint) {
+  // The wall's impulse acts at the contact point: m (c x v) + I w about a point c there stays.
+  RoughOnWall s;
+  const double n[3] = {0.0, 0.0, 1.0};
+  const double c[3] = {0.0, 0.0, -s.a};  // contact point relative to the centre (the centre at 0)
+  auto about_contact = [&](double* L) {
+    const double r[3] = {-c[0], -c[1], -c[2]};  // centre relative to the contact point
+    for (int d = 0; d < 3; ++d) {
+      const int x = (d + 1) % 3, y = (d + 2) % 3;
+      L[d] = s.m * (r[x] * s.v[y] - r[y] * s.v[x]) + s.I() * s.w[d];
+    }
+  };
+  double L0[3], L1[3];
+  about_contact(L0);
+  rules::collide_rough_wall_tangential(s.v, s.m, s.spin(), n, 0.5);
+  about_contact(L1);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(L1[d], L0[d], 1e-15);
+}
+
+TEST(RoughWall, BetaMinusOneChangesNothing) {
+  RoughOnWall s, before;
+  const double n[3] = {0.0, 0.0, 1.0};
+  EXPECT_EQ(rules::collide_rough_wall_tangential(s.v, s.m, s.spin(), n, -1.0), 0.0);
+  EXPECT_EQ(std::memcmp(s.v, before.v, sizeof s.v), 0);
+  EXPECT_EQ(std::memcmp(s.w, before.w, sizeof s.w), 0);
 }
 
 }  // namespace

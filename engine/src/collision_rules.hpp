@@ -29,6 +29,105 @@ inline double collide_pair(double* vi, double* vj, double mi, double mj, const d
   return 0.5 * (1.0 - e * e) * mu * gn * gn;
 }
 
+// Rough spheres: the tangential part of a collision (Walton's rule with
+// constant tangential restitution; Luding, Huthmann, McNamara & Zippelius,
+// Phys. Rev. E 58, 3416 (1998), Eqs. (1)-(5), here for unequal masses,
+// diameters and moments of inertia; O. R. Walton in "Particulate Two-Phase
+// Flow", Butterworth-Heinemann 1993, for the general form).
+//
+// Spheres i and j with masses m, radii a, moments of inertia I = q m a^2
+// and angular velocities w touch at the point r_i - a_i n = r_j + a_j n
+// (n the unit vector from j to i). The velocity of that point on i relative
+// to j is
+//   g_c = v_i - v_j - (a_i w_i + a_j w_j) x n,
+// with normal part g_n = n.g_c = n.g and tangential part g_t = g_c - g_n n.
+// An impulse P on i (-P on j) at the contact changes
+//   v_i += P / m_i,  v_j -= P / m_j,  w_i -= n x P / (q_i m_i a_i),  w_j -= n x P / (q_j m_j a_j),
+// which conserves linear momentum and the angular momentum about the contact
+// point (hence the total, orbital plus spin). Its normal part changes g_n by
+// P_n / mu, mu = m_i m_j / (m_i + m_j), its tangential part g_t by P_t / mu_t,
+//   1 / mu_t = 1 / m_i + 1 / m_j + 1 / (q_i m_i) + 1 / (q_j m_j),
+// and neither touches the other's component: the rule is the smooth rule
+// above for g_n -> -e g_n plus, independently, g_t -> -beta g_t:
+//   P_t = -(1 + beta) mu_t g_t.
+// beta = -1 is the smooth sphere (no tangential impulse), beta = +1 the
+// perfectly rough one (g_t reversed; energy conserved when e = 1). The
+// kinetic energy, translational plus rotational, drops by
+//   (1 - e^2) mu g_n^2 / 2 + (1 - beta^2) mu_t |g_t|^2 / 2.
+struct Spin {
+  double* w;      // angular velocity, changed in place
+  double radius;  // a = sigma / 2
+  double q;       // I = q m a^2 (2/5 for a solid sphere)
+};
+
+namespace detail {
+inline void cross(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+}  // namespace detail
+
+// The tangential impulse of a contact with tangential contact velocity g_t
+// (perpendicular to n), reduced mass mu_t and tangential restitution beta,
+// and the energy it dissipates: P_t = -(1 + beta) mu_t g_t.
+inline double tangential_impulse(const double* gt, double mu_t, double beta, double* pt) {
+  const double k = -(1.0 + beta) * mu_t;
+  for (int d = 0; d < 3; ++d) pt[d] = k * gt[d];
+  return 0.5 * (1.0 - beta * beta) * mu_t * (gt[0] * gt[0] + gt[1] * gt[1] + gt[2] * gt[2]);
+}
+
+// The whole rule for two rough spheres: the smooth normal rule, then the
+// tangential impulse computed from the velocities before the collision.
+// beta = -1 gives a zero tangential impulse, and then the same bits as
+// collide_pair. Returns the energy lost (normal and tangential parts);
+// `impulse` receives the normal part's |J|, as collide_pair's.
+inline double collide_rough_pair(double* vi, double* vj, double mi, double mj, Spin si, Spin sj, const double* n,
+                                 double e, double beta, double* impulse = nullptr) {
+  // g_t = (g - g_n n) - (a_i w_i + a_j w_j) x n
+  const double gn = n[0] * (vi[0] - vj[0]) + n[1] * (vi[1] - vj[1]) + n[2] * (vi[2] - vj[2]);
+  double s[3], sxn[3], gt[3];
+  for (int d = 0; d < 3; ++d) s[d] = si.radius * si.w[d] + sj.radius * sj.w[d];
+  detail::cross(s, n, sxn);
+  for (int d = 0; d < 3; ++d) gt[d] = (vi[d] - vj[d]) - gn * n[d] - sxn[d];
+  const double mu_t = 1.0 / (1.0 / mi + 1.0 / mj + 1.0 / (si.q * mi) + 1.0 / (sj.q * mj));
+  double pt[3], nxp[3];
+  const double lost_tangential = tangential_impulse(gt, mu_t, beta, pt);
+  const double lost = collide_pair(vi, vj, mi, mj, n, e, impulse);
+  detail::cross(n, pt, nxp);
+  const double ki = 1.0 / (si.q * mi * si.radius), kj = 1.0 / (sj.q * mj * sj.radius);
+  for (int d = 0; d < 3; ++d) {
+    vi[d] += pt[d] / mi;
+    vj[d] -= pt[d] / mj;
+    si.w[d] -= ki * nxp[d];
+    sj.w[d] -= kj * nxp[d];
+  }
+  return lost + lost_tangential;
+}
+
+// The tangential part of a rough sphere's contact with a flat wall that
+// moves only along its normal (the plate, the lid): the pair rule with an
+// infinitely heavy partner that does not spin, so 1 / mu_t = (1 + 1/q) / m
+// and the wall does no work tangentially. n is the wall's unit normal
+// towards the sphere. Changes v and the spin; returns the energy lost.
+inline double collide_rough_wall_tangential(double* v, double m, Spin spin, const double* n, double beta) {
+  const double vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
+  double s[3], sxn[3], gt[3];
+  for (int d = 0; d < 3; ++d) s[d] = spin.radius * spin.w[d];
+  detail::cross(s, n, sxn);
+  for (int d = 0; d < 3; ++d) gt[d] = v[d] - vn * n[d] - sxn[d];
+  const double mu_t = 1.0 / (1.0 / m + 1.0 / (spin.q * m));
+  double pt[3], nxp[3];
+  const double lost = tangential_impulse(gt, mu_t, beta, pt);
+  detail::cross(n, pt, nxp);
+  const double k = 1.0 / (spin.q * m * spin.radius);
+  for (int d = 0; d < 3; ++d) {
+    v[d] += pt[d] / m;
+    spin.w[d] -= k * nxp[d];
+  }
+  return lost;
+}
+
 // Energy bookkeeping of one wall contact of a particle of mass m: the work
 // done by the wall, J v_wall with J = m (v_z' - v_z), and the energy lost in
 // the wall's frame, m (1 - e^2) u^2 / 2 with u = v_z - v_wall. Their
