@@ -9,6 +9,7 @@ add_library(granmix_engine
   src/event_queue.cpp
   src/theory.cpp
   src/statistics.cpp
+  src/viscoelastic.cpp
 )
 target_include_directories(granmix_engine
   PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -27,6 +27,7 @@ granmix_test(engine_tests
   spec_test.cpp
   statistics_test.cpp
   tc_model_test.cpp
+  viscoelastic_test.cpp
 )
 granmix_discover_tests(engine_tests PROPERTIES TIMEOUT 600 SLOW
   ElasticGas.ConservesEnergyAndMomentumOverAMillionCollisions
