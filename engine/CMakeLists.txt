@@ -8,6 +8,7 @@ add_library(granmix_engine
   src/sampler.cpp
   src/event_queue.cpp
   src/theory.cpp
+  src/rough_theory.cpp
   src/statistics.cpp
   src/viscoelastic.cpp
 )

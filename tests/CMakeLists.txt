@@ -37,7 +37,7 @@ granmix_discover_tests(engine_tests PROPERTIES TIMEOUT 600 SLOW
   PlateContact.AgreesWithAFineBruteForceSearch
   TcModel.WithoutItTheSameRunStallsInInelasticCollapse
   TcModel.HalvingTcDoesNotChangeTheObservables)
-granmix_test(theory_tests theory_test.cpp)
+granmix_test(theory_tests theory_test.cpp rough_theory_test.cpp)
 granmix_discover_tests(theory_tests PROPERTIES TIMEOUT 600 SLOW *MonteCarlo*)
 granmix_test(io_tests config_test.cpp h5_writer_test.cpp determinism_test.cpp)
 target_link_libraries(io_tests PRIVATE granmix_io)
