@@ -50,7 +50,8 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
   return done;
 }
 
-double mean_over_last_half(const std::vector<Sample>& samples, double time, double (*get)(const Sample&)) {
+template <class Get>
+double mean_over_last_half(const std::vector<Sample>& samples, double time, Get get) {
   double sum = 0.0;
   int n = 0;
   for (const Sample& s : samples) {
@@ -63,7 +64,8 @@ double mean_over_last_half(const std::vector<Sample>& samples, double time, doub
 }
 
 // The energy line: E(tau_end)/E(0), what the plate put in and the
-// collisions took out, and the balance's residual.
+// collisions took out, and the balance's residual (E translational plus,
+// for rough spheres, rotational, in the balance).
 void print_energy(const std::vector<Sample>& samples) {
   const Sample& first = samples.front();
   const Sample& last = samples.back();
@@ -71,8 +73,8 @@ void print_energy(const std::vector<Sample>& samples) {
   for (const Sample& s : samples)
     if (s.tau <= 0.0) at_zero = &s;
   const double e0 = at_zero->total_kinetic_energy();
-  const double balance = (last.total_kinetic_energy() + last.potential_energy) -
-                         (first.total_kinetic_energy() + first.potential_energy) -
+  const double balance = (last.total_energy_of_motion() + last.potential_energy) -
+                         (first.total_energy_of_motion() + first.potential_energy) -
                          (last.counters.energy_injected - first.counters.energy_injected) +
                          (last.counters.energy_dissipated - first.counters.energy_dissipated);
   if (e0 > 0.0) {
@@ -100,6 +102,21 @@ void print_species(const Spec& spec, const std::vector<Sample>& samples) {
     std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio, mean);
   else
     std::printf("  T_A/T_B     undefined (a species without particles, or at rest)\n");
+}
+
+// Rough spheres: E_rot/E_tr, and each species' T_rot / T at the end and over
+// the second half.
+void print_rotation(const Spec& spec, const std::vector<Sample>& samples) {
+  const Sample& last = samples.back();
+  if (last.rotational_temperature.empty()) return;
+  std::printf("  rotation    E_rot/E_tr = %.4g;", last.total_rotational_energy() / last.total_kinetic_energy());
+  for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
+    const double mean = mean_over_last_half(samples, spec.run.time, [a](const Sample& s) { return s.rotation_ratio(a); });
+    std::printf(" T_rot/T %s %.4f (end), %.4f (second half)", spec.system.species[a].name.c_str(), last.rotation_ratio(a),
+                mean);
+    if (a + 1 < spec.system.species.size()) std::printf(",");
+  }
+  std::printf("\n");
 }
 
 void print_profile(const HeightProfiles& p, int bins) {
@@ -164,6 +181,7 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
                 last.tau, spec.run.time, spec.run.sample_interval);
   print_energy(samples);
   print_species(spec, samples);
+  print_rotation(spec, samples);
   std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
               last.enskog_cooling_rate);
   print_profile(out.profiles, spec.run.profile_bins);

@@ -26,6 +26,7 @@ granmix_test(engine_tests
   simulation_test.cpp
   spec_test.cpp
   statistics_test.cpp
+  rough_test.cpp
   tc_model_test.cpp
   viscoelastic_test.cpp
 )
@@ -39,7 +40,7 @@ granmix_discover_tests(engine_tests PROPERTIES TIMEOUT 600 SLOW
   TcModel.HalvingTcDoesNotChangeTheObservables)
 granmix_test(theory_tests theory_test.cpp rough_theory_test.cpp)
 granmix_discover_tests(theory_tests PROPERTIES TIMEOUT 600 SLOW *MonteCarlo*)
-granmix_test(io_tests config_test.cpp h5_writer_test.cpp determinism_test.cpp)
+granmix_test(io_tests config_test.cpp config_keys_test.cpp h5_writer_test.cpp determinism_test.cpp)
 target_link_libraries(io_tests PRIVATE granmix_io)
 target_compile_definitions(io_tests PRIVATE GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 granmix_discover_tests(io_tests PROPERTIES TIMEOUT 600 SLOW Determinism.TheQuickRunIsPinnedBitForBit)

@@ -106,6 +106,55 @@ bad_config(restitution_above_one [=[
 restitution = 1.2
 ]=] "collisions.restitution")
 
+# Rough spheres and viscoelastic restitution.
+bad_config(tangential_restitution_above_one [=[
+[collisions]
+tangential_restitution = 1.5
+]=] "collisions.tangential_restitution must be in [-1, 1] (got 1.5)")
+
+bad_config(tangential_restitution_matrix_entry [=[
+[collisions]
+tangential_restitution = [[0.5, -1.2], [-1.2, 0.0]]
+]=] "collisions.tangential_restitution[0][1] must be in [-1, 1] (got -1.2)")
+
+bad_config(plate_tangential_restitution [=[
+[base]
+tangential_restitution = [0.2, 2.0]
+]=] "base.tangential_restitution[1] must be in [-1, 1] (got 2)")
+
+bad_config(lid_tangential_restitution [=[
+[lid]
+tangential_restitution = -3
+]=] "lid.tangential_restitution must be in [-1, 1] (got -3)")
+
+bad_config(negative_viscoelastic_delta [=[
+[collisions]
+restitution_model = "viscoelastic"
+viscoelastic_delta = -0.1
+]=] "collisions.viscoelastic_delta must be zero or positive (got -0.1)")
+
+bad_config(unknown_restitution_model [=[
+[collisions]
+restitution_model = "hertzian"
+]=] "collisions.restitution_model must be \"constant\" or \"viscoelastic\"")
+
+bad_config(inertia_above_two_thirds [=[
+[[species]]
+mass = 1.0
+inertia = 0.7
+]=] "species[0].inertia must be in (0, 2/3")
+
+bad_config(inertia_zero [=[
+[[species]]
+mass = 1.0
+inertia = 0
+]=] "species[0].inertia must be in (0, 2/3")
+
+bad_config(set_bad_tangential_restitution [=[
+[system]
+particles = 100
+]=] "collisions.tangential_restitution" SET "collisions.tangential_restitution=-1.01")
+
 bad_config(nonpositive_mass [=[
 [[species]]
 mass = 1.0

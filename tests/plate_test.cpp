@@ -83,8 +83,8 @@ TEST(Plate, EachModelAppliesItsRuleAndBooksTheEnergy) {
 double balance_residual(const Simulation& sim) {
   const Sample& first = sim.samples().front();
   const Sample& last = sim.samples().back();
-  const double change =
-      last.total_kinetic_energy() + last.potential_energy - first.total_kinetic_energy() - first.potential_energy;
+  const double change = last.total_energy_of_motion() + last.potential_energy - first.total_energy_of_motion() -
+                        first.potential_energy;
   const double books = (last.counters.energy_injected - first.counters.energy_injected) -
                        (last.counters.energy_dissipated - first.counters.energy_dissipated);
   return (change - books) / first.total_kinetic_energy();

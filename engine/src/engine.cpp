@@ -5,6 +5,7 @@
 
 #include "collision_rules.hpp"
 #include "granmix/simulation.hpp"
+#include "viscoelastic.hpp"
 
 namespace granmix {
 
@@ -25,6 +26,10 @@ Engine::Engine(const Model& model, const RunParameters& parameters, const Initia
     k.counter = 0;
     k.cell = grid_.cell_of(k.r);
     grid_.insert(static_cast<std::uint32_t>(i), k.cell);
+  }
+  if (model.rough) {
+    spin_ = init.angular_velocity;
+    spin_.resize(3 * n, 0.0);
   }
   sort_by_cell();
 }
@@ -55,6 +60,7 @@ void Engine::set_up() {
   kin_.resize(n);
   species_.assign(n, 0);
   last_collision_.assign(n, -kNever);
+  spin_.clear();
   pair_.assign(n, PairCandidate{});
   id_.resize(n);
   for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
@@ -83,6 +89,11 @@ void Engine::sort_by_cell() {
   permute(species_);
   permute(id_);
   permute(last_collision_);
+  if (rotating()) {
+    const std::vector<double> old = spin_;
+    for (std::size_t slot = 0; slot < n; ++slot)
+      for (int d = 0; d < 3; ++d) spin_[3 * slot + d] = old[3 * order[slot] + d];
+  }
   grid_.clear();
   // insert in reverse so that each cell's list runs in memory order
   for (std::size_t slot = n; slot-- > 0;) grid_.insert(static_cast<std::uint32_t>(slot), kin_[slot].cell);
@@ -117,6 +128,7 @@ template <class Archive>
 void transfer(Archive& a, RunParameters& p) {
   a.field(p.restitution);
   a.field(p.plate_restitution);
+  a.field(p.tangential_restitution);
   a.field(p.plate_amplitude);
   a.field(p.plate_frequency);
 }
@@ -127,6 +139,7 @@ void Engine::transfer_state(Archive& a) {
   a.field(species_);
   a.field(id_);
   a.field(last_collision_);
+  a.field(spin_);
   a.field(pair_);
   transfer(a, counters_);
   motion::PlateMotion plate_motion = plate_.motion();
@@ -206,35 +219,54 @@ void Engine::bring_to_now(std::uint32_t i) {
   k.t = now_;
 }
 
-// The TC model: a collision within tc of the previous one of either partner
-// is elastic (Luding & McNamara, Granular Matter 1, 113 (1998)). It removes
-// inelastic collapse, the infinite sequence of ever closer collisions that
-// stalls an event-driven code, while touching only the rare dense clusters.
-double Engine::restitution(std::uint32_t i, std::uint32_t j) {
-  if (elastic_) return 1.0;
-  const std::size_t s = model_.species;
-  double e = parameters_.restitution[species_[i] * s + species_[j]];
+namespace {
+// A contact that the TC model made elastic counts when it would have lost energy.
+bool dissipative(const Restitution& r) { return r.e < 1.0 || (r.beta > -1.0 && r.beta < 1.0); }
+}  // namespace
+
+// The restitution of a pair collision now: the steered coefficients, e from
+// the impact speed |g_n| with the viscoelastic model; elastic and smooth
+// (1, -1) in the relaxation and by the TC model: a collision within tc of
+// the previous one of either partner (Luding & McNamara, Granular Matter 1,
+// 113 (1998)). That removes inelastic collapse, the infinite sequence of
+// ever closer collisions that stalls an event-driven code, while touching
+// only the rare dense clusters.
+Restitution Engine::restitution(std::uint32_t i, std::uint32_t j, double impact_speed) {
+  if (elastic_) return {1.0, -1.0};
+  const std::size_t pair = species_[i] * model_.species + species_[j];
+  Restitution r{parameters_.restitution[pair], rotating() ? parameters_.tangential_restitution[pair] : -1.0};
+  if (model_.viscoelastic)
+    r.e = viscoelastic::restitution(viscoelastic::scaled_speed(model_.pair_delta[pair], impact_speed));
   const double tc = model_.tc;
   if (tc > 0.0 && (now_ - last_collision_[i] < tc || now_ - last_collision_[j] < tc)) {
-    if (e < 1.0) ++counters_.tc_activations;
-    e = 1.0;
+    if (dissipative(r)) ++counters_.tc_activations;
+    r = {1.0, -1.0};
   }
   last_collision_[i] = now_;
   last_collision_[j] = now_;
-  return e;
+  return r;
 }
 
-double Engine::wall_restitution(std::uint32_t i, double e) {
-  if (elastic_) return 1.0;
+// The same for a plate or lid contact of particle i with coefficients e and beta.
+Restitution Engine::wall_restitution(std::uint32_t i, double e, double beta, double impact_speed) {
+  if (elastic_) return {1.0, -1.0};
+  Restitution r{e, rotating() ? beta : -1.0};
+  if (model_.viscoelastic)
+    r.e = viscoelastic::restitution(viscoelastic::scaled_speed(model_.wall_delta[species_[i]], impact_speed));
   if (model_.tc > 0.0 && now_ - last_collision_[i] < model_.tc) {
-    if (e < 1.0) {
+    if (dissipative(r)) {
       ++counters_.tc_activations;
       ++counters_.tc_wall_activations;
     }
-    e = 1.0;
+    r = {1.0, -1.0};
   }
   last_collision_[i] = now_;
-  return e;
+  return r;
+}
+
+rules::Spin Engine::spin_of(std::uint32_t i) {
+  const std::uint8_t a = species_[i];
+  return {&spin_[3 * i], 0.5 * model_.diameter[a], model_.inertia[a]};
 }
 
 void Engine::execute_pair(std::uint32_t i) {
@@ -259,9 +291,15 @@ void Engine::execute_pair(std::uint32_t i) {
   for (double& c : n) c *= inv;
   const std::size_t s = model_.species;
   const std::uint8_t si = species_[i], sj = species_[j];
-  const double e = restitution(i, j);
+  double impact = 0.0;  // |g_n|, read by the viscoelastic model only
+  if (model_.viscoelastic)
+    for (int d = 0; d < 3; ++d) impact -= n[d] * (ki.v[d] - kj.v[d]);
+  const Restitution r = restitution(i, j, impact);
   double impulse = 0.0;
-  const double lost = rules::collide_pair(ki.v, kj.v, model_.mass[si], model_.mass[sj], n, e, &impulse);
+  const double mi = model_.mass[si], mj = model_.mass[sj];
+  const double lost = rotating()
+                          ? rules::collide_rough_pair(ki.v, kj.v, mi, mj, spin_of(i), spin_of(j), n, r.e, r.beta, &impulse)
+                          : rules::collide_pair(ki.v, kj.v, mi, mj, n, r.e, &impulse);
   ++counters_.pair_collisions;
   ++counters_.pair_collisions_by_species[si * s + sj];
   if (si != sj) ++counters_.pair_collisions_by_species[sj * s + si];
@@ -293,15 +331,25 @@ void Engine::execute_crossing(std::uint32_t i, int face) {
   schedule_after_crossing(i, axis, direction);
 }
 
+// A rough sphere's tangential impulse at a wall whose normal towards it is
+// +z (the plate) or -z (the lid); the loss is booked, the wall does no work.
+void Engine::collide_with_wall_tangentially(std::uint32_t i, double normal_z, double beta) {
+  const double n[3] = {0.0, 0.0, normal_z};
+  counters_.energy_dissipated +=
+      rules::collide_rough_wall_tangential(kin_[i].v, model_.mass[species_[i]], spin_of(i), n, beta);
+}
+
 void Engine::execute_plate(std::uint32_t i) {
   bring_to_now(i);
   Kinematics& k = kin_[i];
   const std::uint8_t si = species_[i];
   const double m = model_.mass[si];
-  const double e = wall_restitution(i, parameters_.plate_restitution[si]);
+  const Restitution r = wall_restitution(i, parameters_.plate_restitution[si], model_.plate_tangential[si],
+                                         plate_.impact_speed(now_, k.v[2]));
   bool reversed = false;
-  const rules::WallExchange x = plate_.collide(now_, k.r[2], k.v[2], m, 0.5 * model_.diameter[si], e, reversed);
+  const rules::WallExchange x = plate_.collide(now_, k.r[2], k.v[2], m, 0.5 * model_.diameter[si], r.e, reversed);
   if (reversed) ++counters_.kick_reversals;
+  if (rotating()) collide_with_wall_tangentially(i, 1.0, r.beta);
   counters_.energy_injected += x.work;
   counters_.energy_dissipated += x.dissipated;
   ++counters_.plate_contacts;
@@ -313,9 +361,10 @@ void Engine::execute_lid(std::uint32_t i) {
   bring_to_now(i);
   Kinematics& k = kin_[i];
   const std::uint8_t si = species_[i];
-  const double e = wall_restitution(i, model_.lid_restitution);
-  const rules::WallExchange x = rules::collide_moving_wall(k.v[2], model_.mass[si], 0.0, e);
+  const Restitution r = wall_restitution(i, model_.lid_restitution, model_.lid_tangential, std::abs(k.v[2]));
+  const rules::WallExchange x = rules::collide_moving_wall(k.v[2], model_.mass[si], 0.0, r.e);
   k.r[2] = std::min(k.r[2], model_.box[2] - 0.5 * model_.diameter[si]);
+  if (rotating()) collide_with_wall_tangentially(i, -1.0, r.beta);
   counters_.energy_injected += x.work;
   counters_.energy_dissipated += x.dissipated;
   ++counters_.lid_contacts;
@@ -560,6 +609,13 @@ void Engine::set_elastic_phase(bool elastic) {
   reschedule_all();
 }
 
+void Engine::set_parameters(const RunParameters& parameters) {
+  parameters_ = parameters;
+  const std::vector<double>& beta = parameters_.tangential_restitution;
+  const bool rough = std::any_of(beta.begin(), beta.end(), [](double b) { return b != -1.0; });
+  if (rough && !rotating()) spin_.assign(3 * kin_.size(), 0.0);
+}
+
 void Engine::set_plate_motion(const motion::PlateMotion& plate) {
   plate_ = Plate(model_.plate_model, plate);
   reschedule_all();
@@ -635,7 +691,8 @@ double Engine::min_plate_gap() const {
 }
 
 std::size_t Engine::memory_bytes() const {
-  return kin_.capacity() * sizeof(Kinematics) + species_.capacity() + last_collision_.capacity() * sizeof(double) +
+  return kin_.capacity() * sizeof(Kinematics) + species_.capacity() +
+         (last_collision_.capacity() + spin_.capacity()) * sizeof(double) +
          pair_.capacity() * sizeof(PairCandidate) +
          grid_.memory_bytes() + queue_->memory_bytes();
 }

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "cell_grid.hpp"
+#include "collision_rules.hpp"
 #include "event_queue.hpp"
 #include "granmix/observables.hpp"
 #include "granmix/parameters.hpp"
@@ -70,7 +71,14 @@ inline int face(std::uint8_t tag) { return tag >> 3; }
 struct InitialState {
   std::vector<double> position;  // [i * 3 + d]
   std::vector<double> velocity;
+  std::vector<double> angular_velocity;  // [i * 3 + d]; empty: the spheres do not spin
   std::vector<std::uint8_t> species;
+};
+
+// The restitution coefficients of one contact: normal e and tangential beta.
+struct Restitution {
+  double e;
+  double beta;
 };
 
 // Checkpoint transfer of the counters (ArchiveWriter or ArchiveReader).
@@ -95,8 +103,10 @@ class Engine {
   // The plate moves as A sin(omega (t - t0)) from now on (A = 0: at rest).
   void set_plate_motion(const motion::PlateMotion& plate);
   // The steered values the collision rules read from now on (the plate's
-  // motion changes only by set_plate_motion).
-  void set_parameters(const RunParameters& parameters) { parameters_ = parameters; }
+  // motion changes only by set_plate_motion). A tangential restitution
+  // other than -1 in a run of smooth spheres makes them rough, starting
+  // from rest (no spin).
+  void set_parameters(const RunParameters& parameters);
   void reschedule_all();
   // Renumber the particles in cell order, so that neighbours in space start
   // as neighbours in memory, and schedule everything anew. Done once at the
@@ -111,6 +121,10 @@ class Engine {
   const Plate& plate() const { return plate_; }
   std::size_t size() const { return kin_.size(); }
   std::uint8_t species(std::uint32_t i) const { return species_[i]; }
+  // Whether the particles carry angular velocities (rough spheres), and
+  // particle i's (constant between its collisions).
+  bool rotating() const { return !spin_.empty(); }
+  const double* angular_velocity(std::uint32_t i) const { return &spin_[3 * i]; }
   // The particle's index in the initial state (slots are renumbered by sorting).
   std::uint32_t id(std::uint32_t i) const { return id_[i]; }
   // O(N^2) checks for tests: smallest surface gap between any two spheres,
@@ -157,8 +171,10 @@ class Engine {
   void bring_to_now(std::uint32_t i);
   bool layer_near_a_wall(int layer) const;
   double wall_event(std::uint32_t i, double horizon, EventKind& kind) const;
-  double restitution(std::uint32_t i, std::uint32_t j);
-  double wall_restitution(std::uint32_t i, double e);
+  Restitution restitution(std::uint32_t i, std::uint32_t j, double gn);
+  Restitution wall_restitution(std::uint32_t i, double e, double beta, double impact_speed);
+  void collide_with_wall_tangentially(std::uint32_t i, double normal_z, double beta);
+  rules::Spin spin_of(std::uint32_t i);
 
   const Model model_;
   RunParameters parameters_;
@@ -168,6 +184,9 @@ class Engine {
   std::vector<std::uint8_t> species_;
   std::vector<std::uint32_t> id_;
   std::vector<double> last_collision_;   // TC model
+  // Rough spheres' angular velocities [i * 3 + d], cold storage: read and
+  // changed only at collisions, never by pair tests. Empty for smooth spheres.
+  std::vector<double> spin_;
   std::vector<PairCandidate> pair_;  // each particle's best pair collision found
   Counters counters_;
   Plate plate_;

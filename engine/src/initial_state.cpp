@@ -205,6 +205,28 @@ void draw_velocities(const Model& model, double temperature, Random& rng, Initia
   for (double& v : s.velocity) v *= scale;
 }
 
+// Rough spheres: Gaussian angular velocities at the rotational temperature
+// T (each component of variance T / I_a), scaled so that sum I w^2 = 3 N T
+// exactly, as the velocities are. Drawn after the velocities, so that the
+// positions and velocities of a seed are those of smooth spheres.
+void draw_angular_velocities(const Model& model, double temperature, Random& rng, InitialState& s) {
+  const std::size_t n = model.particles;
+  s.angular_velocity.assign(3 * n, 0.0);
+  double twice_rotational = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inertia = model.moment_of_inertia(s.species[i]);
+    const double width = std::sqrt(temperature / inertia);
+    for (int d = 0; d < 3; ++d) {
+      const double w = width * rng.normal();
+      s.angular_velocity[3 * i + d] = w;
+      twice_rotational += inertia * w * w;
+    }
+  }
+  if (twice_rotational <= 0.0) return;
+  const double scale = std::sqrt(3.0 * static_cast<double>(n) * temperature / twice_rotational);
+  for (double& w : s.angular_velocity) w *= scale;
+}
+
 }  // namespace
 
 InitialState make_initial_state(const Model& model, const RunSpec& run) {
@@ -227,6 +249,7 @@ InitialState make_initial_state(const Model& model, const RunSpec& run) {
                     fraction + ")");
   }
   draw_velocities(model, run.initial_temperature, rng, s);
+  if (model.rough) draw_angular_velocities(model, run.initial_temperature, rng, s);
   return s;
 }
 

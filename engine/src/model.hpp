@@ -29,12 +29,27 @@ struct Model {
   std::vector<double> diameter;      // [species]
   std::vector<double> fraction;      // [species]
   std::vector<double> contact;       // [a * S + b] = (sigma_a + sigma_b) / 2
+  // Rough spheres: the particles carry angular velocities when any contact
+  // has a tangential restitution other than -1 (or one is steered in).
+  bool rough = false;
+  std::vector<double> inertia;                   // [species], q of I = q m (sigma/2)^2
+  std::vector<double> plate_tangential;          // [species], beta at the plate
+  double lid_tangential = -1.0;                  // beta at the lid
+  // The viscoelastic restitution: e = e(delta g_n^(1/5)) for every contact.
+  bool viscoelastic = false;
+  std::vector<double> pair_delta;   // [a * S + b]
+  std::vector<double> wall_delta;   // [species], the plate and the lid
   double max_diameter = 0.0;
   double cell_target = 1.0;  // wished cell edge
   std::string queue = "calendar";  // measured faster than "heap" (docs/benchmarks.md)
 
   static Model from_spec(const Spec& spec);
   double volume() const { return box[0] * box[1] * box[2]; }
+  // I_a = q_a m_a (sigma_a / 2)^2.
+  double moment_of_inertia(std::size_t a) const {
+    const double radius = 0.5 * diameter[a];
+    return inertia[a] * mass[a] * radius * radius;
+  }
 };
 
 }  // namespace granmix

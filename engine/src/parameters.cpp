@@ -6,6 +6,7 @@ RunParameters initial_parameters(const SystemSpec& sys) {
   RunParameters p;
   p.restitution = sys.restitution;
   p.plate_restitution = plate_restitution(sys.base, sys.restitution);
+  p.tangential_restitution = tangential_matrix(sys);
   p.plate_amplitude = sys.base.amplitude;
   p.plate_frequency = sys.base.frequency;
   return p;
@@ -22,6 +23,7 @@ std::vector<double> plate_restitution(const PlateSpec& base, const std::vector<d
 
 Spec with_parameters(Spec spec, const RunParameters& parameters) {
   spec.system.restitution = parameters.restitution;
+  spec.system.tangential_restitution = parameters.tangential_restitution;
   spec.system.base.amplitude = parameters.plate_amplitude;
   spec.system.base.frequency = parameters.plate_frequency;
   return spec;

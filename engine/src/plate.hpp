@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "collision_rules.hpp"
@@ -52,6 +53,15 @@ class Plate {
     if (moving()) return motion::plate_contact_time(now, z, vz, g, half, motion_, horizon);
     const double s = motion::fall_time(z, vz, g, half);
     return {s, s != motion::kNever};
+  }
+
+  // The normal speed of a contact at time t with vertical velocity vz, as
+  // the contact rule sees it: relative to the moving plate, and relative to
+  // the kick plane except when the kick would point into it (then the plane
+  // is taken to be at rest, see rules::collide_kick_plane).
+  double impact_speed(double t, double vz) const {
+    const double u = vz - motion_.velocity(t);
+    return moving() || u < 0.0 ? std::abs(u) : std::abs(vz);
   }
 
   // The contact at time t of a sphere of mass m and radius `half` at height

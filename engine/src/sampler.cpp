@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "granmix/statistics.hpp"
+#include "granmix/rough_theory.hpp"
 #include "granmix/theory.hpp"
 #include "initial_state.hpp"
 #include "sampling_grid.hpp"
@@ -19,7 +20,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // second order, where the mean of the rates at a and b, each the rate of the
 // interval before it, lagged by half an interval).
 double integrated_cooling(const Sample& a, const Sample& b) {
-  const double ea = a.total_kinetic_energy(), eb = b.total_kinetic_energy();
+  const double ea = a.total_energy_of_motion(), eb = b.total_energy_of_motion();
   if (!(ea > 0.0) || !(eb > 0.0)) return 0.0;
   const double lost = b.counters.pair_energy_dissipated - a.counters.pair_energy_dissipated;
   return lost * 0.5 * (1.0 / ea + 1.0 / eb);
@@ -53,7 +54,7 @@ void Sampler::sample(const Engine& engine, double tau) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
     const Sample& prev = samples_.back();
     const double dt = tau - prev.tau;
-    const double energy = sample.total_kinetic_energy();
+    const double energy = sample.total_energy_of_motion();
     const double lost = sample.counters.pair_energy_dissipated - prev.counters.pair_energy_dissipated;
     sample.cooling_rate = (dt > 0.0 && energy > 0.0) ? lost / dt / energy : 0.0;
   }
@@ -91,14 +92,38 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   // species is empty, or when the second is at rest
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
+  if (engine.rotating()) measure_rotation(engine, out);
   out.counters = engine.counters();
   out.plate_height = engine.plate().surface(t);
   out.plate_velocity = engine.plate().velocity(t);
   // relaxation is elastic: no cooling
   const std::vector<double> elastic(model_.species * model_.species, 1.0);
-  out.enskog_cooling_rate =
-      enskog_cooling_rate(model_, species_count_, out.temperature, tau < 0.0 ? elastic : engine.parameters().restitution);
+  if (engine.rotating() || model_.viscoelastic) {
+    const bool inelastic = tau >= 0.0;
+    out.enskog_cooling_rate = enskog_cooling_rate(
+        model_, species_count_, out, inelastic ? engine.parameters().restitution : elastic,
+        inelastic && engine.rotating() ? engine.parameters().tangential_restitution : std::vector<double>{},
+        inelastic && model_.viscoelastic);
+  } else {
+    out.enskog_cooling_rate = enskog_cooling_rate(model_, species_count_, out.temperature,
+                                                  tau < 0.0 ? elastic : engine.parameters().restitution);
+  }
   return out;
+}
+
+void Sampler::measure_rotation(const Engine& engine, Sample& out) const {
+  const std::size_t s = model_.species;
+  out.rotational_energy.assign(s, 0.0);
+  out.rotational_temperature.assign(s, 0.0);
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    const double* w = engine.angular_velocity(i);
+    const std::uint8_t a = engine.species(i);
+    out.rotational_energy[a] += 0.5 * model_.moment_of_inertia(a) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  }
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    if (count > 0) out.rotational_temperature[a] = 2.0 * out.rotational_energy[a] / (3.0 * count);
+  }
 }
 
 void Sampler::update_vacf(const Engine& engine, double tau) {
@@ -334,6 +359,8 @@ void transfer(Archive& a, Sample& s) {
   a.field(s.kinetic_energy);
   a.field(s.temperature);
   a.field(s.mean_square_velocity);
+  a.field(s.rotational_energy);
+  a.field(s.rotational_temperature);
   a.field(s.momentum);
   a.field(s.potential_energy);
   a.field(s.temperature_ratio);
@@ -372,20 +399,25 @@ std::size_t Sampler::memory_bytes() const {
   return bytes;
 }
 
-// The mixture at the mean density of the box: in the vibrated box this is the
-// cooling rate a homogeneous gas at the measured T_a would have.
-double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts,
-                           const std::vector<double>& temperature, const std::vector<double>& restitution) {
-  // The mixture of the species that have particles, at their actual number
-  // densities: a species whose fraction rounds to no particle has no
-  // temperature and takes no part (rather than making the whole rate 0).
+namespace {
+
+// The species that have particles: a species whose fraction rounds to no
+// particle has no temperature and takes no part (rather than making the
+// whole rate 0).
+std::vector<std::size_t> present_species(const Model& model, const std::vector<std::size_t>& counts) {
   std::vector<std::size_t> present;
   for (std::size_t a = 0; a < model.species; ++a)
     if (counts[a] > 0) present.push_back(a);
-  theory::Mixture mix;
-  std::vector<double> t;
+  return present;
+}
+
+// The mixture of those species at their actual number densities, with the
+// entries of the pair matrices that concern them; false when one is at rest.
+bool present_mixture(const Model& model, const std::vector<std::size_t>& counts, const std::vector<double>& temperature,
+                     const std::vector<double>& restitution, theory::Mixture& mix, std::vector<double>& t) {
+  const std::vector<std::size_t> present = present_species(model, counts);
   for (const std::size_t a : present) {
-    if (!(temperature[a] > 0.0)) return 0.0;  // a species at rest: no rate to speak of
+    if (!(temperature[a] > 0.0)) return false;  // a species at rest: no rate to speak of
     mix.number_density.push_back(static_cast<double>(counts[a]) / model.volume());
     mix.diameter.push_back(model.diameter[a]);
     mix.mass.push_back(model.mass[a]);
@@ -393,7 +425,48 @@ double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& c
   }
   for (const std::size_t a : present)
     for (const std::size_t b : present) mix.restitution.push_back(restitution[a * model.species + b]);
+  return true;
+}
+
+std::vector<double> present_entries(const Model& model, const std::vector<std::size_t>& counts,
+                                    const std::vector<double>& values, bool matrix) {
+  std::vector<double> out;
+  const std::vector<std::size_t> present = present_species(model, counts);
+  for (const std::size_t a : present) {
+    if (!matrix) out.push_back(values[a]);
+    else
+      for (const std::size_t b : present) out.push_back(values[a * model.species + b]);
+  }
+  return out;
+}
+
+}  // namespace
+
+// The mixture at the mean density of the box: in the vibrated box this is the
+// cooling rate a homogeneous gas at the measured T_a would have.
+double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts,
+                           const std::vector<double>& temperature, const std::vector<double>& restitution) {
+  theory::Mixture mix;
+  std::vector<double> t;
+  if (!present_mixture(model, counts, temperature, restitution, mix, t)) return 0.0;
   return theory::total_cooling_rate(mix, t);
+}
+
+double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts, const Sample& sample,
+                           const std::vector<double>& restitution, const std::vector<double>& tangential,
+                           bool viscoelastic) {
+  theory::Mixture mix;
+  std::vector<double> t;
+  if (!present_mixture(model, counts, sample.temperature, restitution, mix, t)) return 0.0;
+  theory::Contacts contacts;
+  std::vector<double> t_rot;
+  if (!tangential.empty()) {
+    contacts.inertia = present_entries(model, counts, model.inertia, false);
+    contacts.tangential_restitution = present_entries(model, counts, tangential, true);
+    t_rot = present_entries(model, counts, sample.rotational_temperature, false);
+  }
+  if (viscoelastic) contacts.viscoelastic_delta = present_entries(model, counts, model.pair_delta, true);
+  return theory::energy_cooling_rate(mix, contacts, t, t_rot);
 }
 
 }  // namespace granmix

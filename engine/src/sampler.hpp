@@ -36,6 +36,7 @@ class Sampler {
   template <class Archive>
   void transfer_state(Archive& a);
   Sample measure(const Engine& engine, double tau) const;
+  void measure_rotation(const Engine& engine, Sample& out) const;
   void update_vacf(const Engine& engine, double tau);
   void accumulate_profiles(const Engine& engine, double tau);
 
@@ -81,5 +82,11 @@ class Sampler {
 // species that have particles (`counts`, per species) at their densities.
 double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts,
                            const std::vector<double>& temperature, const std::vector<double>& restitution);
+// The same for rough spheres (tangential: the pair matrix of beta; empty for
+// smooth ones) and viscoelastic restitution: the cooling rate of the
+// translational plus rotational energy (granmix/rough_theory.hpp).
+double enskog_cooling_rate(const Model& model, const std::vector<std::size_t>& counts, const Sample& sample,
+                           const std::vector<double>& restitution, const std::vector<double>& tangential,
+                           bool viscoelastic);
 
 }  // namespace granmix

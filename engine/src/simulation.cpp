@@ -43,12 +43,23 @@ Model Model::from_spec(const Spec& spec) {
     m.mass.push_back(s.mass);
     m.diameter.push_back(s.diameter);
     m.fraction.push_back(s.fraction);
+    m.inertia.push_back(s.inertia);
     m.max_diameter = std::max(m.max_diameter, s.diameter);
   }
   const std::size_t n = m.species;
   m.contact.resize(n * n);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) m.contact[a * n + b] = 0.5 * (m.diameter[a] + m.diameter[b]);
+  m.rough = is_rough(sys);
+  m.plate_tangential = sys.base.tangential_restitution.empty() ? std::vector<double>(n, -1.0)
+                                                                : sys.base.tangential_restitution;
+  m.lid_tangential = sys.lid_tangential_restitution;
+  m.viscoelastic = sys.restitution_model == RestitutionModel::viscoelastic;
+  if (m.viscoelastic) {
+    ViscoelasticDeltas deltas = viscoelastic_deltas(sys);
+    m.pair_delta = std::move(deltas.pair);
+    m.wall_delta = std::move(deltas.wall);
+  }
   // Room below z = 0 for the plate, also for amplitudes raised while running.
   m.max_amplitude = Plate::max_amplitude(m.plate_model, sys.base.amplitude);
   m.grid_bottom = Plate::lowest_surface(m.plate_model, sys.base.amplitude);
@@ -74,7 +85,7 @@ const Spec& checked(const Spec& spec) {
 
 // The version names the state layout: bump it whenever the archived fields
 // change. A checkpoint of another version is refused by name.
-constexpr char kCheckpointMagic[] = "granmix-checkpoint-v6";
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v7";
 
 class Driver {
  public:
@@ -164,6 +175,15 @@ class Driver {
     log("restitution set to " + format(matrix));
   }
 
+  void set_tangential_restitution(const std::vector<double>& matrix) {
+    const auto errors = validate_tangential_restitution(matrix, spec_.system.species.size());
+    if (!errors.empty()) throw std::invalid_argument(join_errors(errors));
+    RunParameters p = engine_.parameters();
+    p.tangential_restitution = matrix;
+    engine_.set_parameters(p);
+    log("tangential restitution set to " + format(matrix));
+  }
+
   // Plate changes take effect at the plate's next upward zero crossing, where
   // its height is 0 for any amplitude: the plate never jumps into a particle.
   void set_plate(double amplitude, double frequency) {
@@ -203,10 +223,12 @@ class Driver {
     s.position.resize(3 * n);
     s.velocity.resize(3 * n);
     s.species.resize(n);
+    s.angular_velocity.resize(engine_.rotating() ? 3 * n : 0);
     for (std::uint32_t slot = 0; slot < n; ++slot) {
       const std::uint32_t i = engine_.id(slot);  // in the order of the initial state
       engine_.state_at(slot, engine_.now(), &s.position[3 * i], &s.velocity[3 * i]);
       s.species[i] = engine_.species(slot);
+      if (engine_.rotating()) std::copy_n(engine_.angular_velocity(slot), 3, &s.angular_velocity[3 * i]);
     }
     s.plate_height = engine_.plate().surface(engine_.now());
     s.plate_velocity = engine_.plate().velocity(engine_.now());
@@ -291,6 +313,7 @@ class Driver {
       a.field(s.box);
       a.field(s.position);
       a.field(s.velocity);
+      a.field(s.angular_velocity);
       a.field(s.species);
       a.field(s.plate_height);
       a.field(s.plate_velocity);
@@ -358,6 +381,9 @@ std::uint64_t Simulation::advance(double tau_target, std::uint64_t budget) {
   return driver_->advance(tau_target + spec().run.relax_time, budget);
 }
 void Simulation::set_restitution(const std::vector<double>& matrix) { driver_->set_restitution(matrix); }
+void Simulation::set_tangential_restitution(const std::vector<double>& matrix) {
+  driver_->set_tangential_restitution(matrix);
+}
 void Simulation::set_plate(double amplitude, double frequency) { driver_->set_plate(amplitude, frequency); }
 const std::vector<Simulation::ParameterChange>& Simulation::parameter_log() const { return driver_->parameter_log(); }
 Snapshot Simulation::snapshot() const { return driver_->snapshot(tau()); }
@@ -380,6 +406,17 @@ double Simulation::kinetic_energy() const {
   }
   return e;
 }
+double Simulation::rotational_energy() const {
+  double e = 0.0;
+  const Engine& eng = driver_->engine();
+  if (!eng.rotating()) return e;
+  for (std::uint32_t i = 0; i < eng.size(); ++i) {
+    const double* w = eng.angular_velocity(i);
+    e += 0.5 * eng.model().moment_of_inertia(eng.species(i)) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  }
+  return e;
+}
+bool Simulation::rotating() const { return driver_->engine().rotating(); }
 double Simulation::min_gap() const { return driver_->engine().min_gap(); }
 double Simulation::min_plate_gap() const { return driver_->engine().min_plate_gap(); }
 std::size_t Simulation::memory_bytes() const { return driver_->memory_bytes(); }

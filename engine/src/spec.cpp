@@ -91,6 +91,45 @@ std::vector<double> restitution_from_like(const std::vector<double>& like) {
   return m;
 }
 
+std::vector<double> tangential_matrix(const SystemSpec& sys) {
+  if (!sys.tangential_restitution.empty()) return sys.tangential_restitution;
+  const std::size_t n = sys.species.size();
+  return std::vector<double>(n * n, -1.0);
+}
+
+bool is_rough(const SystemSpec& sys) {
+  auto rough = [](double beta) { return beta != -1.0; };
+  return std::any_of(sys.tangential_restitution.begin(), sys.tangential_restitution.end(), rough) ||
+         std::any_of(sys.base.tangential_restitution.begin(), sys.base.tangential_restitution.end(), rough) ||
+         rough(sys.lid_tangential_restitution);
+}
+
+// delta = A kappa^(2/5), kappa = (3/2)^(3/2) Y sqrt(R_eff) / (m_eff (1 - nu^2))
+// (engine/src/viscoelastic.hpp): for one material (Y, nu, A) it goes as
+// R_eff^(1/5) / m_eff^(2/5). The spec's delta is that of two spheres of the
+// first species (R_eff = sigma_A / 4, m_eff = m_A / 2); a wall is a flat,
+// infinitely heavy body of the same material (R_eff = sigma_a / 2, m_eff = m_a).
+ViscoelasticDeltas viscoelastic_deltas(const SystemSpec& sys) {
+  const std::size_t n = sys.species.size();
+  ViscoelasticDeltas out;
+  if (n == 0) return out;
+  const SpeciesSpec& ref = sys.species.front();
+  auto delta = [&](double r_eff, double m_eff) {
+    return sys.viscoelastic_delta * std::pow(r_eff / (0.25 * ref.diameter), 0.2) * std::pow(0.5 * ref.mass / m_eff, 0.4);
+  };
+  out.pair.assign(n * n, 0.0);
+  out.wall.assign(n, 0.0);
+  for (std::size_t a = 0; a < n; ++a) {
+    const double ra = 0.5 * sys.species[a].diameter, ma = sys.species[a].mass;
+    out.wall[a] = delta(ra, ma);
+    for (std::size_t b = 0; b < n; ++b) {
+      const double rb = 0.5 * sys.species[b].diameter, mb = sys.species[b].mass;
+      out.pair[a * n + b] = delta(ra * rb / (ra + rb), ma * mb / (ma + mb));
+    }
+  }
+  return out;
+}
+
 std::vector<std::size_t> species_counts(std::size_t particles, const std::vector<double>& fractions) {
   const std::size_t species = fractions.size();
   std::vector<std::size_t> counts(species, 0);
@@ -125,6 +164,9 @@ using Errors = std::vector<std::string>;
 bool restitution_ok(double e) { return std::isfinite(e) && e > 0.0 && e <= 1.0; }
 
 bool diameter_ok(double d) { return std::isfinite(d) && d > 0.0; }
+
+// A tangential restitution coefficient: in [-1, 1].
+bool tangential_ok(double beta) { return std::isfinite(beta) && beta >= -1.0 && beta <= 1.0; }
 
 const char* const kAxis[3] = {"x", "y", "z"};
 
@@ -192,6 +234,9 @@ bool check_one_species(const SpeciesSpec& sp, std::size_t a, std::set<std::strin
     err.push_back(f + ".diameter must be positive (got " + num(sp.diameter) + ")");
     usable = false;
   }
+  if (!(std::isfinite(sp.inertia) && sp.inertia > 0.0 && sp.inertia <= 2.0 / 3.0))
+    err.push_back(f + ".inertia must be in (0, 2/3] (I = inertia m (sigma/2)^2; 0.4 is a solid sphere) (got " +
+                  num(sp.inertia) + ")");
   if (!(std::isfinite(sp.fraction) && sp.fraction > 0.0 && sp.fraction <= 1.0)) {
     err.push_back(f + ".fraction must be in (0, 1] (got " + num(sp.fraction) + ")");
     ok.fractions_finite = ok.fractions_finite && std::isfinite(sp.fraction);
@@ -279,23 +324,44 @@ void check_box_edges(const SystemSpec& sys, Errors& err, const Checked& ok) {
   check_cell_count(sys, edges, d_max, err);
 }
 
-void check_restitution_entries(const std::vector<double>& m, std::size_t S, Errors& err) {
+// A pair matrix's entries: each in range, and the matrix symmetric. `key`
+// names it, `range` says what its entries must be ("(0, 1]").
+using EntryOk = bool (*)(double);
+void check_matrix_entries(const std::vector<double>& m, std::size_t S, const std::string& key, EntryOk ok,
+                          const std::string& range, Errors& err) {
   // The upper triangle; the lower one only where it differs (asymmetric).
   for (std::size_t i = 0; i < S; ++i)
     for (std::size_t j = 0; j < S; ++j) {
       const double e = m[i * S + j];
       if (i > j && (e == m[j * S + i] || (std::isnan(e) && std::isnan(m[j * S + i])))) continue;
-      if (!restitution_ok(e))
-        err.push_back("collisions.restitution[" + std::to_string(i) + "][" + std::to_string(j) +
-                      "] must be in (0, 1] (got " + num(e) + ")");
+      if (!ok(e))
+        err.push_back(key + "[" + std::to_string(i) + "][" + std::to_string(j) + "] must be in " + range + " (got " +
+                      num(e) + ")");
     }
   for (std::size_t i = 0; i < S; ++i)
     for (std::size_t j = i + 1; j < S; ++j) {
       const double a = m[i * S + j], b = m[j * S + i];
       if (a != b && !(std::isnan(a) && std::isnan(b)))
-        err.push_back("collisions.restitution must be symmetric: [" + std::to_string(i) + "][" + std::to_string(j) +
-                      "] = " + num(a) + " but [" + std::to_string(j) + "][" + std::to_string(i) + "] = " + num(b));
+        err.push_back(key + " must be symmetric: [" + std::to_string(i) + "][" + std::to_string(j) + "] = " + num(a) +
+                      " but [" + std::to_string(j) + "][" + std::to_string(i) + "] = " + num(b));
     }
+}
+
+// A pair matrix of the right size, with entries that pass `ok`; one value for
+// every pair (the config's `restitution = 1.2`) is reported once.
+Errors check_pair_matrix(const std::vector<double>& matrix, std::size_t S, const std::string& key, EntryOk ok,
+                         const std::string& range) {
+  Errors err;
+  if (matrix.size() != S * S) {
+    err.push_back(key + " must be a " + std::to_string(S) + " x " + std::to_string(S) + " matrix for " +
+                  std::to_string(S) + " species (got " + std::to_string(matrix.size()) + " entries)");
+  } else if (S > 0 && !ok(matrix[0]) &&
+             std::all_of(matrix.begin(), matrix.end(), [&](double e) { return e == matrix[0]; })) {
+    err.push_back(key + " must be in " + range + " (got " + num(matrix[0]) + ")");
+  } else {
+    check_matrix_entries(matrix, S, key, ok, range, err);
+  }
+  return err;
 }
 
 void check_base_and_lid(const SystemSpec& sys, Errors& err) {
@@ -314,6 +380,21 @@ void check_base_and_lid(const SystemSpec& sys, Errors& err) {
                     num(base.restitution[a]) + ")");
   if (!restitution_ok(sys.lid_restitution))
     err.push_back("lid.restitution must be in (0, 1] (got " + num(sys.lid_restitution) + ")");
+  const std::vector<double>& beta = base.tangential_restitution;
+  if (!beta.empty() && beta.size() != S)
+    err.push_back("base.tangential_restitution must have one value per species (" + std::to_string(S) + "), got " +
+                  std::to_string(beta.size()));
+  for (std::size_t a = 0; a < beta.size(); ++a)
+    if (!tangential_ok(beta[a]))
+      err.push_back("base.tangential_restitution[" + std::to_string(a) + "] must be in [-1, 1] (got " + num(beta[a]) +
+                    ")");
+  if (!tangential_ok(sys.lid_tangential_restitution))
+    err.push_back("lid.tangential_restitution must be in [-1, 1] (got " + num(sys.lid_tangential_restitution) + ")");
+}
+
+void check_restitution_model(const SystemSpec& sys, Errors& err) {
+  if (!(std::isfinite(sys.viscoelastic_delta) && sys.viscoelastic_delta >= 0.0))
+    err.push_back("collisions.viscoelastic_delta must be zero or positive (got " + num(sys.viscoelastic_delta) + ")");
 }
 
 void check_sample_interval(const RunSpec& run, bool time_ok, Errors& err) {
@@ -408,19 +489,11 @@ void check_profiles(const RunSpec& run, Errors& err) {
 }  // namespace
 
 std::vector<std::string> validate_restitution(const std::vector<double>& matrix, std::size_t species) {
-  Errors err;
-  const std::size_t S = species;
-  if (matrix.size() != S * S) {
-    err.push_back("collisions.restitution must be a " + std::to_string(S) + " x " + std::to_string(S) + " matrix for " +
-                  std::to_string(S) + " species (got " + std::to_string(matrix.size()) + " entries)");
-  } else if (S > 0 && !restitution_ok(matrix[0]) &&
-             std::all_of(matrix.begin(), matrix.end(), [&](double e) { return e == matrix[0]; })) {
-    // One value for every pair (the config's `restitution = 1.2`): say it once.
-    err.push_back("collisions.restitution must be in (0, 1] (got " + num(matrix[0]) + ")");
-  } else {
-    check_restitution_entries(matrix, S, err);
-  }
-  return err;
+  return check_pair_matrix(matrix, species, "collisions.restitution", restitution_ok, "(0, 1]");
+}
+
+std::vector<std::string> validate_tangential_restitution(const std::vector<double>& matrix, std::size_t species) {
+  return check_pair_matrix(matrix, species, "collisions.tangential_restitution", tangential_ok, "[-1, 1]");
 }
 
 std::vector<std::string> validate(const Spec& spec) {
@@ -433,6 +506,10 @@ std::vector<std::string> validate(const Spec& spec) {
   check_species(sys, err, ok);
   check_box_edges(sys, err, ok);
   for (std::string& e : validate_restitution(sys.restitution, sys.species.size())) err.push_back(std::move(e));
+  if (!sys.tangential_restitution.empty())
+    for (std::string& e : validate_tangential_restitution(sys.tangential_restitution, sys.species.size()))
+      err.push_back(std::move(e));
+  check_restitution_model(sys, err);
   if (!(std::isfinite(sys.tc) && sys.tc >= 0.0))
     err.push_back("collisions.tc must be zero (off) or positive (got " + num(sys.tc) + ")");
   check_base_and_lid(sys, err);

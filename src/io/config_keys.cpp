@@ -235,14 +235,16 @@ Key numbers(Names names, At at) {
 
 // ---- the two restitution keys -----------------------------------------------------
 
-// collisions.restitution: one number for every pair, like-pair values (unlike
-// pairs the mean), or the full S x S matrix.
-void read_pair_restitution(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
-                           std::size_t) {
+// collisions.restitution and collisions.tangential_restitution: one number
+// for every pair, like-pair values (unlike pairs the mean), or the full S x S
+// matrix, read into `member` of the system.
+void read_pair_matrix(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                      std::vector<double> SystemSpec::*member) {
   SystemSpec& sys = spec.system;
   const std::size_t S = sys.species.size();
+  std::vector<double>& target = sys.*member;
   if (v.is_number()) {
-    if (auto e = in.number(v, p)) sys.restitution.assign(S * S, *e);
+    if (auto e = in.number(v, p)) target.assign(S * S, *e);
     return;
   }
   const toml::array* a = v.as_array();
@@ -257,7 +259,7 @@ void read_pair_restitution(const ValueReader& in, const toml::node& v, const std
         in.error(p, p + " has " + std::to_string(like->size()) + " like-pair values but there are " +
                         std::to_string(S) + " species (give one per species, a single number, or a full matrix)");
       else
-        sys.restitution = restitution_from_like(*like);
+        target = restitution_from_like(*like);
     }
     return;
   }
@@ -278,35 +280,85 @@ void read_pair_restitution(const ValueReader& in, const toml::node& v, const std
     else
       ok = false;
   }
-  if (ok) sys.restitution = m;
+  if (ok) target = m;
+}
+
+void read_pair_restitution(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                           std::size_t) {
+  read_pair_matrix(in, v, p, spec, &SystemSpec::restitution);
 }
 
 // The matrix as rows (a spec whose matrix does not fit its species, which
 // validate() refuses, is written as the flat list it holds).
-void write_pair_restitution(const Spec& spec, std::size_t, toml::table& out) {
-  const SystemSpec& sys = spec.system;
-  const std::size_t S = sys.species.size();
-  if (sys.restitution.size() != S * S) {
-    out.insert_or_assign("restitution", as_array(sys.restitution));
-    return;
-  }
+toml::array matrix_rows(const std::vector<double>& matrix, std::size_t S) {
+  if (matrix.size() != S * S) return as_array(matrix);
   toml::array rows;
   for (std::size_t i = 0; i < S; ++i)
-    rows.push_back(as_array({sys.restitution.begin() + static_cast<std::ptrdiff_t>(i * S),
-                             sys.restitution.begin() + static_cast<std::ptrdiff_t>((i + 1) * S)}));
-  out.insert_or_assign("restitution", std::move(rows));
+    rows.push_back(as_array({matrix.begin() + static_cast<std::ptrdiff_t>(i * S),
+                             matrix.begin() + static_cast<std::ptrdiff_t>((i + 1) * S)}));
+  return rows;
+}
+
+void write_pair_restitution(const Spec& spec, std::size_t, toml::table& out) {
+  out.insert_or_assign("restitution", matrix_rows(spec.system.restitution, spec.system.species.size()));
+}
+
+// One value for every entry (or none given, for -1) is written as that number.
+template <class Write>
+void write_one_or_all(const std::vector<double>& values, double none, Write&& write_all, const char* name,
+                      toml::table& out) {
+  if (values.empty() || std::all_of(values.begin(), values.end(), [&](double x) { return x == values.front(); }))
+    out.insert_or_assign(name, values.empty() ? none : values.front());
+  else
+    write_all();
+}
+
+void read_tangential_restitution(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                                 std::size_t) {
+  read_pair_matrix(in, v, p, spec, &SystemSpec::tangential_restitution);
+}
+
+void write_tangential_restitution(const Spec& spec, std::size_t, toml::table& out) {
+  const SystemSpec& sys = spec.system;
+  write_one_or_all(sys.tangential_restitution, -1.0, [&] {
+    out.insert_or_assign("tangential_restitution", matrix_rows(sys.tangential_restitution, sys.species.size()));
+  }, "tangential_restitution", out);
 }
 
 // base.restitution: one number for every species, or one per species; left
 // out, each species meets the plate with its like-pair restitution.
-void read_plate_restitution(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
-                            std::size_t) {
-  std::vector<double>& e = spec.system.base.restitution;
+// A per-species plate value: one number for every species, or one each.
+void read_per_species(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                      std::vector<double>& e) {
   if (v.is_number()) {
     if (auto x = in.number(v, p)) e.assign(spec.system.species.size(), *x);
   } else if (auto x = in.number_array(v, p)) {
     e = *x;
   }
+}
+
+void read_plate_restitution(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                            std::size_t) {
+  read_per_species(in, v, p, spec, spec.system.base.restitution);
+}
+
+// base.tangential_restitution: one number or one per species; left out, -1.
+void read_plate_tangential(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec,
+                           std::size_t) {
+  read_per_species(in, v, p, spec, spec.system.base.tangential_restitution);
+}
+
+void write_plate_tangential(const Spec& spec, std::size_t, toml::table& out) {
+  const std::vector<double>& beta = spec.system.base.tangential_restitution;
+  write_one_or_all(beta, -1.0, [&] { out.insert_or_assign("tangential_restitution", as_array(beta)); },
+                   "tangential_restitution", out);
+}
+
+// With the viscoelastic model the constant coefficients are not used.
+std::string constant_restitution_note(const Spec& spec) {
+  return spec.system.restitution_model == RestitutionModel::viscoelastic
+             ? "unused: collisions.restitution_model = \"viscoelastic\""
+             : "";
 }
 
 void write_plate_restitution(const Spec& spec, std::size_t, toml::table& out) {
@@ -315,6 +367,7 @@ void write_plate_restitution(const Spec& spec, std::size_t, toml::table& out) {
 
 std::string plate_restitution_note(const Spec& spec) {
   const SystemSpec& sys = spec.system;
+  if (const std::string unused = constant_restitution_note(spec); !unused.empty()) return unused;
   if (!sys.base.restitution.empty()) return "";
   std::string note = "restitution omitted: e_w = e_aa for each species";
   const std::size_t S = sys.species.size();
@@ -371,10 +424,24 @@ const std::vector<Key>& keys() {
       number({"species", "diameter", "sigma", "diameter"}, in_species(&Sp::diameter)),
       number({"species", "fraction", "", "number fraction N_a / N (for every species or for none: equal)"},
              in_species(&Sp::fraction)),
+      number({"species", "inertia", "", "q of the moment of inertia I = q m (sigma/2)^2, in (0, 2/3]; 0.4 solid"},
+             in_species(&Sp::inertia)),
 
-      custom({"collisions", "restitution", "",
-              "e in (0, 1]: one number, like-pair values (unlike pairs the mean) or the full matrix"},
-             read_pair_restitution, write_pair_restitution),
+      with_note(custom({"collisions", "restitution", "",
+                        "e in (0, 1]: one number, like-pair values (unlike pairs the mean) or the full matrix"},
+                       read_pair_restitution, write_pair_restitution),
+                constant_restitution_note),
+      custom({"collisions", "tangential_restitution", "",
+              "beta in [-1, 1] of rough spheres (-1 smooth, +1 perfectly rough), in the forms of restitution"},
+             read_tangential_restitution, write_tangential_restitution),
+      choice<RestitutionModel>(
+          {"collisions", "restitution_model", "",
+           "\"constant\" e, or \"viscoelastic\": e(g_n) from the impact speed, for every contact"},
+          {{"constant", RestitutionModel::constant}, {"viscoelastic", RestitutionModel::viscoelastic}},
+          in_spec(&S::system, &Sys::restitution_model)),
+      number({"collisions", "viscoelastic_delta", "velocity^(-1/5)",
+              "delta of e = 1 - C1 delta g_n^(1/5) + C2 delta^2 g_n^(2/5) for two spheres of the first species"},
+             in_spec(&S::system, &Sys::viscoelastic_delta)),
       number({"collisions", "tc", "time", "TC model: a collision is elastic when a partner collided less than tc ago; 0 = off"},
              in_spec(&S::system, &Sys::tc)),
 
@@ -390,9 +457,14 @@ const std::vector<Key>& keys() {
                           {"velocity-kick", PlateModel::velocity_kick},
                           {"velocity_kick", PlateModel::velocity_kick}},
                          in_spec(&S::system, &Sys::base, &PlateSpec::model)),
+      custom({"base", "tangential_restitution", "", "plate beta of rough spheres: a number or one per species; -1 smooth"},
+             read_plate_tangential, write_plate_tangential),
 
-      number({"lid", "restitution", "", "restitution of the top wall (1 = elastic)"},
-             in_spec(&S::system, &Sys::lid_restitution)),
+      with_note(number({"lid", "restitution", "", "restitution of the top wall (1 = elastic)"},
+                       in_spec(&S::system, &Sys::lid_restitution)),
+                constant_restitution_note),
+      number({"lid", "tangential_restitution", "", "lid beta of rough spheres in [-1, 1]; -1 smooth"},
+             in_spec(&S::system, &Sys::lid_tangential_restitution)),
 
       whole({"run", "seed", "", "random seed; the same config and seed give the same run"}, "zero or positive",
             in_spec(&S::run, &R::seed)),

@@ -38,12 +38,17 @@ struct Sample {
   std::vector<double> kinetic_energy;   // per species, sum of m v^2 / 2
   std::vector<double> temperature;      // per species, T_a = m_a <v^2>_a / 3
   std::vector<double> mean_square_velocity;  // per species, <v^2>_a / 3 (the paper's T)
+  // Rough spheres only (empty for smooth ones): per species, sum of I w^2 / 2
+  // and the rotational temperature T_rot,a = I_a <w^2>_a / 3.
+  std::vector<double> rotational_energy;
+  std::vector<double> rotational_temperature;
   std::array<double, 3> momentum{};     // total
   double potential_energy = 0.0;        // sum m g z (0 without gravity)
   double temperature_ratio = std::numeric_limits<double>::quiet_NaN();  // T_0 / T_1 (first two species);
                                         // NaN with one species, when a species is empty, or T_1 = 0
   // Collisional cooling rate measured from the energy dissipated in pair
-  // collisions since the previous sample: zeta = (dE_diss/dt) / (3/2 N T).
+  // collisions since the previous sample: zeta = (dE_diss/dt) / E, E the
+  // kinetic energy (with rough spheres, translational plus rotational).
   double cooling_rate = 0.0;
   // Enskog cooling rate of the mixture at the current T_a (Garzo & Dufty,
   // PRE 60, 5706 (1999), Maxwellian approximation, Carnahan-Starling/
@@ -54,11 +59,25 @@ struct Sample {
   double plate_height = 0.0;
   double plate_velocity = 0.0;
 
-  // Sum over the species of kinetic_energy.
+  // Sum over the species of kinetic_energy (translational).
   double total_kinetic_energy() const {
     double e = 0.0;
     for (double k : kinetic_energy) e += k;
     return e;
+  }
+  // Sum over the species of rotational_energy (0 for smooth spheres).
+  double total_rotational_energy() const {
+    double e = 0.0;
+    for (double k : rotational_energy) e += k;
+    return e;
+  }
+  // Translational plus rotational kinetic energy: what the energy balance
+  // and the collisional cooling rate count.
+  double total_energy_of_motion() const { return total_kinetic_energy() + total_rotational_energy(); }
+  // T_rot,a / T_a of species a: NaN without rotation or when T_a = 0.
+  double rotation_ratio(std::size_t a) const {
+    if (a >= rotational_temperature.size() || !(temperature[a] > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    return rotational_temperature[a] / temperature[a];
   }
 };
 

@@ -14,6 +14,7 @@ namespace granmix {
 struct RunParameters {
   std::vector<double> restitution;        // [a * S + b], pair collisions of the inelastic phase
   std::vector<double> plate_restitution;  // [a], particle-plate contacts
+  std::vector<double> tangential_restitution;  // [a * S + b], pair collisions of rough spheres
   double plate_amplitude = 0.0;           // A of z_b = A sin(2 pi f tau)
   double plate_frequency = 0.0;           // f
 };

@@ -46,6 +46,7 @@ struct Snapshot {
   std::array<double, 3> box{};          // Lx, Ly, Lz
   std::vector<double> position;         // [i * 3 + d]
   std::vector<double> velocity;         // [i * 3 + d]
+  std::vector<double> angular_velocity; // [i * 3 + d]; empty unless the spheres are rough
   std::vector<std::uint8_t> species;    // [i]
   double plate_height = 0.0;
   double plate_velocity = 0.0;
@@ -91,6 +92,9 @@ class Simulation {
 
   // Steering between batches (the viewer). Recorded in the parameter log.
   void set_restitution(const std::vector<double>& matrix);
+  // The tangential restitution matrix of pair collisions (S x S, entries in
+  // [-1, 1]). Smooth spheres made rough this way start without spin.
+  void set_tangential_restitution(const std::vector<double>& matrix);
   void set_plate(double amplitude, double frequency);
   struct ParameterChange {
     double tau;
@@ -114,8 +118,12 @@ class Simulation {
   // samples, where vacf() is in proportion to the configured run.
   std::vector<VacfPoint> vacf_changes(std::size_t first_sample) const;
 
-  // Total kinetic energy now (all species).
+  // Total translational kinetic energy now (all species).
   double kinetic_energy() const;
+  // Total rotational kinetic energy now (0 for smooth spheres).
+  double rotational_energy() const;
+  // Whether the particles carry angular velocities (rough spheres).
+  bool rotating() const;
   // Smallest centre distance minus contact distance over all pairs that share
   // a cell neighbourhood (negative means overlap). For tests.
   double min_gap() const;

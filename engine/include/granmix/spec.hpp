@@ -35,7 +35,19 @@ struct SpeciesSpec {
   double mass = 1.0;
   double diameter = 1.0;
   double fraction = 1.0;  // number fraction; all fractions sum to 1
+  // Moment of inertia I = inertia * mass * (diameter / 2)^2, in (0, 2/3]:
+  // 2/5 for a solid sphere, 2/3 for a thin shell. Used by rough spheres only.
+  double inertia = 0.4;
 };
+
+// How the normal restitution of a contact is found.
+//  constant:     the configured coefficient (collisions.restitution,
+//                base.restitution, lid.restitution).
+//  viscoelastic: e(g_n) of viscoelastic spheres from the impact speed g_n
+//                and the material constant viscoelastic_delta, for every
+//                contact (pairs, plate, lid); the constant coefficients are
+//                then unused (engine/src/viscoelastic.hpp, docs/model.md).
+enum class RestitutionModel { constant, viscoelastic };
 
 struct PlateSpec {
   double amplitude = 0.1;  // A
@@ -44,6 +56,9 @@ struct PlateSpec {
   // species a (the paper's choice: "chosen to match the particle-particle CoR").
   std::vector<double> restitution;
   PlateModel model = PlateModel::moving;
+  // Tangential restitution of particle-plate contacts per species, in
+  // [-1, 1]; empty means -1 (smooth) for every species.
+  std::vector<double> tangential_restitution;
 };
 
 struct SystemSpec {
@@ -55,12 +70,23 @@ struct SystemSpec {
   std::vector<SpeciesSpec> species;           // at least one
   // Full S x S restitution matrix, row-major, symmetric, entries in (0, 1].
   std::vector<double> restitution;
+  // Tangential restitution of rough spheres, S x S like `restitution`,
+  // entries in [-1, 1]: -1 smooth (no tangential impulse, the spheres never
+  // spin), +1 perfectly rough. Empty means -1 for every pair.
+  std::vector<double> tangential_restitution;
+  RestitutionModel restitution_model = RestitutionModel::constant;
+  // delta of the viscoelastic e(g_n) = 1 - C1 delta g_n^(1/5) + C2 delta^2 g_n^(2/5) - ...
+  // for two spheres of the first species, in (velocity unit)^(-1/5), >= 0;
+  // other pairs and the walls follow from their masses and radii
+  // (viscoelastic_deltas below, docs/model.md).
+  double viscoelastic_delta = 0.0;
   // TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): a pair
   // collision is elastic when either partner collided less than tc ago.
   // 0 disables it.
   double tc = 1e-5;
   PlateSpec base;
   double lid_restitution = 1.0;
+  double lid_tangential_restitution = -1.0;  // rough spheres at the lid; -1: smooth
   // Cell size in units of the largest diameter; 0 lets the engine choose.
   double cell_size = 0.0;
 };
@@ -93,6 +119,23 @@ Spec default_binary_spec();
 // (the paper's rule for unlike pairs).
 std::vector<double> restitution_from_like(const std::vector<double>& like);
 
+// The full S x S tangential restitution matrix of a system: its own, or -1
+// (smooth) for every pair when it gives none.
+std::vector<double> tangential_matrix(const SystemSpec& sys);
+
+// True when any contact has a tangential restitution other than -1: the
+// spheres can spin.
+bool is_rough(const SystemSpec& sys);
+
+// The viscoelastic delta of each contact (collisions.viscoelastic_delta is
+// that of two spheres of the first species; one material throughout):
+// pair[a * S + b] for pair collisions, wall[a] for the plate and the lid.
+struct ViscoelasticDeltas {
+  std::vector<double> pair;
+  std::vector<double> wall;
+};
+ViscoelasticDeltas viscoelastic_deltas(const SystemSpec& sys);
+
 // The shortest text that reads back as the same double ("0.9", "1e-05",
 // "nan", "inf"): for messages that quote a value and for written configs.
 std::string shortest_text(double x);
@@ -104,6 +147,7 @@ std::vector<std::string> validate(const Spec& spec);
 // The problems of a pair restitution matrix for `species` species (its part
 // of validate(), also asked of a matrix steered in while a run runs).
 std::vector<std::string> validate_restitution(const std::vector<double>& matrix, std::size_t species);
+std::vector<std::string> validate_tangential_restitution(const std::vector<double>& matrix, std::size_t species);
 
 // Particles of each species: round(fraction x N) for all but the last, which
 // takes the rest (for a system that validate() accepts). A tiny fraction can
