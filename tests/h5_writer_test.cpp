@@ -507,6 +507,45 @@ TEST_F(H5WriterTest, AtomicFileRemovesTemporaryUnlessCommitted) {
   EXPECT_THROW(g.commit(), OutputError);
 }
 
+// Rough spheres: the rotational observables and the angular velocities of
+// the snapshots, written from a real run and read back.
+TEST_F(H5WriterTest, RoughSpheresWriteTheirRotationAndReadItBack) {
+  Config cfg = load_config_string(
+      "[system]\nparticles = 300\nboundary = \"periodic\"\n[collisions]\ntangential_restitution = 0.4\n"
+      "[run]\nrelax_time = 1\ntime = 4\nsnapshot_interval = 2\n[vacf]\nwaiting_times = [0]\n");
+  Simulation sim(cfg.spec);
+  sim.advance_to(1e9);
+  const fs::path out = dir_ / "rough.h5";
+  write_run(out, make_run_output(sim, cfg.resolved_toml, 1.0));
+  const Series t_rot = read_series(out, "rotational_temperature");
+  const Series ratio = read_series(out, "rotational_temperature_ratio");
+  const Series e_rot = read_series(out, "rotational_energy_total");
+  const std::size_t n = sim.samples().size();
+  ASSERT_EQ(t_rot.shape, (std::vector<std::size_t>{n, 2}));
+  ASSERT_EQ(ratio.shape, (std::vector<std::size_t>{n, 2}));
+  const Sample& last = sim.samples().back();
+  EXPECT_EQ(t_rot.at(n - 1, 1), last.rotational_temperature[1]);
+  EXPECT_EQ(ratio.at(n - 1, 0), last.rotational_temperature[0] / last.temperature[0]);
+  EXPECT_EQ(e_rot.at(n - 1), last.total_rotational_energy());
+  const RunOutput back = read_run(out);
+  ASSERT_EQ(back.snapshots.size(), sim.stored_snapshots().size());
+  EXPECT_EQ(back.snapshots.back().angular_velocity, sim.stored_snapshots().back().angular_velocity);
+  EXPECT_EQ(back.samples.back().rotational_temperature, last.rotational_temperature);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(dims_of(f, "/particles/all/angular_velocity/value"), (std::vector<hsize_t>{3, 300, 3}));
+  EXPECT_EQ(dims_of(f, "/granmix/tangential_restitution"), (std::vector<hsize_t>{2, 2}));
+  H5Fclose(f);
+}
+
+TEST_F(H5WriterTest, SmoothSpheresWriteNoRotation) {
+  const fs::path out = dir_ / "run.h5";
+  write_run(out, synthetic_run());
+  const std::vector<std::string> names = list_series(out);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "rotational_temperature"), 0);
+  EXPECT_TRUE(read_run(out).snapshots.front().angular_velocity.empty());
+}
+
 // A pid that no process has now: a child that has exited and been reaped.
 pid_t pid_of_a_finished_process() {
   const pid_t child = ::fork();

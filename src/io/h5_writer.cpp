@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <type_traits>
 
@@ -36,6 +37,12 @@ constexpr SpeciesSeries kSpeciesSeries[] = {
     {"kinetic_energy", &Sample::kinetic_energy},
     {"temperature", &Sample::temperature},
     {"mean_square_velocity", &Sample::mean_square_velocity},
+};
+// Rough spheres' series that read_run reads back (the writer also writes
+// rotational_energy_total and rotational_temperature_ratio, derived from these).
+constexpr SpeciesSeries kRotationSeries[] = {
+    {"rotational_energy", &Sample::rotational_energy},
+    {"rotational_temperature", &Sample::rotational_temperature},
 };
 
 struct SampleValue {  // /observables/<name>, [n]
@@ -231,6 +238,37 @@ class RunWriter {
       element(obs, P, "collisions_by_pair", {S * S}, v, time, &shared);
     }
     for (const CounterSum& x : kCounterSums) scalar(x.name, [&](const Sample& s) { return s.counters.*x.member; });
+    if (rotating()) write_rotation(obs, time, shared);
+  }
+
+  // Rough spheres: the rotational energy and temperature per species and
+  // their ratio to the translational temperature. Samples taken before
+  // smooth spheres were made rough (steering) have no spin: zero.
+  bool rotating() const {
+    return std::any_of(r_.samples.begin(), r_.samples.end(),
+                       [](const Sample& s) { return !s.rotational_energy.empty(); });
+  }
+  void write_rotation(hid_t obs, const std::vector<double>& time, std::string& shared) {
+    const std::string P = "/observables";
+    const std::size_t S = S_;
+    auto per_species = [&](const char* name, auto get) {
+      auto v = gather<double>(name, S, [&](const Sample& s, std::vector<double>& o) {
+        for (std::size_t a = 0; a < S; ++a) o.push_back(get(s, a));
+      });
+      element(obs, P, name, {S}, v, time, &shared);
+    };
+    auto at = [](const std::vector<double>& v, std::size_t a) { return a < v.size() ? v[a] : 0.0; };
+    per_species("rotational_energy", [&](const Sample& s, std::size_t a) { return at(s.rotational_energy, a); });
+    auto total = gather<double>("rotational_energy_total", 1, [](const Sample& s, std::vector<double>& o) {
+      o.push_back(s.total_rotational_energy());
+    });
+    element(obs, P, "rotational_energy_total", {}, total, time, &shared);
+    per_species("rotational_temperature",
+                [&](const Sample& s, std::size_t a) { return at(s.rotational_temperature, a); });
+    per_species("rotational_temperature_ratio", [&](const Sample& s, std::size_t a) {
+      return s.temperature[a] > 0.0 ? at(s.rotational_temperature, a) / s.temperature[a]
+                                    : std::numeric_limits<double>::quiet_NaN();
+    });
   }
 
   void write_vacf() {
@@ -322,8 +360,9 @@ class RunWriter {
     // Frame by frame: no copy of all the snapshots at once.
     std::string shared;
     const std::string P = "/particles/all";
-    auto frames = [&](const std::string& name, std::vector<hsize_t> dims, auto member) {
-      using T = typename std::decay_t<decltype(snaps.front().*member)>::value_type;
+    auto frames_of = [&](const std::vector<Snapshot>& list, const std::string& name, std::vector<hsize_t> dims,
+                         auto member) {
+      using T = typename std::decay_t<decltype(list.front().*member)>::value_type;
       Handle g = group_create(all, name);
       if (shared.empty()) {
         std::vector<std::int64_t> step(F);
@@ -337,13 +376,26 @@ class RunWriter {
       dims.insert(dims.begin(), F);
       Handle ds = create_dataset<T>(g, "value", dims, true);
       for (std::size_t f = 0; f < F; ++f) {
-        const auto& v = snaps[f].*member;
+        const auto& v = list[f].*member;
         write_rows<T>(ds, P + "/" + name + "/value", f, v.data(), v.size());
       }
+    };
+    auto frames = [&](const std::string& name, std::vector<hsize_t> dims, auto member) {
+      frames_of(snaps, name, std::move(dims), member);
     };
     frames("position", {N, 3}, &Snapshot::position);
     frames("velocity", {N, 3}, &Snapshot::velocity);
     frames("species", {N}, &Snapshot::species);
+    auto spinning = [&](const Snapshot& s) { return s.angular_velocity.size() == 3 * N; };
+    if (std::all_of(snaps.begin(), snaps.end(), spinning)) {
+      frames("angular_velocity", {N, 3}, &Snapshot::angular_velocity);
+    } else if (std::any_of(snaps.begin(), snaps.end(), spinning)) {
+      // frames from before smooth spheres were made rough: at rest
+      std::vector<Snapshot> spins(F);
+      for (std::size_t f = 0; f < F; ++f)
+        spins[f].angular_velocity = spinning(snaps[f]) ? snaps[f].angular_velocity : std::vector<double>(3 * N, 0.0);
+      frames_of(spins, "angular_velocity", {N, 3}, &Snapshot::angular_velocity);
+    }
     element(all, P, "plate_height", {}, plate, time, &shared);
     element(all, P, "plate_velocity", {}, plate_v, time, &shared);
   }
@@ -389,6 +441,12 @@ class RunWriter {
       fail("spec: restitution has " + std::to_string(sys.restitution.size()) + " entries for " +
            std::to_string(S_) + " species");
     write_dataset(g, "restitution", {S_, S_}, sys.restitution);
+    std::vector<double> inertia;
+    for (const SpeciesSpec& s : sys.species) inertia.push_back(s.inertia);
+    write_dataset(g, "inertia", {S_}, inertia);
+    write_dataset(g, "tangential_restitution", {S_, S_}, tangential_matrix(sys));
+    write_attr_string(g, "restitution_model",
+                      sys.restitution_model == RestitutionModel::viscoelastic ? "viscoelastic" : "constant");
 
     const Counters& c = r_.counters;
     Handle cg = group_create(g, "counters");
@@ -552,6 +610,12 @@ std::vector<Sample> read_samples(hid_t f, std::size_t S) {
     check_rows(x.name, s.time.size(), s.width(), S);
     for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
   }
+  for (const SpeciesSeries& x : kRotationSeries) {  // rough spheres only
+    if (!exists(f, std::string("/observables/") + x.name)) continue;
+    const Series s = series(x.name);
+    check_rows(x.name, s.time.size(), s.width(), S);
+    for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
+  }
   auto scalar = [&](const char* name, auto&& set) {
     const Series s = series(name);
     check_rows(name, s.time.size(), s.width(), 1);
@@ -617,10 +681,12 @@ std::vector<Snapshot> read_snapshots(hid_t f) {
   const auto plate = read_dataset<double>(f, "/particles/all/plate_height/value");
   const auto plate_v = read_dataset<double>(f, "/particles/all/plate_velocity/value");
   const auto edges = read_dataset<double>(f, "/particles/all/box/edges");
+  const bool rough = exists(f, "/particles/all/angular_velocity");
+  const auto spin = rough ? read_dataset<double>(f, "/particles/all/angular_velocity/value") : std::vector<double>{};
   const std::size_t F = time.size();
   const std::size_t N = shape.size() == 3 ? shape[1] : 0;
   if (pos.size() != F * N * 3 || vel.size() != F * N * 3 || spc.size() != F * N || plate.size() != F ||
-      plate_v.size() != F || edges.size() != 3)
+      plate_v.size() != F || edges.size() != 3 || (rough && spin.size() != F * N * 3))
     fail("/particles/all has inconsistent shapes");
   for (std::size_t k = 0; k < F; ++k) {
     Snapshot s;
@@ -633,6 +699,7 @@ std::vector<Snapshot> read_snapshots(hid_t f) {
     s.position.assign(pos.begin() + off3, pos.begin() + off3 + n3);
     s.velocity.assign(vel.begin() + off3, vel.begin() + off3 + n3);
     s.species.assign(spc.begin() + off1, spc.begin() + off1 + static_cast<std::ptrdiff_t>(N));
+    if (rough) s.angular_velocity.assign(spin.begin() + off3, spin.begin() + off3 + n3);
     s.plate_height = plate[k];
     s.plate_velocity = plate_v[k];
     snapshots.push_back(std::move(s));

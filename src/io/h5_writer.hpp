@@ -13,7 +13,10 @@
 //     cumulative counts (uint64) collisions [n], collisions_by_pair [n][S*S]
 //     (row-major a*S+b), plate_contacts, lid_contacts, tc_activations,
 //     tc_wall_activations (the plate and lid part of tc_activations),
-//     kick_reversals, cell_crossings, events, stale_events [n].
+//     kick_reversals, cell_crossings, events, stale_events [n]; with rough
+//     spheres also rotational_energy [n][S], rotational_energy_total [n],
+//     rotational_temperature [n][S] (T_rot,a = I_a <w^2>_a / 3) and
+//     rotational_temperature_ratio [n][S] (T_rot,a / T_a).
 //     step is the sample index; every element's step and time are hard links
 //     to the same two datasets.
 //   /analysis/vacf/{waiting_times [W], lag [K], raw [W][K][S],
@@ -26,6 +29,7 @@
 //                              "periodic", "none"] (vibrated) or all
 //                              "periodic"; dataset edges [3] = Lx, Ly, Lz
 //     position, velocity       {step [F], time [F], value [F][N][3]}
+//     angular_velocity         {step [F], time [F], value [F][N][3]}, rough spheres only
 //     species                  {step [F], time [F], value [F][N] uint8}
 //     plate_height, plate_velocity  {step [F], time [F], value [F]}
 //   /parameters                attr config = the resolved TOML text
@@ -34,7 +38,9 @@
 //                              version, boundary, box [3], particles, seed,
 //                              wall_seconds, collisions_per_second; datasets
 //                              species_names [S], masses [S], diameters [S],
-//                              fractions [S], restitution [S][S]
+//                              fractions [S], restitution [S][S], inertia [S],
+//                              tangential_restitution [S][S]; attr
+//                              restitution_model ("constant", "viscoelastic")
 //     counters                 final counts as attributes, dataset
 //                              pair_collisions_by_species [S][S]
 //
