@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "config_support.hpp"
 #include "granmix/spec.hpp"
 #include "io/config.hpp"
 
@@ -14,19 +15,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-Spec spec_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  return load_config_string(text, overrides, "test.toml").spec;
-}
-
-std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    load_config_string(text, overrides, "test.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "config was accepted:\n" << text;
-  return "";
-}
+using test::error_of;
+using test::spec_of;
 
 TEST(RoughKeys, LeftOutTheSpheresAreSmooth) {
   const Spec spec = spec_of("");

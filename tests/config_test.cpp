@@ -13,6 +13,7 @@
 #include <numbers>
 #include <string>
 
+#include "config_support.hpp"
 #include "granmix/spec.hpp"
 
 namespace granmix::io {
@@ -22,20 +23,8 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// The error message for a config that must be rejected.
-std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    load_config_string(text, overrides, "test.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "config was accepted:\n" << text;
-  return "";
-}
-
-Spec spec_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  return load_config_string(text, overrides, "test.toml").spec;
-}
+using test::error_of;
+using test::spec_of;
 
 void expect_same(const Spec& a, const Spec& b) {
   const SystemSpec &x = a.system, &y = b.system;

@@ -78,18 +78,6 @@ TEST(Plate, EachModelAppliesItsRuleAndBooksTheEnergy) {
   EXPECT_DOUBLE_EQ(vz, 0.1 * e);
 }
 
-
-// E(t) + U(t) - E(0) - U(0) = injected - dissipated, relative to E(0).
-double balance_residual(const Simulation& sim) {
-  const Sample& first = sim.samples().front();
-  const Sample& last = sim.samples().back();
-  const double change = last.total_energy_of_motion() + last.potential_energy - first.total_energy_of_motion() -
-                        first.potential_energy;
-  const double books = (last.counters.energy_injected - first.counters.energy_injected) -
-                       (last.counters.energy_dissipated - first.counters.energy_dissipated);
-  return (change - books) / first.total_kinetic_energy();
-}
-
 // A small, tall box so that many particles meet the plate.
 Spec plate_heavy(PlateModel model, double gravity, std::uint64_t seed) {
   Spec spec = test::vibrated_binary(2000, 0.8, seed);
@@ -118,7 +106,7 @@ TEST(MovingPlate, EnergyBalanceHoldsToRoundOff) {
   Simulation sim(plate_heavy(PlateModel::moving, 0.0, 4));
   sim.advance_to(1e9);
   EXPECT_GT(sim.counters().energy_injected, 0.0);
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-11);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-11);
 }
 
 TEST(MovingPlate, EnergyBalanceHoldsWithGravityIncludingPotentialEnergy) {
@@ -128,7 +116,7 @@ TEST(MovingPlate, EnergyBalanceHoldsWithGravityIncludingPotentialEnergy) {
     sim.advance_to(sim.tau() + 1.0);
     worst = std::min(worst, sim.min_plate_gap());
   }
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-10);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-10);
   EXPECT_GT(worst, -1e-9);
 }
 
@@ -150,7 +138,7 @@ TEST(VelocityKick, BalancesItsBooksAndCountsReversals) {
     sim.advance_to(sim.tau() + 0.25);
     worst = std::min(worst, sim.min_plate_gap());
   }
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-11);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-11);
   EXPECT_GT(sim.counters().kick_reversals, 0u);  // plate speed 3.8 beats slow particles
   EXPECT_GT(worst, -1e-9);
 }

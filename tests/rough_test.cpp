@@ -12,17 +12,6 @@
 namespace granmix {
 namespace {
 
-// (E + E_rot + U)(end) - (E + E_rot + U)(start) - (injected - dissipated), relative.
-double balance_residual(const Simulation& sim) {
-  const Sample& first = sim.samples().front();
-  const Sample& last = sim.samples().back();
-  const double change = last.total_energy_of_motion() + last.potential_energy - first.total_energy_of_motion() -
-                        first.potential_energy;
-  const double books = (last.counters.energy_injected - first.counters.energy_injected) -
-                       (last.counters.energy_dissipated - first.counters.energy_dissipated);
-  return (change - books) / first.total_energy_of_motion();
-}
-
 // The vibrated binary mixture, rough at every contact, in a low box so that
 // the plate and the lid see many contacts.
 Spec rough_vibrated(std::uint64_t seed) {
@@ -55,7 +44,7 @@ TEST(RoughSpheres, TheEnergyBalanceIncludesRotationAtPairsPlateAndLid) {
   const Counters& c = sim.counters();
   EXPECT_GT(c.plate_contacts, 1000u);
   EXPECT_GT(c.lid_contacts, 100u);
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-11);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-11);
   // without the rotational energy the books would not balance
   const Sample& first = sim.samples().front();
   const Sample& last = sim.samples().back();
@@ -72,7 +61,7 @@ TEST(RoughSpheres, TheEnergyBalanceHoldsUnderGravityWithTheKickPlane) {
   Simulation sim(spec);
   sim.advance_to(1e9);
   EXPECT_GT(sim.counters().plate_contacts, 1000u);
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-11);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-11);
 }
 
 // e = 1, beta = +1 conserves energy collision by collision, while translation
@@ -110,18 +99,28 @@ TEST(RoughSpheres, AnInelasticRoughGasLosesTheTangentialEnergyToo) {
   const double lost_smooth = a.counters().energy_dissipated / a.samples().front().total_energy_of_motion();
   const double lost_rough = b.counters().energy_dissipated / b.samples().front().total_energy_of_motion();
   EXPECT_GT(lost_rough, 2.0 * lost_smooth);
-  EXPECT_NEAR(balance_residual(b), 0.0, 1e-12);
+  EXPECT_NEAR(test::balance_residual(b), 0.0, 1e-12);
+}
+
+// The run to its end in one go, and stopped at tau_stop, checkpointed and
+// restored, then run to its end.
+struct StraightAndResumed {
+  Simulation straight, resumed;
+};
+StraightAndResumed run_straight_and_resumed(const Spec& spec, double tau_stop) {
+  Simulation straight(spec);
+  straight.advance_to(1e9);
+  Simulation first(spec);
+  first.advance_to(tau_stop);
+  Simulation resumed = Simulation::restore(spec, first.checkpoint());
+  resumed.advance_to(1e9);
+  return {std::move(straight), std::move(resumed)};
 }
 
 TEST(RoughSpheres, ACheckpointCarriesTheSpinsBitForBit) {
   Spec spec = rough_vibrated(6);
   spec.run.snapshot_interval = 10.0;
-  Simulation straight(spec);
-  straight.advance_to(1e9);
-  Simulation first(spec);
-  first.advance_to(12.3);
-  Simulation resumed = Simulation::restore(spec, first.checkpoint());
-  resumed.advance_to(1e9);
+  const auto [straight, resumed] = run_straight_and_resumed(spec, 12.3);
   const Snapshot x = straight.snapshot(), y = resumed.snapshot();
   EXPECT_EQ(test::state_hash(x), test::state_hash(y));
   EXPECT_EQ(x.angular_velocity, y.angular_velocity);
@@ -191,7 +190,7 @@ TEST(ViscoelasticRuns, TheGasCoolsAndTheBooksBalance) {
   const Sample& first = sim.samples().front();
   const Sample& last = sim.samples().back();
   EXPECT_LT(last.total_kinetic_energy(), 0.7 * first.total_kinetic_energy());
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-12);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-12);
 }
 
 TEST(ViscoelasticRuns, WorkWithRoughSpheresAndAtTheWalls) {
@@ -202,19 +201,14 @@ TEST(ViscoelasticRuns, WorkWithRoughSpheresAndAtTheWalls) {
   sim.advance_to(1e9);
   EXPECT_GT(sim.counters().plate_contacts, 1000u);
   EXPECT_GT(sim.counters().energy_dissipated, 0.0);
-  EXPECT_NEAR(balance_residual(sim), 0.0, 1e-11);
+  EXPECT_NEAR(test::balance_residual(sim), 0.0, 1e-11);
 }
 
 TEST(ViscoelasticRuns, ACheckpointContinuesBitForBit) {
   Spec spec = test::periodic_gas(500, 0.05, 0.8, 13);
   spec.system.restitution_model = RestitutionModel::viscoelastic;
   spec.system.viscoelastic_delta = 0.1;
-  Simulation straight(spec);
-  straight.advance_to(1e9);
-  Simulation first(spec);
-  first.advance_to(4.5);
-  Simulation resumed = Simulation::restore(spec, first.checkpoint());
-  resumed.advance_to(1e9);
+  const auto [straight, resumed] = run_straight_and_resumed(spec, 4.5);
   EXPECT_EQ(test::state_hash(straight.snapshot()), test::state_hash(resumed.snapshot()));
 }
 

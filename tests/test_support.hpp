@@ -40,6 +40,19 @@ inline Spec vibrated_binary(std::size_t particles, double restitution, std::uint
   return spec;
 }
 
+// The energy books of a run: (E + U)(end) - (E + U)(start) - (injected -
+// dissipated), relative to E(start), with E the kinetic energy (rotation
+// included for rough spheres) and U the potential energy under gravity.
+inline double balance_residual(const Simulation& sim) {
+  const Sample& first = sim.samples().front();
+  const Sample& last = sim.samples().back();
+  const double change = last.total_energy_of_motion() + last.potential_energy - first.total_energy_of_motion() -
+                        first.potential_energy;
+  const double books = (last.counters.energy_injected - first.counters.energy_injected) -
+                       (last.counters.energy_dissipated - first.counters.energy_dissipated);
+  return (change - books) / first.total_energy_of_motion();
+}
+
 // FNV-1a over the bytes of every position and velocity: a fingerprint of the
 // trajectory that changes with any bit.
 inline std::uint64_t state_hash(const Snapshot& s) {
