@@ -26,13 +26,16 @@ target_compile_options(granmix_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
+# Testing on before the subdirectories: each then gets its (empty) test file,
+# and the tests are all in tests/.
+if(GRANMIX_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(engine)
 if(GRANMIX_WITH_VIEWER)
   add_subdirectory(viewer)
 endif()
 add_subdirectory(src)
-
 if(GRANMIX_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

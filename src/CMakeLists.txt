@@ -8,7 +8,10 @@
 #                                memory check, running a spec to its end
 #   campaign/  granmix_campaign  `granmix campaign`: ensembles on threads or MPI  cli, io, engine
 #   validate/  granmix_validate  `granmix validate`: the engine against theory    engine
+#   viewer_io/ granmix_viewer_io viewer/'s files: PNGs written atomically, and    viewer/, io
+#                                the live viewer's configs and HDF5 (LiveFiles)
 #   *.cpp      granmix           the program, one cmd_<name>.cpp per command      all, and viewer/
+#              granmix-viewer    the live viewer (viewer_main.cpp)                viewer/, viewer_io, cli
 #
 # The include root of a library is build/src/include/<folder>/, which holds one
 # thing: a link <folder> -> src/<folder>. That root is the library's PUBLIC
@@ -117,8 +120,15 @@ target_link_libraries(granmix PRIVATE
 
 # `granmix render`, `figures`, `export`: headless drawing with viewer/ (VTK, OSMesa).
 if(GRANMIX_WITH_VIEWER)
+  add_library(granmix_viewer_io viewer_io/png_file.cpp viewer_io/io_live_files.cpp)
+  granmix_layer(granmix_viewer_io viewer_io)
+  target_link_libraries(granmix_viewer_io PUBLIC granmix_viewer granmix_io PRIVATE granmix_warnings)
+
   target_sources(granmix PRIVATE
     cmd_render.cpp cmd_figures.cpp cmd_export.cpp snapshot_file.cpp figure_input.cpp figure_table.cpp)
-  target_link_libraries(granmix PRIVATE granmix_offscreen)
+  target_link_libraries(granmix PRIVATE granmix_viewer_io granmix_offscreen)
   target_compile_definitions(granmix PRIVATE GRANMIX_WITH_VIEWER=1)
+
+  add_executable(granmix-viewer viewer_main.cpp)
+  target_link_libraries(granmix-viewer PRIVATE granmix_live granmix_viewer_io granmix_cli CLI11::CLI11 granmix_warnings)
 endif()

@@ -37,6 +37,7 @@
 #include "render_common.hpp"
 #include "rich_text.hpp"
 #include "style.hpp"
+#include "viewer_io/png_file.hpp"
 
 namespace granmix::cli {
 namespace fs = std::filesystem;
@@ -587,7 +588,7 @@ int figures(const FiguresOptions& o) {
                           kSuper * static_cast<int>(std::lround(pt[1] * k)));
           view.show(window.window(), fig, viewer::figure_scale(kSuper * k));
           const viewer::Image image = viewer::downsample(window.capture(), kSuper);
-          viewer::write_png(image, out, o.dpi);  // under a temporary name, then renamed; says its dpi
+          viewer_io::write_png(image, out, o.dpi);  // under a temporary name, then renamed; says its dpi
         } else {
           window.set_size(pt[0], pt[1]);
           view.show(window.window(), fig, viewer::figure_scale(1.0));

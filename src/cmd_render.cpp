@@ -29,6 +29,7 @@
 #include "render_common.hpp"
 #include "scene.hpp"
 #include "snapshot_file.hpp"
+#include "viewer_io/png_file.hpp"
 
 extern char** environ;
 
@@ -374,7 +375,7 @@ int render(const RenderOptions& o) {
       lap(update_s);
       const viewer::Image image = window.capture();
       lap(draw_s);
-      viewer::write_png(image, fs::path(o.out_dir) / frame_name(f));
+      viewer_io::write_png(image, fs::path(o.out_dir) / frame_name(f));
       lap(png_s);
       ++written;
       progress.update(written, snap.tau);

@@ -25,6 +25,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "ui.hpp"
+#include "viewer_io/io_live_files.hpp"
 #include "window_context.hpp"
 #include "worker.hpp"
 
@@ -162,9 +163,10 @@ int main(int argc, char** argv) {
     win.title = "granmix-viewer: " + config.source;
     win.vsync = !scripted;
     keep_the_renderer_on_this_thread();
+    const viewer_io::IoLiveFiles files;
     WindowContext window(win);
-    Worker worker(config.spec, config.resolved_toml, config.source, wopt);
-    Ui ui(window, worker, uopt);
+    Worker worker(config.spec, config.resolved_toml, config.source, wopt, files);
+    Ui ui(window, worker, files, uopt);
 
     const auto started = std::chrono::steady_clock::now();
     bool shot_requested = false, done = false, timed_out = false;

@@ -116,7 +116,8 @@ if(GRANMIX_WITH_VIEWER)
   add_executable(render_tests render_test.cpp)
   find_package(qpdf REQUIRED)  # render_test.cpp reads the PDFs back
   target_compile_definitions(render_tests PRIVATE POINTERHOLDER_TRANSITION=4)
-  target_link_libraries(render_tests PRIVATE granmix_offscreen qpdf::libqpdf GTest::gtest GTest::gtest_main granmix_warnings)
+  target_link_libraries(render_tests PRIVATE
+    granmix_offscreen granmix_viewer_io qpdf::libqpdf GTest::gtest GTest::gtest_main granmix_warnings)
   add_executable(render_cli_tests render_cli_test.cpp)
   target_link_libraries(render_cli_tests PRIVATE
     granmix_offscreen granmix_campaign granmix_io GTest::gtest GTest::gtest_main granmix_warnings)
@@ -127,4 +128,72 @@ if(GRANMIX_WITH_VIEWER)
   foreach(t render_tests render_cli_tests)
     granmix_discover_tests(${t} LABEL gui PROPERTIES TIMEOUT 600 ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
   endforeach()
+endif()
+
+# The live viewer. The engine/UI hand-off (Worker, TripleBuffer), plain and
+# under ThreadSanitizer; then the program: bad input refused before a window
+# opens (no X server), and under Xvfb (Mesa software GL) its scripted mode,
+# mouse and keys driven by xdotool.
+if(GRANMIX_WITH_VIEWER)
+  add_executable(worker_tests worker_test.cpp)
+  target_link_libraries(worker_tests PRIVATE granmix_worker granmix_viewer_io GTest::gtest GTest::gtest_main granmix_warnings)
+  granmix_discover_tests(worker_tests PROPERTIES TIMEOUT 300 SLOW Worker.TheReaderNeverWaitsForALongBatch)
+
+  # The worker, the test and a copy of the engine are instrumented
+  # (granmix_io is not: it runs on the worker thread only). Any report fails
+  # the test (halt_on_error).
+  if(NOT GRANMIX_SANITIZE)
+    get_target_property(engine_sources granmix_engine SOURCES)
+    get_target_property(engine_dir granmix_engine SOURCE_DIR)
+    list(TRANSFORM engine_sources PREPEND ${engine_dir}/ REGEX "^[^/]")
+    add_executable(worker_tsan_tests worker_test.cpp ${PROJECT_SOURCE_DIR}/viewer/worker.cpp
+      ${PROJECT_SOURCE_DIR}/src/viewer_io/io_live_files.cpp ${engine_sources})
+    target_include_directories(worker_tsan_tests PRIVATE
+      ${PROJECT_SOURCE_DIR}/viewer ${PROJECT_BINARY_DIR}/src/include/viewer_io ${engine_dir}/include ${engine_dir}/src)
+    target_compile_options(worker_tsan_tests PRIVATE -fsanitize=thread -fno-omit-frame-pointer -g -O1)
+    target_link_options(worker_tsan_tests PRIVATE -fsanitize=thread)
+    target_link_libraries(worker_tsan_tests PRIVATE granmix_io Eigen3::Eigen Threads::Threads GTest::gtest GTest::gtest_main)
+    granmix_discover_tests(worker_tsan_tests PREFIX tsan. LABEL slow
+      PROPERTIES TIMEOUT 600 ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1")
+  endif()
+
+  set(viewer_config ${PROJECT_SOURCE_DIR}/assets/viewer_small.toml)
+  add_test(NAME viewer_bad_input COMMAND ${CMAKE_COMMAND}
+    -DVIEWER=$<TARGET_FILE:granmix-viewer> -DCONFIG=${viewer_config} -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input.cmake)
+  set_tests_properties(viewer_bad_input PROPERTIES LABELS gui TIMEOUT 120)
+
+  add_executable(viewer_screenshot_check viewer_screenshot_check.cpp)
+  target_link_libraries(viewer_screenshot_check PRIVATE granmix_viewer granmix_warnings)
+  add_executable(viewer_scene_diff viewer_scene_diff.cpp)
+  target_link_libraries(viewer_scene_diff PRIVATE granmix_viewer granmix_warnings)
+  find_program(XVFB_RUN xvfb-run)
+  find_program(XDOTOOL xdotool)
+  if(XVFB_RUN)
+    add_test(NAME viewer_xvfb_screenshot COMMAND ${CMAKE_COMMAND}
+      -DVIEWER=$<TARGET_FILE:granmix-viewer> -DCHECKER=$<TARGET_FILE:viewer_screenshot_check>
+      -DXVFB_RUN=${XVFB_RUN} -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_xvfb
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.cmake)
+    set_tests_properties(viewer_xvfb_screenshot PROPERTIES LABELS gui TIMEOUT 400)
+    add_test(NAME viewer_three_species COMMAND ${CMAKE_COMMAND}
+      -DVIEWER=$<TARGET_FILE:granmix-viewer> -DXVFB_RUN=${XVFB_RUN}
+      -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_species
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_species.cmake)
+    set_tests_properties(viewer_three_species PROPERTIES LABELS gui TIMEOUT 300)
+  else()
+    message(STATUS "xvfb-run not found: the live viewer's window tests are not built (apt-get install xvfb xauth)")
+  endif()
+  # SCRIPT VIEWER [ARGS] CONFIG WORKDIR under Xvfb, the mouse and keys driven by xdotool.
+  function(granmix_xdotool_test name script)
+    add_test(NAME ${name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1200x800x24" ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+      $<TARGET_FILE:granmix-viewer> ${ARGN} ${viewer_config} ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
+  endfunction()
+  if(XVFB_RUN AND XDOTOOL)
+    # a left drag orbits and the wheel zooms
+    granmix_xdotool_test(viewer_mouse_orbit_and_zoom viewer_mouse.sh $<TARGET_FILE:viewer_scene_diff>)
+    # a middle drag pans; keys 3 (top view) and . (step)
+    granmix_xdotool_test(viewer_pan_and_keys viewer_keys.sh $<TARGET_FILE:viewer_scene_diff>)
+    # short taps and clicks at two frames a second: none lost, none merged
+    granmix_xdotool_test(viewer_taps_at_a_low_frame_rate viewer_taps.sh)
+  endif()
 endif()

@@ -54,6 +54,7 @@
 #include "scene.hpp"
 #include "series.hpp"
 #include "style.hpp"
+#include "viewer_io/png_file.hpp"
 
 namespace granmix::viewer {
 namespace {
@@ -223,7 +224,7 @@ TEST(OffscreenWindow, PngRoundTrip) {
   img.rgb.resize(7 * 5 * 3);
   for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = static_cast<std::uint8_t>(i * 7);
   const fs::path f = work_dir("png") / "t.png";
-  write_png(img, f);
+  viewer_io::write_png(img, f);
   const Image back = read_png(f);
   EXPECT_EQ(back.width, 7);
   EXPECT_EQ(back.height, 5);
@@ -252,7 +253,7 @@ Image noise_image(int width, int height, unsigned seed) {
 
 TEST(Png, AWrittenImageLeavesNoOtherFileBesideIt) {
   const fs::path dir = work_dir("png_alone");
-  write_png(noise_image(16, 8, 1), dir / "frame_00000.png");
+  viewer_io::write_png(noise_image(16, 8, 1), dir / "frame_00000.png");
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"frame_00000.png"});
@@ -261,7 +262,7 @@ TEST(Png, AWrittenImageLeavesNoOtherFileBesideIt) {
 TEST(Png, AMissingDirectoryIsNamedAndNotCreated) {
   const fs::path dir = work_dir("png_missing") / "no_such_dir";
   try {
-    write_png(noise_image(4, 4, 2), dir / "shot.png");
+    viewer_io::write_png(noise_image(4, 4, 2), dir / "shot.png");
     FAIL() << "wrote into a missing directory";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("directory '" + dir.string() + "' does not exist"));
@@ -277,7 +278,7 @@ TEST(Png, AWriteThatFailsPartWayLeavesTheEarlierFileAsItWas) {
   const fs::path dir = work_dir("png_full");
   const fs::path file = dir / "frame_00000.png";
   const Image before = noise_image(8, 8, 3);
-  write_png(before, file);
+  viewer_io::write_png(before, file);
   const Image big = noise_image(200, 200, 4);  // noise: about 120 kB of PNG
   rlimit saved{};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
@@ -287,7 +288,7 @@ TEST(Png, AWriteThatFailsPartWayLeavesTheEarlierFileAsItWas) {
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   bool threw = false;
   try {
-    write_png(big, file);
+    viewer_io::write_png(big, file);
   } catch (const std::runtime_error&) {
     threw = true;
   }

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "io/h5_writer.hpp"
+#include "viewer_io/io_live_files.hpp"
 #include "test_support.hpp"
 #include "triple_buffer.hpp"
 #include "worker.hpp"
@@ -29,6 +30,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+
+// The files the program hands the worker (HDF5 and config text through src/io).
+const viewer_io::IoLiveFiles kFiles;
 
 // ---- TripleBuffer ------------------------------------------------------------
 
@@ -161,7 +165,7 @@ bool has_message(std::vector<Message>& all, Worker& w, const std::string& part) 
 
 TEST(Worker, PublishesConsistentFramesWhileItRunsFlatOut) {
   const Spec spec = small_spec();
-  Worker w(spec, "", "test", flat_out());
+  Worker w(spec, "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 5.0 && f.samples > 10 && f.vacf_values > 0; }));
   const Frame& f = w.frame();
   EXPECT_EQ(f.status.state, RunState::playing);
@@ -178,7 +182,7 @@ TEST(Worker, TheRecordOfAFinishedRunHoldsEverySampleAndTheFinalVacf) {
   Spec spec = small_spec(300, 12.0);
   spec.run.vacf_origins = 3;
   spec.run.vacf_origin_spacing = 1.5;
-  Worker w(spec, "", "test", flat_out(700));
+  Worker w(spec, "", "test", flat_out(700), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::finished; }, 60s));
   const Frame& f = w.frame();
   Simulation alone(spec);
@@ -209,7 +213,7 @@ TEST(Worker, TheRecordOfAFinishedRunHoldsEverySampleAndTheFinalVacf) {
 }
 
 TEST(Worker, PauseStopsTheClockAndStepAdvancesIt) {
-  Worker w(small_spec(), "", "test", flat_out());
+  Worker w(small_spec(), "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > -1.0; }));
   w.send(Pause{});
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
@@ -237,7 +241,7 @@ TEST(Worker, PauseStopsTheClockAndStepAdvancesIt) {
 TEST(Worker, StepsSentWhileOneRunsAddUp) {
   Worker::Options o = flat_out(300);
   o.start_playing = false;
-  Worker w(small_spec(), "", "test", o);
+  Worker w(small_spec(), "", "test", o, kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
   const double start = w.frame().status.tau;
   for (int k = 0; k < 3; ++k) w.send(Step{0.5});
@@ -253,7 +257,7 @@ TEST(Worker, StepsSentWhileOneRunsAddUp) {
 TEST(Worker, AZeroBatchLengthStillLetsAStepFinish) {
   Worker::Options o = flat_out(0);  // taken as one event per batch
   o.start_playing = false;
-  Worker w(small_spec(), "", "test", o);
+  Worker w(small_spec(), "", "test", o, kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
   const double start = w.frame().status.tau;
   w.send(Step{0.01});
@@ -265,7 +269,7 @@ TEST(Worker, AZeroBatchLengthStillLetsAStepFinish) {
 }
 
 TEST(Worker, SteeringIsAppliedBetweenBatchesAndLogged) {
-  Worker w(small_spec(), "", "test", flat_out());
+  Worker w(small_spec(), "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 0.5; }));
   w.send(SetRestitution{{0.8, 0.85, 0.85, 0.9}});
   w.send(SetPlate{0.2, 2.0});
@@ -287,7 +291,7 @@ TEST(Worker, SteeringIsAppliedBetweenBatchesAndLogged) {
 // The viewer puts its sliders back when the worker refuses a change: it
 // needs to know that one was refused, and the user which value was wrong.
 TEST(Worker, ARefusedChangeIsCountedAndItsMessageNamesTheBadValue) {
-  Worker w(small_spec(), "", "test", flat_out());
+  Worker w(small_spec(), "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 0.5; }));
   EXPECT_EQ(w.frame().status.refused, 0u);
   const double amplitude = w.frame().status.plate_amplitude;
@@ -302,7 +306,7 @@ TEST(Worker, ARefusedChangeIsCountedAndItsMessageNamesTheBadValue) {
 }
 
 TEST(Worker, RestartWithANewSeedStartsAFreshRun) {
-  Worker w(small_spec(), "", "test", flat_out());
+  Worker w(small_spec(), "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 2.0; }));
   w.send(SetRestitution{{0.7, 0.7, 0.7, 0.7}});
   w.send(RestartSeed{42});
@@ -327,7 +331,7 @@ TEST(Worker, RestartWithANewSeedStartsAFreshRun) {
 TEST(Worker, ABadSpecFailsWithAMessageAndARestartRecovers) {
   Spec bad = small_spec();
   bad.system.particles = 0;
-  Worker w(bad, "", "bad", flat_out());
+  Worker w(bad, "", "bad", flat_out(), kFiles);
   std::vector<Message> messages;
   ASSERT_TRUE(pump(w, [&](const Frame& f) {
     return f.status.state == RunState::failed && has_message(messages, w, "cannot start");
@@ -342,7 +346,7 @@ TEST(Worker, SavesTheCurrentStateAndObservablesAsHdf5) {
   const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "state.h5";
-  Worker w(small_spec(), "", "test", flat_out());
+  Worker w(small_spec(), "", "test", flat_out(), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.tau > 3.0; }));
   w.send(SetRestitution{{0.8, 0.85, 0.85, 0.9}});
   w.send(SaveHdf5{file});
@@ -368,7 +372,7 @@ TEST(Worker, FollowsTheRequestedSpeedAndNeverRunsAhead) {
   const Spec spec = small_spec();
   // The worker's clock starts when it has built the run, after this.
   const auto t0 = Clock::now();
-  Worker w(spec, "", "test", o);
+  Worker w(spec, "", "test", o, kFiles);
   pump(w, [](const Frame&) { return false; }, 700ms);
   const double advanced = w.frame().status.tau + spec.run.relax_time;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -377,7 +381,7 @@ TEST(Worker, FollowsTheRequestedSpeedAndNeverRunsAhead) {
 }
 
 TEST(Worker, ReachesTheEndAndReportsFinished) {
-  Worker w(small_spec(200, 5.0), "", "test", flat_out(5000));
+  Worker w(small_spec(200, 5.0), "", "test", flat_out(5000), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::finished; }, 60s));
   EXPECT_EQ(w.frame().status.tau, 5.0);
   EXPECT_EQ(w.frame().status.phase, Phase::finished);
@@ -389,7 +393,7 @@ TEST(Worker, ReachesTheEndAndReportsFinished) {
 // The UI's side of the hand-off never waits for the engine, however long a
 // batch runs: taking a frame and sending a command return at once.
 TEST(Worker, TheReaderNeverWaitsForALongBatch) {
-  Worker w(small_spec(2000), "", "test", flat_out(2000));
+  Worker w(small_spec(2000), "", "test", flat_out(2000), kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.has_simulation && f.status.tau > -1.5; }));
   // A batch of about a second of engine time.
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.events_per_second > 0.0; }));
@@ -416,7 +420,7 @@ TEST(Worker, TheReaderNeverWaitsForALongBatch) {
 TEST(Worker, StressCommandsFromTwoThreadsWhileReading) {
   const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_stress_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  Worker w(small_spec(300), "", "test", flat_out(1000));
+  Worker w(small_spec(300), "", "test", flat_out(1000), kFiles);
   std::atomic<bool> stop{false};
   std::thread commander([&] {
     int k = 0;

@@ -12,8 +12,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/atomic_file.hpp"
-
 namespace granmix::viewer {
 namespace fs = std::filesystem;
 
@@ -81,7 +79,7 @@ extern "C" void no_flush(png_structp) {}
 // when it is positive: the pixels per metre, so that LaTeX or a word
 // processor places a figure at its printed size. false when libpng fails
 // (its errors return here through longjmp, past no C++ object).
-bool encode_png(const Image& image, double dpi, std::string& out) {
+bool encode_with_libpng(const Image& image, double dpi, std::string& out) {
   PngWriter w;
   w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   if (w.png) w.info = png_create_info_struct(w.png);
@@ -103,15 +101,13 @@ bool encode_png(const Image& image, double dpi, std::string& out) {
 
 }  // namespace
 
-void write_png(const Image& image, const fs::path& file, double dpi) {
+std::string encode_png(const Image& image, double dpi, const fs::path& file) {
   if (image.width <= 0 || image.height <= 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw std::runtime_error("cannot write '" + file.string() + "': empty image");
-  io::check_output_path(file);  // names a missing directory (per frame: stats, no trial file)
   std::string png;
-  if (!encode_png(image, dpi, png)) throw std::runtime_error("cannot write '" + file.string() + "': PNG encoding failed");
-  io::AtomicFile out(file);
-  io::write_text(out, png);  // throws OutputError (a std::runtime_error) naming `file`, e.g. on a full disk
-  out.commit(io::AtomicFile::Sync::no);  // a frame per commit: renamed, not flushed to disk (see commit)
+  if (!encode_with_libpng(image, dpi, png))
+    throw std::runtime_error("cannot write '" + file.string() + "': PNG encoding failed");
+  return png;
 }
 
 bool names_a_png(const fs::path& file) {

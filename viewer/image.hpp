@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 class vtkImageData;
@@ -28,13 +29,12 @@ Image from_image_data(vtkImageData* data);
 // brought down to its size); the size is divided by `factor`, rounding down.
 Image downsample(const Image& image, int factor);
 
-// Writes the image as a PNG under a temporary name beside `file`, then renames
-// it (io::AtomicFile): a killed program never leaves a truncated PNG under the
-// final name, which a movie encoder reading frame_%05d.png would take for a
-// frame. The directory must exist. Throws std::runtime_error naming `file`.
-// With `dpi` > 0 the file says its print resolution (a pHYs chunk), as a
-// figure's should; without, none (frames of a movie, screenshots).
-void write_png(const Image& image, const std::filesystem::path& file, double dpi = 0.0);
+// The image as the bytes of a PNG file (libpng). With `dpi` > 0 the file says
+// its print resolution (a pHYs chunk), as a figure's should; without, none
+// (frames of a movie, screenshots). Throws std::runtime_error naming `file`,
+// the file the bytes are for, when the image is empty or libpng fails.
+// (Writing them safely is the program's: src/viewer_io/png_file.hpp.)
+std::string encode_png(const Image& image, double dpi, const std::filesystem::path& file);
 // Does the name end in .png (in any case)?
 bool names_a_png(const std::filesystem::path& file);
 // Reads a PNG into RGB (an alpha channel is dropped). Throws std::runtime_error.

@@ -98,7 +98,6 @@ Image OffscreenWindow::capture() {
   return from_image_data(grab->GetOutput());
 }
 
-void OffscreenWindow::write_png(const fs::path& file) { viewer::write_png(capture(), file); }
 
 namespace {
 // Does a GL2PS file end as its format requires? A full disk leaves a file

@@ -1,7 +1,7 @@
 // A VTK render window with no display: an OsmesaContext (osmesa_context.hpp)
 // and a vtkGenericOpenGLRenderWindow that draws into it without owning it.
 // Add a Scene's renderer or a figure's renderers to window(), then render,
-// read the pixels back, or write a PNG or a vector file (GL2PS).
+// read the pixels back, or write a vector file (GL2PS).
 #pragma once
 
 #include <cstdint>
@@ -34,8 +34,6 @@ class OffscreenWindow {
   void render();
   // Renders and reads the image back.
   Image capture();
-  // Renders and writes a PNG. Throws std::runtime_error when it cannot.
-  void write_png(const std::filesystem::path& file);
   // Writes what the window draws as a vector file, by its extension: .pdf,
   // .svg, .eps or .ps, on a transparent page. Charts, lines and text become
   // vector paths (PDF, EPS, PS: text as glyph outlines in the window's

@@ -207,7 +207,7 @@ struct Scene::Impl {
 
   Impl() {
     renderer->SetBackground(1.0, 1.0, 1.0);
-    // No FXAA: in an OSMesa context it left everything but the 2-D text black.
+    // No FXAA: in an OSMesa context it turns everything but the 2-D text black.
     // Anti-aliasing comes from the render window's multisampling instead.
     renderer->UseFXAAOff();
     {

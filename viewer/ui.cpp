@@ -22,8 +22,6 @@
 #include <sstream>
 
 #include "charts.hpp"
-#include "io/atomic_file.hpp"
-#include "io/config.hpp"
 #include "style.hpp"
 
 namespace granmix::viewer {
@@ -326,8 +324,8 @@ struct Ui::Impl {
   }
 };
 
-Ui::Ui(WindowContext& window, Worker& worker, UiOptions options)
-    : window_(window), worker_(worker), impl_(std::make_unique<Impl>(std::move(options))) {}
+Ui::Ui(WindowContext& window, Worker& worker, const LiveFiles& files, UiOptions options)
+    : window_(window), worker_(worker), files_(files), impl_(std::make_unique<Impl>(std::move(options))) {}
 
 Ui::~Ui() = default;
 
@@ -347,8 +345,8 @@ bool Ui::make_recording_directory(const std::string& dir) {
     return false;
   }
   try {
-    io::make_output_dir(dir);
-  } catch (const io::OutputError& e) {
+    files_.make_directory(dir);
+  } catch (const std::exception& e) {
     log_.push_back({Message::Kind::error, std::string("record frames: ") + e.what()});
     return false;
   }
@@ -640,7 +638,7 @@ bool Ui::run_frame() {
     if (ImGui::Button("Restart with these values")) {
       m.system_problems = validate(restart);  // the plate may have been steered since the last edit
       if (m.system_problems.empty()) {
-        worker_.send(Restart{restart, io::to_toml(restart, "# edited in granmix-viewer"), f.config_source});
+        worker_.send(Restart{restart, files_.config_text(restart, "# edited in granmix-viewer"), f.config_source});
         m.system_edited = false;
       }
     }
@@ -657,8 +655,8 @@ bool Ui::run_frame() {
     ImGui::InputText("config", &m.config_path);
     if (ImGui::Button("Open config (restarts)")) {
       try {
-        io::Config c = io::load_config(m.config_path);
-        worker_.send(Restart{c.spec, c.resolved_toml, m.config_path});
+        LiveFiles::Config c = files_.load_config(m.config_path);
+        worker_.send(Restart{c.spec, c.text, m.config_path});
         m.system = c.spec;
         m.system_edited = false;
       } catch (const std::exception& e) {
@@ -671,11 +669,11 @@ bool Ui::run_frame() {
     ImGui::BeginDisabled(!have);
     if (ImGui::Button("Save config")) {
       try {  // under a temporary name, then renamed: never half a config
-        io::write_text_atomically(m.save_config_path,
-                                  io::to_toml(spec, "# saved by granmix-viewer at tau = " +
-                                                        format("%.6g", f.status.tau) + " (current parameters)"));
+        files_.write_file(m.save_config_path,
+                          files_.config_text(spec, "# saved by granmix-viewer at tau = " +
+                                                       format("%.6g", f.status.tau) + " (current parameters)"));
         log_.push_back({Message::Kind::info, "saved " + m.save_config_path});
-      } catch (const io::OutputError& e) {
+      } catch (const std::exception& e) {
         log_.push_back({Message::Kind::error, e.what()});
       }
     }
@@ -793,7 +791,7 @@ bool Ui::run_frame() {
     ImGui::SameLine();
     if (ImGui::Button("Screenshot scene") && screenshot_name_is_png(m.screenshot_path)) {
       try {
-        write_png(m.scene_view.read_pixels(), m.screenshot_path);
+        files_.write_file(m.screenshot_path, encode_png(m.scene_view.read_pixels(), 0.0, m.screenshot_path));
         log_.push_back({Message::Kind::info, "wrote " + m.screenshot_path});
       } catch (const std::exception& e) {
         log_.push_back({Message::Kind::error, e.what()});
@@ -938,7 +936,7 @@ bool Ui::run_frame() {
   window_.end_frame();
   if (!m.pending_window_shot.empty()) {
     try {
-      write_png(window_.read_back_buffer(), m.pending_window_shot);
+      files_.write_file(m.pending_window_shot, encode_png(window_.read_back_buffer(), 0.0, m.pending_window_shot));
       log_.push_back({Message::Kind::info, "wrote " + m.pending_window_shot.string()});
     } catch (const std::exception& e) {
       log_.push_back({Message::Kind::error, e.what()});
@@ -951,7 +949,8 @@ bool Ui::run_frame() {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", m.record_count);
       try {
-        write_png(m.scene_view.read_pixels(), std::filesystem::path(m.record_dir) / name);
+        const std::filesystem::path file = std::filesystem::path(m.record_dir) / name;
+        files_.write_file(file, encode_png(m.scene_view.read_pixels(), 0.0, file));
         ++m.record_count;
       } catch (const std::exception& e) {
         log_.push_back({Message::Kind::error, e.what()});

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "live_files.hpp"
 #include "scene.hpp"
 #include "window_context.hpp"
 #include "worker.hpp"
@@ -44,7 +45,8 @@ struct UiLayout {
 
 class Ui {
  public:
-  Ui(WindowContext& window, Worker& worker, UiOptions options);
+  // `files` does what the panels read and write (configs, HDF5, PNGs).
+  Ui(WindowContext& window, Worker& worker, const LiveFiles& files, UiOptions options);
   ~Ui();
   Ui(const Ui&) = delete;
   Ui& operator=(const Ui&) = delete;
@@ -81,6 +83,7 @@ class Ui {
   struct Impl;
   WindowContext& window_;
   Worker& worker_;
+  const LiveFiles& files_;
   std::unique_ptr<Impl> impl_;
   std::vector<double> frame_times_;
   double fps_ = 0.0;

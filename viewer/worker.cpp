@@ -9,8 +9,6 @@
 #include <limits>
 #include <sstream>
 
-#include "io/config.hpp"
-#include "io/h5_writer.hpp"
 
 namespace granmix::viewer {
 
@@ -108,8 +106,8 @@ struct Worker::State {
   }
 };
 
-Worker::Worker(Spec spec, std::string config_text, std::string source, Options options)
-    : s_(std::make_unique<State>()) {
+Worker::Worker(Spec spec, std::string config_text, std::string source, Options options, const LiveFiles& files)
+    : files_(files), s_(std::make_unique<State>()) {
   s_->options = options;
   s_->options.batch_events = std::max<std::uint64_t>(1, options.batch_events);  // a step must make progress
   s_->want_playing = options.start_playing;
@@ -152,7 +150,7 @@ void Worker::build(const Spec& spec, std::string config_text, std::string source
   State& s = *s_;
   s.sim.reset();
   s.state = RunState::starting;
-  s.config_text = config_text.empty() ? io::to_toml(spec) : std::move(config_text);
+  s.config_text = config_text.empty() ? files_.config_text(spec, "") : std::move(config_text);
   s.source = std::move(source);
   ++s.run_id;
   s.starting_relax_time = spec.run.relax_time;
@@ -298,7 +296,7 @@ void Worker::apply(Command& command) {
                    Spec spec = with_parameters(s.sim->spec(), s.sim->parameters());
                    spec.run.seed = c.seed;
                    std::string source = s.source;
-                   build(spec, io::to_toml(spec, "# restarted in granmix-viewer with seed " + std::to_string(c.seed)),
+                   build(spec, files_.config_text(spec, "# restarted in granmix-viewer with seed " + std::to_string(c.seed)),
                          source);
                    if (s.sim) say(Message::Kind::info, "restarted with seed " + std::to_string(c.seed));
                  },
@@ -511,12 +509,9 @@ void Worker::save(const std::filesystem::path& path) {
   State& s = *s_;
   const Simulation& sim = *s.sim;
   try {
-    io::RunOutput out = io::make_run_output(sim, s.config_text, s.advancing_seconds);
-    // The current state is part of what is saved.
-    if (out.snapshots.empty() || out.snapshots.back().tau != sim.tau()) out.snapshots.push_back(sim.snapshot());
-    io::write_run(path, out);
+    files_.write_run(path, sim, s.config_text, s.advancing_seconds);
     std::ostringstream text;
-    text << "wrote " << path.string() << " at tau = " << sim.tau() << (out.completed ? "" : " (run not finished)");
+    text << "wrote " << path.string() << " at tau = " << sim.tau() << (sim.finished() ? "" : " (run not finished)");
     say(Message::Kind::info, text.str());
   } catch (const std::exception& e) {
     say(Message::Kind::error, std::string("HDF5 not written: ") + e.what());

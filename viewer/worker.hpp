@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "append_log.hpp"
+#include "live_files.hpp"
 #include "granmix/observables.hpp"
 #include "granmix/simulation.hpp"
 #include "granmix/spec.hpp"
@@ -81,7 +82,7 @@ struct Restart {
   std::string config_text;
   std::string source;
 };
-// Write the current state and observables (the engine issue's HDF5 format).
+// Write the current state and observables (granmix run's HDF5 format).
 struct SaveHdf5 {
   std::filesystem::path path;
 };
@@ -190,7 +191,9 @@ class Worker {
 
   // Starts the thread; the Simulation is built there (a bad spec gives
   // RunState::failed and an error message, the worker then waits for Restart).
-  Worker(Spec spec, std::string config_text, std::string source, Options options);
+  // `files` writes the HDF5 file of SaveHdf5 (on the worker's thread) and the
+  // config text of a restart; it must outlive the worker.
+  Worker(Spec spec, std::string config_text, std::string source, Options options, const LiveFiles& files);
   ~Worker();  // stops the thread and joins it
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -216,6 +219,7 @@ class Worker {
   void save(const std::filesystem::path& path);
   void update_rates(std::chrono::steady_clock::time_point now);
 
+  const LiveFiles& files_;
   TripleBuffer<Frame> frames_;
 
   // Command queue: the UI locks to push, the worker only try_locks to take.
