@@ -172,11 +172,16 @@ int main(int argc, char** argv) {
     bool shot_requested = false, done = false, timed_out = false;
     std::size_t first_running_frame = 0;  // frame times are counted from the first frame with particles
     bool running = false;
+    // The engine's mean rate from the first frame with particles to the last one before the pause.
+    std::chrono::steady_clock::time_point rate_from{}, rate_to{};
+    std::uint64_t collisions_from = 0, collisions_to = 0;
     while (!done && ui.run_frame()) {
       if (!scripted) continue;
       if (!running && ui.frame().has_simulation) {
         running = true;
         first_running_frame = ui.frame_times().size();
+        rate_from = std::chrono::steady_clock::now();
+        collisions_from = ui.frame().status.counters.pair_collisions;
       }
       if (shot_requested) {
         done = true;
@@ -188,6 +193,8 @@ int main(int argc, char** argv) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       if (running && ui.frames() >= first_running_frame + static_cast<std::uint64_t>(frames) && reached) {
         // Let the plots and the scene catch up with the newest frame, then shoot.
+        rate_to = std::chrono::steady_clock::now();
+        collisions_to = f.status.counters.pair_collisions;
         worker.send(Pause{});
         if (!screenshot.empty()) ui.request_window_screenshot(screenshot);
         shot_requested = true;
@@ -217,6 +224,9 @@ int main(int argc, char** argv) {
       std::printf("collisions %llu\n", static_cast<unsigned long long>(f.status.counters.pair_collisions));
       std::printf("collisions_per_second %.4g\n", f.status.collisions_per_second);
       std::printf("collisions_per_cpu_second %.4g\n", f.status.collisions_per_cpu_second);
+      const double rate_seconds = std::chrono::duration<double>(rate_to - rate_from).count();
+      std::printf("collisions_per_second_mean %.4g\n",
+                  rate_seconds > 0.0 ? static_cast<double>(collisions_to - collisions_from) / rate_seconds : 0.0);
       std::printf("batch_events %llu\n", static_cast<unsigned long long>(f.status.batch_events));
       std::printf("frames %llu\n", static_cast<unsigned long long>(ui.frames()));
       std::printf("scene_renders %llu\n", static_cast<unsigned long long>(ui.scene_renders()));
