@@ -98,7 +98,7 @@ if(NOT TARGET GLEW::GLEW)
   find_package(GLEW REQUIRED)  # the GL loader VTK uses; window_context.cpp calls a few GL functions through it
 endif()
 
-add_library(granmix_live STATIC window_context.cpp ui.cpp)
+add_library(granmix_live STATIC window_context.cpp ui.cpp ui_panels.cpp)
 target_include_directories(granmix_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granmix_live
   PUBLIC granmix_worker granmix_viewer

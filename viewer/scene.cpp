@@ -4,9 +4,9 @@
 #include <vtkActor2D.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkCoordinate.h>
+#include <vtkCellArray.h>
 #include <vtkCubeSource.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
@@ -150,6 +150,59 @@ class InterleavedOrder {
   std::array<std::size_t, kClasses> first_{};
 };
 
+// Which particles are drawn: the species shown, inside the slab if there is one.
+class ParticleFilter {
+ public:
+  ParticleFilter(const Snapshot& s, const SceneOptions& options, const std::array<double, 3>& box)
+      : s_(s), options_(options), filtering_(!options.species_visible.empty() || options.slab) {
+    const int axis = std::clamp(options.slab_axis, 0, 2);
+    axis_ = static_cast<std::size_t>(axis);
+    centre_ = options.slab_center * box[axis_];
+    half_width_ = 0.5 * options.slab_width * box[axis_];
+    count_ = s.species.size();
+    if (filtering_) {
+      count_ = 0;
+      for (std::size_t i = 0; i < s.species.size(); ++i) count_ += passes(i) ? 1 : 0;
+    }
+  }
+  bool operator()(std::size_t i) const { return !filtering_ || passes(i); }
+  std::size_t count() const { return count_; }
+
+ private:
+  bool passes(std::size_t i) const {
+    const std::uint8_t a = s_.species[i];
+    const std::vector<bool>& shown = options_.species_visible;
+    if (!shown.empty() && a < shown.size() && !shown[a]) return false;
+    return !options_.slab || std::abs(s_.position[3 * i + axis_] - centre_) <= half_width_;
+  }
+  const Snapshot& s_;
+  const SceneOptions& options_;
+  bool filtering_;
+  std::size_t axis_ = 0, count_ = 0;
+  double centre_ = 0.0, half_width_ = 0.0;
+};
+
+// The colours: by species, or the colour map over [lo, hi] of a quantity
+// (the options' fixed range, else the snapshot's own).
+struct ColorScale {
+  bool by_species = true;
+  double lo = 0.0, hi = 1.0;
+  style::Rgb color(double value) const { return style::colormap((value - lo) * (hi > lo ? 1.0 / (hi - lo) : 0.0)); }
+};
+
+ColorScale color_scale(const Snapshot& s, const SceneInfo& info, const SceneOptions& options) {
+  ColorScale scale;
+  scale.by_species = options.color == ColorMode::species;
+  scale.lo = options.color_min;
+  scale.hi = options.color_max;
+  if (!scale.by_species && !(scale.hi > scale.lo)) {
+    const auto r = auto_color_range(s, info, options.color);
+    scale.lo = r[0];
+    scale.hi = r[1];
+  }
+  return scale;
+}
+
 }  // namespace
 
 std::array<unsigned char, 3> species_color(std::size_t a) { return style::species(a); }
@@ -173,8 +226,8 @@ struct Scene::Impl {
   vtkNew<vtkUnsignedCharArray> colors;
   vtkNew<vtkFloatArray> radius;
   vtkNew<SphereImpostorMapper> sphere_mapper;
-  vtkNew<vtkActor> particle_actor;
   std::size_t verts_for = static_cast<std::size_t>(-1);
+  vtkNew<vtkActor> particle_actor;
 
   // Plate and box.
   vtkNew<vtkCubeSource> plate;
@@ -469,6 +522,90 @@ struct Scene::Impl {
     renderer->ResetCameraClippingRange();
   }
 
+  // The box (a new one is framed again) and the plate at its height; the
+  // framing reaches the lowest point of the plate's travel.
+  void place_box_and_plate(const Snapshot& s, const SceneInfo& info) {
+    const bool box_changed = !have_box || s.box != box;
+    if (s.box[0] > 0.0 && s.box[1] > 0.0 && s.box[2] > 0.0) box = s.box;
+    have_box = true;
+    if (box_changed) {
+      apply_box();
+      fit_pending = true;
+    }
+    const double thickness = std::max(0.8, 0.02 * std::max(box[0], box[2]));
+    const double lowest = info.plate ? -(std::abs(info.plate_amplitude) + thickness) : 0.0;
+    if (lowest != floor) {
+      floor = lowest;
+      fit_pending = true;
+    }
+    plate->SetBounds(0.0, box[0], 0.0, box[1], s.plate_height - thickness, s.plate_height);
+    plate_actor->SetVisibility(info.plate);
+  }
+
+  // The particles `keep` lets through, in the interleaved order, with their
+  // radii and colours.
+  void fill_particles(const Snapshot& s, const SceneInfo& info, const SceneOptions& options,
+                      const ParticleFilter& keep, const ColorScale& scale) {
+    const std::size_t n = s.species.size(), count = keep.count();
+    points->SetDataTypeToFloat();
+    points->SetNumberOfPoints(static_cast<vtkIdType>(count));
+    colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
+    radius->SetNumberOfTuples(static_cast<vtkIdType>(count));
+    auto* p = static_cast<float*>(points->GetVoidPointer(0));
+    unsigned char* c = colors->GetPointer(0);
+    float* r = radius->GetPointer(0);
+    const InterleavedOrder order(count);
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!keep(i)) continue;
+      const std::uint8_t a = s.species[i];
+      const std::size_t k = order.slot(j++);
+      for (int d = 0; d < 3; ++d) p[3 * k + d] = static_cast<float>(s.position[3 * i + d]);
+      const double diameter = a < info.diameters.size() ? info.diameters[a] : 1.0;
+      r[k] = static_cast<float>(0.5 * diameter * options.sphere_scale);
+      const style::Rgb col = scale.by_species ? style::species(a) : scale.color(scalar_of(s, info, options.color, i));
+      std::copy(col.begin(), col.end(), c + 3 * k);
+    }
+    if (verts_for != count) set_vertex_cells(count);
+    points->Modified();
+    colors->Modified();
+    radius->Modified();
+    particles->Modified();
+    drawn = count;
+  }
+
+  // One vertex cell per point: the mapper draws every point, but VTK renders
+  // no polydata without cells.
+  void set_vertex_cells(std::size_t count) {
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfValues(static_cast<vtkIdType>(count + 1));
+    connectivity->SetNumberOfValues(static_cast<vtkIdType>(count));
+    for (vtkIdType k = 0; k < static_cast<vtkIdType>(count); ++k) {
+      offsets->SetValue(k, k);
+      connectivity->SetValue(k, k);
+    }
+    offsets->SetValue(static_cast<vtkIdType>(count), static_cast<vtkIdType>(count));
+    vtkNew<vtkCellArray> verts;
+    verts->SetData(offsets, connectivity);
+    particles->SetVerts(verts);
+    verts_for = count;
+  }
+
+  // The species legend, or the colour bar of the quantity drawn.
+  void show_color_key(const SceneInfo& info, const SceneOptions& options, const ColorScale& scale) {
+    set_legend(info);
+    legend_visible = scale.by_species;
+    color_bar->SetVisibility(!scale.by_species);
+    if (scale.by_species) return;
+    lut->SetRange(scale.lo, scale.hi);
+    color_bar->SetTitle(color_title(options.color).c_str());
+    vtkNew<vtkDoubleArray> ticks;
+    for (const auto& t : style::nice_ticks(scale.lo, scale.hi)) ticks->InsertNextValue(t.first);
+    color_bar->SetUseCustomLabels(true);
+    color_bar->SetCustomLabels(ticks);
+    color_bar->SetLabelFormat(tick_format(scale.lo, scale.hi).c_str());
+  }
+
   void set_legend(const SceneInfo& info) {
     const std::size_t S = info.species_names.size();
     if (legend.size() != S) {
@@ -507,112 +644,11 @@ void Scene::update(const Snapshot& s, const SceneInfo& info, const SceneOptions&
   Impl& m = *impl_;
   const std::size_t n = s.species.size();
   if (s.position.size() != 3 * n || s.velocity.size() != 3 * n) return;
-
-  // Box and plate.
-  const bool box_changed = !m.have_box || s.box != m.box;
-  if (s.box[0] > 0.0 && s.box[1] > 0.0 && s.box[2] > 0.0) m.box = s.box;
-  m.have_box = true;
-  if (box_changed) {
-    m.apply_box();
-    m.fit_pending = true;
-  }
-  const double thickness = std::max(0.8, 0.02 * std::max(m.box[0], m.box[2]));
-  const double floor = info.plate ? -(std::abs(info.plate_amplitude) + thickness) : 0.0;
-  if (floor != m.floor) {
-    m.floor = floor;
-    m.fit_pending = true;
-  }
-  m.plate->SetBounds(0.0, m.box[0], 0.0, m.box[1], s.plate_height - thickness, s.plate_height);
-  m.plate_actor->SetVisibility(info.plate);
-
-  // Which particles to draw.
-  auto visible = [&](std::size_t i) {
-    const std::uint8_t a = s.species[i];
-    if (!options.species_visible.empty() && a < options.species_visible.size() && !options.species_visible[a])
-      return false;
-    if (options.slab) {
-      const int ax = std::clamp(options.slab_axis, 0, 2);
-      const double c = options.slab_center * m.box[ax];
-      const double half = 0.5 * options.slab_width * m.box[ax];
-      if (std::abs(s.position[3 * i + ax] - c) > half) return false;
-    }
-    return true;
-  };
-  std::size_t count = 0;
-  const bool filter = !options.species_visible.empty() || options.slab;
-  if (filter) {
-    for (std::size_t i = 0; i < n; ++i) count += visible(i) ? 1 : 0;
-  } else {
-    count = n;
-  }
-
-  // Colour map.
-  const bool by_species = options.color == ColorMode::species;
-  double lo = options.color_min, hi = options.color_max;
-  if (!by_species && !(hi > lo)) {
-    const auto r = auto_color_range(s, info, options.color);
-    lo = r[0];
-    hi = r[1];
-  }
-  const double inv = hi > lo ? 1.0 / (hi - lo) : 0.0;
-
-  m.points->SetDataTypeToFloat();
-  m.points->SetNumberOfPoints(static_cast<vtkIdType>(count));
-  m.colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
-  m.radius->SetNumberOfTuples(static_cast<vtkIdType>(count));
-  auto* p = static_cast<float*>(m.points->GetVoidPointer(0));
-  unsigned char* c = m.colors->GetPointer(0);
-  float* r = m.radius->GetPointer(0);
-  const InterleavedOrder order(count);
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (filter && !visible(i)) continue;
-    const std::uint8_t a = s.species[i];
-    const std::size_t k = order.slot(j++);
-    p[3 * k + 0] = static_cast<float>(s.position[3 * i + 0]);
-    p[3 * k + 1] = static_cast<float>(s.position[3 * i + 1]);
-    p[3 * k + 2] = static_cast<float>(s.position[3 * i + 2]);
-    const double d = a < info.diameters.size() ? info.diameters[a] : 1.0;
-    r[k] = static_cast<float>(0.5 * d * options.sphere_scale);
-    const style::Rgb col =
-        by_species ? style::species(a) : style::colormap((scalar_of(s, info, options.color, i) - lo) * inv);
-    c[3 * k + 0] = col[0];
-    c[3 * k + 1] = col[1];
-    c[3 * k + 2] = col[2];
-  }
-  if (m.verts_for != count) {
-    vtkNew<vtkIdTypeArray> offsets, connectivity;
-    offsets->SetNumberOfValues(static_cast<vtkIdType>(count + 1));
-    connectivity->SetNumberOfValues(static_cast<vtkIdType>(count));
-    for (vtkIdType k = 0; k < static_cast<vtkIdType>(count); ++k) {
-      offsets->SetValue(k, k);
-      connectivity->SetValue(k, k);
-    }
-    offsets->SetValue(static_cast<vtkIdType>(count), static_cast<vtkIdType>(count));
-    vtkNew<vtkCellArray> verts;
-    verts->SetData(offsets, connectivity);
-    m.particles->SetVerts(verts);
-    m.verts_for = count;
-  }
-  m.points->Modified();
-  m.colors->Modified();
-  m.radius->Modified();
-  m.particles->Modified();
-  m.drawn = count;
-
-  // Legend or colour bar.
-  m.set_legend(info);
-  m.legend_visible = by_species;
-  m.color_bar->SetVisibility(!by_species);
-  if (!by_species) {
-    m.lut->SetRange(lo, hi);
-    m.color_bar->SetTitle(color_title(options.color).c_str());
-    vtkNew<vtkDoubleArray> ticks;
-    for (const auto& t : style::nice_ticks(lo, hi)) ticks->InsertNextValue(t.first);
-    m.color_bar->SetUseCustomLabels(true);
-    m.color_bar->SetCustomLabels(ticks);
-    m.color_bar->SetLabelFormat(tick_format(lo, hi).c_str());
-  }
+  m.place_box_and_plate(s, info);
+  const ParticleFilter keep(s, options, m.box);
+  const ColorScale scale = color_scale(s, info, options);
+  m.fill_particles(s, info, options, keep, scale);
+  m.show_color_key(info, options, scale);
 }
 
 void Scene::set_caption(const std::string& text) { impl_->caption->text = text; }

@@ -62,33 +62,23 @@ class Ui {
   CameraPreset camera() const;
 
   // The newest frame from the worker, as the UI shows it.
-  const Frame& frame() const { return worker_.frame(); }
+  const Frame& frame() const;
   UiLayout layout() const;
   // Seconds per UI frame, each frame so far (begin to present).
-  const std::vector<double>& frame_times() const { return frame_times_; }
-  double frames_per_second() const { return fps_; }
-  std::uint64_t frames() const { return frame_count_; }
+  const std::vector<double>& frame_times() const;
+  double frames_per_second() const;
+  std::uint64_t frames() const;
   std::uint64_t scene_renders() const;
   double last_scene_render_seconds() const;
   std::uint64_t chart_renders() const;
   double last_chart_render_seconds() const;
   // Errors and notices so far (from the worker and the UI itself).
-  const std::vector<Message>& log() const { return log_; }
+  const std::vector<Message>& log() const;
+
+  struct Impl;  // ui_impl.hpp
 
  private:
-  // Capture-panel checks; each logs what is wrong and returns false.
-  bool screenshot_name_is_png(const std::string& file);
-  bool make_recording_directory(const std::string& dir);
-
-  struct Impl;
-  WindowContext& window_;
-  Worker& worker_;
-  const LiveFiles& files_;
   std::unique_ptr<Impl> impl_;
-  std::vector<double> frame_times_;
-  double fps_ = 0.0;
-  std::uint64_t frame_count_ = 0;
-  std::vector<Message> log_;
 };
 
 }  // namespace granmix::viewer

@@ -322,13 +322,19 @@ bool VtkView::draw(float width, float height) {
   }
   screen_rect_ = {static_cast<int>(std::lround(origin.x * ratio)), static_cast<int>(std::lround(origin.y * ratio)), w,
                   h};
+  const bool moved = forward_mouse(origin.x, origin.y, ratio, hovered);
+  if (moved) dirty_ = true;
+  return moved;
+}
 
-  // Mouse -> VTK interactor (VTK's y runs up from the bottom of the view).
+// Mouse -> VTK interactor (VTK's y runs up from the bottom of the view): a
+// press over the view starts a drag that follows the mouse until released.
+bool VtkView::forward_mouse(float origin_x, float origin_y, float ratio, bool hovered) {
   vtkGenericRenderWindowInteractor* vi = impl_->interactor;
   if (!vi->GetInteractorStyle()) return false;
   const ImGuiIO& io = ImGui::GetIO();
-  const int x = static_cast<int>((io.MousePos.x - origin.x) * ratio);
-  const int y = static_cast<int>((io.MousePos.y - origin.y) * ratio);
+  const int x = static_cast<int>((io.MousePos.x - origin_x) * ratio);
+  const int y = static_cast<int>((io.MousePos.y - origin_y) * ratio);
   vi->SetEventInformationFlipY(x, y, io.KeyCtrl ? 1 : 0, io.KeyShift ? 1 : 0);
   bool moved = false;
   static constexpr unsigned long kPress[3] = {vtkCommand::LeftButtonPressEvent, vtkCommand::RightButtonPressEvent,
@@ -364,7 +370,6 @@ bool VtkView::draw(float width, float height) {
                     nullptr);
     moved = true;
   }
-  if (moved) dirty_ = true;
   return moved;
 }
 

@@ -150,6 +150,10 @@ class VtkView {
   std::array<int, 4> screen_rect_{};
   double last_render_seconds_ = 0.0;
   std::uint64_t renders_ = 0;
+  // ImGui's mouse over the view, given to VTK's interactor; true when that
+  // may have moved the camera.
+  // (origin: the view's top left corner in ImGui units.)
+  bool forward_mouse(float origin_x, float origin_y, float ratio, bool hovered);
   int drag_button_ = -1;  // the mouse button held down over the view, -1 none
 };
 

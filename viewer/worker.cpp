@@ -30,13 +30,6 @@ double thread_cpu_seconds() {
 // The plate amplitudes the engine accepts: it keeps room below z = 0 for
 // max(2 A_0, 0.5) with the moving plate (A_0 the amplitude it was built with).
 double max_amplitude_for(const Spec& spec) { return std::max(2.0 * spec.system.base.amplitude, 0.5); }
-
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;
 }  // namespace
 
 const char* run_state_name(RunState state) {
@@ -223,97 +216,111 @@ void Worker::run() {
 }
 
 void Worker::apply(Command& command) {
+  std::visit([this](auto& c) { apply(c); }, command);
+}
+
+// Keeps the speed control's clock from jumping: tau follows from now on.
+void Worker::anchor_clock() {
   State& s = *s_;
-  const bool have = s.sim != nullptr;
-  auto anchor = [&] {
-    s.ref_wall = Clock::now();
-    if (have) s.ref_tau = s.sim->tau();
-  };
-  std::visit(Overloaded{
-                 [&](Play&) {
-                   s.want_playing = true;
-                   if (!have) return;
-                   if (s.sim->finished()) {
-                     s.state = RunState::finished;
-                     say(Message::Kind::info, "the run has finished; restart to run again");
-                     return;
-                   }
-                   s.state = RunState::playing;
-                   anchor();
-                 },
-                 [&](Pause&) {
-                   s.want_playing = false;
-                   if (have && !s.sim->finished()) s.state = RunState::paused;
-                 },
-                 [&](Step& c) {
-                   s.want_playing = false;
-                   if (!have || s.sim->finished()) return;
-                   const bool stepping = s.state == RunState::stepping;
-                   if (c.tau > 0.0) {
-                     // a step sent during a step starts where that one ends
-                     const bool timed = stepping && !std::isnan(s.step_target);
-                     s.step_target = (timed ? s.step_target : s.sim->tau()) + c.tau;
-                     s.batch_steps = 0;
-                   } else {
-                     if (!stepping || !std::isnan(s.step_target)) s.batch_steps = 0;
-                     s.step_target = std::numeric_limits<double>::quiet_NaN();
-                     ++s.batch_steps;
-                   }
-                   s.state = RunState::stepping;
-                 },
-                 [&](SetSpeed& c) {
-                   if (c.tau_per_second > 0.0) s.options.tau_per_second = c.tau_per_second;
-                   s.options.flat_out = c.flat_out;
-                   anchor();
-                 },
-                 [&](SetBatch& c) { s.options.batch_events = std::max<std::uint64_t>(1, c.events); },
-                 [&](SetRestitution& c) {
-                   if (!have) return;
-                   try {
-                     s.sim->set_restitution(c.matrix);
-                     ++s.spec_seq;
-                   } catch (const std::exception& e) {
-                     say(Message::Kind::error, std::string("restitution not changed: ") + e.what());
-                     ++s.refused;
-                   }
-                 },
-                 [&](SetPlate& c) {
-                   if (!have) return;
-                   try {
-                     s.sim->set_plate(c.amplitude, c.frequency);
-                     ++s.spec_seq;
-                   } catch (const std::exception& e) {
-                     say(Message::Kind::error, std::string("plate not changed: ") + e.what());
-                     ++s.refused;
-                   }
-                 },
-                 [&](RestartSeed& c) {
-                   if (!have) {
-                     say(Message::Kind::error, "no run to restart; open a config");
-                     return;
-                   }
-                   // The spec the run started from, with the values steered since.
-                   Spec spec = with_parameters(s.sim->spec(), s.sim->parameters());
-                   spec.run.seed = c.seed;
-                   std::string source = s.source;
-                   build(spec, files_.config_text(spec, "# restarted in granmix-viewer with seed " + std::to_string(c.seed)),
-                         source);
-                   if (s.sim) say(Message::Kind::info, "restarted with seed " + std::to_string(c.seed));
-                 },
-                 [&](Restart& c) {
-                   build(c.spec, std::move(c.config_text), std::move(c.source));
-                   if (s.sim) say(Message::Kind::info, "restarted: " + std::to_string(c.spec.system.particles) +
-                                                           " particles");
-                 },
-                 [&](SaveHdf5& c) {
-                   if (!have) {
-                     say(Message::Kind::error, "no run to save");
-                     return;
-                   }
-                   save(c.path);
-                 },
-             },
-             command);
+  s.ref_wall = Clock::now();
+  if (s.sim) s.ref_tau = s.sim->tau();
+}
+
+void Worker::apply(Play&) {
+  State& s = *s_;
+  s.want_playing = true;
+  if (!s.sim) return;
+  if (s.sim->finished()) {
+    s.state = RunState::finished;
+    say(Message::Kind::info, "the run has finished; restart to run again");
+    return;
+  }
+  s.state = RunState::playing;
+  anchor_clock();
+}
+
+void Worker::apply(Pause&) {
+  State& s = *s_;
+  s.want_playing = false;
+  if (s.sim && !s.sim->finished()) s.state = RunState::paused;
+}
+
+// A step sent during a step starts where that one ends.
+void Worker::apply(Step& c) {
+  State& s = *s_;
+  s.want_playing = false;
+  if (!s.sim || s.sim->finished()) return;
+  const bool stepping = s.state == RunState::stepping;
+  if (c.tau > 0.0) {
+    const bool timed = stepping && !std::isnan(s.step_target);
+    s.step_target = (timed ? s.step_target : s.sim->tau()) + c.tau;
+    s.batch_steps = 0;
+  } else {
+    if (!stepping || !std::isnan(s.step_target)) s.batch_steps = 0;
+    s.step_target = std::numeric_limits<double>::quiet_NaN();
+    ++s.batch_steps;
+  }
+  s.state = RunState::stepping;
+}
+
+void Worker::apply(SetSpeed& c) {
+  State& s = *s_;
+  if (c.tau_per_second > 0.0) s.options.tau_per_second = c.tau_per_second;
+  s.options.flat_out = c.flat_out;
+  anchor_clock();
+}
+
+void Worker::apply(SetBatch& c) { s_->options.batch_events = std::max<std::uint64_t>(1, c.events); }
+
+void Worker::apply(SetRestitution& c) {
+  State& s = *s_;
+  if (!s.sim) return;
+  try {
+    s.sim->set_restitution(c.matrix);
+    ++s.spec_seq;
+  } catch (const std::exception& e) {
+    say(Message::Kind::error, std::string("restitution not changed: ") + e.what());
+    ++s.refused;
+  }
+}
+
+void Worker::apply(SetPlate& c) {
+  State& s = *s_;
+  if (!s.sim) return;
+  try {
+    s.sim->set_plate(c.amplitude, c.frequency);
+    ++s.spec_seq;
+  } catch (const std::exception& e) {
+    say(Message::Kind::error, std::string("plate not changed: ") + e.what());
+    ++s.refused;
+  }
+}
+
+// The spec the run started from, with the values steered since.
+void Worker::apply(RestartSeed& c) {
+  State& s = *s_;
+  if (!s.sim) {
+    say(Message::Kind::error, "no run to restart; open a config");
+    return;
+  }
+  Spec spec = with_parameters(s.sim->spec(), s.sim->parameters());
+  spec.run.seed = c.seed;
+  std::string source = s.source;
+  build(spec, files_.config_text(spec, "# restarted in granmix-viewer with seed " + std::to_string(c.seed)), source);
+  if (s.sim) say(Message::Kind::info, "restarted with seed " + std::to_string(c.seed));
+}
+
+void Worker::apply(Restart& c) {
+  build(c.spec, std::move(c.config_text), std::move(c.source));
+  if (s_->sim) say(Message::Kind::info, "restarted: " + std::to_string(c.spec.system.particles) + " particles");
+}
+
+void Worker::apply(SaveHdf5& c) {
+  if (!s_->sim) {
+    say(Message::Kind::error, "no run to save");
+    return;
+  }
+  save(c.path);
 }
 
 void Worker::advance_once() {

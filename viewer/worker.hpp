@@ -211,6 +211,17 @@ class Worker {
   void run();
   void build(const Spec& spec, std::string config_text, std::string source);
   void apply(Command& command);
+  void apply(Play&);
+  void apply(Pause&);
+  void apply(Step& c);
+  void apply(SetSpeed& c);
+  void apply(SetBatch& c);
+  void apply(SetRestitution& c);
+  void apply(SetPlate& c);
+  void apply(RestartSeed& c);
+  void apply(Restart& c);
+  void apply(SaveHdf5& c);
+  void anchor_clock();
   void advance_once();
   void publish();
   void publish_run(Frame& f);
