@@ -179,6 +179,11 @@ if(GRANMIX_WITH_VIEWER)
       -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_species
       -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_species.cmake)
     set_tests_properties(viewer_three_species PROPERTIES LABELS gui TIMEOUT 300)
+    add_test(NAME viewer_memory_with_run_time COMMAND ${CMAKE_COMMAND}
+      -DVIEWER=$<TARGET_FILE:granmix-viewer> -DXVFB_RUN=${XVFB_RUN}
+      -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_memory
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_memory.cmake)
+    set_tests_properties(viewer_memory_with_run_time PROPERTIES LABELS gui TIMEOUT 600)
   else()
     message(STATUS "xvfb-run not found: the live viewer's window tests are not built (apt-get install xvfb xauth)")
   endif()
