@@ -217,6 +217,7 @@ class Driver {
   }
   void snapshot(double label, Snapshot& s) const {
     s.tau = label;
+    s.events = engine_.counters().events;
     s.phase = phase_;
     s.box = engine_.model().box;
     const std::size_t n = engine_.size();
@@ -309,6 +310,7 @@ class Driver {
     a.field(next_snapshot_);
     a.sequence(snapshots_, [&](Snapshot& s) {
       a.field(s.tau);
+      a.field(s.events);
       a.field(s.phase);
       a.field(s.box);
       a.field(s.position);

@@ -42,6 +42,7 @@ inline const char* phase_name(Phase phase) {
 // Positions and velocities of every particle brought to one common time.
 struct Snapshot {
   double tau = 0.0;
+  std::uint64_t events = 0;             // events run before this state (Counters::events): its step
   Phase phase = Phase::relaxation;
   std::array<double, 3> box{};          // Lx, Ly, Lz
   std::vector<double> position;         // [i * 3 + d]
