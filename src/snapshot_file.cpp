@@ -54,6 +54,15 @@ void SnapshotFile::open_contents(long long file) {
     if (dims[2] != 3 || dims[0] != times_.size()) h5::fail("positions have an unexpected shape");
     particles_ = static_cast<std::size_t>(dims[1]);
   }
+  // Layout 2 (docs/file-format.md): each particle's species once, a
+  // dataset; layout 1: a row of them each frame, a time-dependent element.
+  if (h5::is_dataset(file, root + "/species")) {
+    std::vector<std::size_t> shape;
+    species_ = h5::read_dataset<std::uint8_t>(file, root + "/species", &shape);
+    if (species_.size() != particles_) h5::fail("species has " + std::to_string(species_.size()) + " values for " +
+                                                std::to_string(particles_) + " particles");
+    species_per_frame_ = false;
+  }
   periodic_ = spec_.system.boundary == Boundary::vibrated ? std::array<bool, 3>{true, true, false}
                                                           : std::array<bool, 3>{true, true, true};
 }
@@ -99,7 +108,10 @@ Snapshot SnapshotFile::read(std::size_t k) const {
   try {  // a missing or misshapen dataset is a damaged input (exit status 2), not a failure
     read_row("position", H5T_NATIVE_DOUBLE, s.position.data(), 3);
     read_row("velocity", H5T_NATIVE_DOUBLE, s.velocity.data(), 3);
-    read_row("species", H5T_NATIVE_UINT8, s.species.data(), 0);
+    if (species_per_frame_)
+      read_row("species", H5T_NATIVE_UINT8, s.species.data(), 0);
+    else
+      s.species = species_;
     read_row("plate_height", H5T_NATIVE_DOUBLE, &s.plate_height, -1);
     read_row("plate_velocity", H5T_NATIVE_DOUBLE, &s.plate_velocity, -1);
   } catch (const io::OutputError& e) {

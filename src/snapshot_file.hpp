@@ -1,4 +1,4 @@
-// Particle snapshots of a run's file (/particles/all, see io/h5_writer.hpp),
+// Particle snapshots of a run's file (/particles/all, docs/file-format.md),
 // read one frame at a time: io::read_run loads every frame at once, which
 // for 5 x 10^5 particles is 28 MB a frame. Used by `granmix render` and
 // `granmix export`.
@@ -58,6 +58,8 @@ class SnapshotFile {
   std::size_t particles_ = 0;
   std::array<double, 3> box_{};
   std::array<bool, 3> periodic_{true, true, false};
+  bool species_per_frame_ = true;      // layout 1 files
+  std::vector<std::uint8_t> species_;  // layout 2: each particle's species
   Spec spec_;
 };
 

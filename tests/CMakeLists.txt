@@ -42,8 +42,16 @@ granmix_test(theory_tests theory_test.cpp rough_theory_test.cpp)
 granmix_discover_tests(theory_tests PROPERTIES TIMEOUT 600 SLOW *MonteCarlo*)
 granmix_test(io_tests config_test.cpp config_keys_test.cpp h5_writer_test.cpp determinism_test.cpp)
 target_link_libraries(io_tests PRIVATE granmix_io)
-target_compile_definitions(io_tests PRIVATE GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(io_tests PRIVATE GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  GRANMIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 granmix_discover_tests(io_tests PROPERTIES TIMEOUT 600 SLOW Determinism.TheQuickRunIsPinnedBitForBit)
+
+# docs/file-format.md against the files the writers write.
+granmix_test(file_format_tests file_format_test.cpp)
+target_link_libraries(file_format_tests PRIVATE granmix_campaign)
+target_compile_definitions(file_format_tests PRIVATE
+  GRANMIX_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs" GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+granmix_discover_tests(file_format_tests PROPERTIES TIMEOUT 600)
 
 # `granmix validate`: its statistics (unit tests), and the quick validation
 # itself, the engine against kinetic theory (about half a minute on 2 cores).
@@ -94,7 +102,8 @@ add_dependencies(campaign_tests granmix)
 target_compile_definitions(campaign_tests PRIVATE
   GRANMIX_BINARY="$<TARGET_FILE:granmix>"
   GRANMIX_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/campaign_work"
-  GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  GRANMIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  GRANMIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # fast: the plan, seeds, lock, writer and memory check; slow: whatever runs
 # campaigns or the granmix program
 granmix_discover_tests(campaign_tests PROPERTIES TIMEOUT 600 SLOW
@@ -124,7 +133,8 @@ if(GRANMIX_WITH_VIEWER)
   add_dependencies(render_cli_tests granmix)
   target_compile_definitions(render_cli_tests PRIVATE
     GRANMIX_BINARY="$<TARGET_FILE:granmix>"
-    GRANMIX_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_work")
+    GRANMIX_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_work"
+    GRANMIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   foreach(t render_tests render_cli_tests)
     granmix_discover_tests(${t} LABEL gui PROPERTIES TIMEOUT 600 ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
   endforeach()

@@ -112,6 +112,7 @@ RunOutput synthetic_run() {
   for (int f = 0; f < 2; ++f) {
     Snapshot s;
     s.tau = 50.0 * f;
+    s.events = 3000u + 500u * static_cast<unsigned>(f);
     s.phase = Phase::inelastic;
     s.box = {10, 10, 10};
     for (int i = 0; i < 4; ++i) {
@@ -205,7 +206,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
         "plate_height", "plate_velocity"})
     EXPECT_EQ(dims_of(f, (std::string("/observables/") + name + "/value").c_str()), (D{5})) << name;
   EXPECT_EQ(dims_of(f, "/observables/momentum/value"), (D{5, 3}));
-  EXPECT_EQ(dims_of(f, "/observables/collisions_by_pair/value"), (D{5, 4}));
+  EXPECT_EQ(dims_of(f, "/observables/collisions_by_pair/value"), (D{5, 2, 2}));
 
   EXPECT_EQ(dims_of(f, "/analysis/vacf/waiting_times"), (D{2}));
   EXPECT_EQ(dims_of(f, "/analysis/vacf/lag"), (D{4}));
@@ -222,7 +223,9 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
 
   EXPECT_EQ(dims_of(f, "/particles/all/position/value"), (D{2, 4, 3}));
   EXPECT_EQ(dims_of(f, "/particles/all/velocity/value"), (D{2, 4, 3}));
-  EXPECT_EQ(dims_of(f, "/particles/all/species/value"), (D{2, 4}));
+  EXPECT_EQ(dims_of(f, "/particles/all/species"), (D{4}));  // time-independent
+  for (const char* constant : {"/particles/all/id", "/particles/all/mass", "/particles/all/diameter"})
+    EXPECT_EQ(dims_of(f, constant), (D{4})) << constant;
   EXPECT_EQ(dims_of(f, "/particles/all/position/step"), (D{2}));
   EXPECT_EQ(dims_of(f, "/particles/all/position/time"), (D{2}));
   EXPECT_EQ(dims_of(f, "/particles/all/box/edges"), (D{3}));
@@ -322,6 +325,7 @@ TEST_F(H5WriterTest, RoundTrip) {
   ASSERT_EQ(b.snapshots.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(b.snapshots[k].tau, a.snapshots[k].tau);
+    EXPECT_EQ(b.snapshots[k].events, a.snapshots[k].events);
     EXPECT_EQ(b.snapshots[k].position, a.snapshots[k].position);
     EXPECT_EQ(b.snapshots[k].velocity, a.snapshots[k].velocity);
     EXPECT_EQ(b.snapshots[k].species, a.snapshots[k].species);
@@ -349,7 +353,11 @@ TEST_F(H5WriterTest, SeriesReaders) {
   const Series t = read_series(out, "temperature");
   EXPECT_EQ(t.shape, (std::vector<std::size_t>{5, 2}));
   EXPECT_EQ(t.width(), 2u);
-  EXPECT_EQ(t.step, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
+  // the step is the events run before the sample (synthetic_run: 1000 i)
+  EXPECT_EQ(t.step, (std::vector<std::int64_t>{0, 1000, 2000, 3000, 4000}));
+  EXPECT_EQ(t.unit, "T0");
+  EXPECT_TRUE(t.per_species);
+  EXPECT_THAT(t.description, HasSubstr("T_a = m_a <v^2>_a / 3"));
   EXPECT_EQ(t.time, (std::vector<double>{-1.0, -0.5, 0.0, 0.5, 1.0}));
   EXPECT_EQ(t.at(3, 1), 3.25);
   const Series c = read_series(out, "collisions");
@@ -361,6 +369,27 @@ TEST_F(H5WriterTest, SeriesReaders) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   EXPECT_THROW(read_series(out, "no_such_thing"), OutputError);
   EXPECT_EQ(read_config_text(out), synthetic_run().config_text);
+}
+
+// A file of the layout before docs/file-format.md's (tests/data/layout1,
+// written by the build before it) reads back whole: its per-frame species,
+// its flat pair table, and units from today's table of the same names.
+TEST_F(H5WriterTest, AFileOfTheOlderLayoutReadsBack) {
+  const fs::path old = fs::path(GRANMIX_TEST_DATA_DIR) / "layout1" / "run.h5";
+  const RunOutput r = read_run(old);
+  EXPECT_TRUE(r.completed);
+  ASSERT_EQ(r.samples.size(), 11u);
+  EXPECT_EQ(r.samples.back().counters.pair_collisions_by_species.size(), 4u);
+  ASSERT_EQ(r.snapshots.size(), 5u);
+  EXPECT_EQ(r.snapshots.front().species.size(), 60u);
+  EXPECT_EQ(r.snapshots.back().species, r.snapshots.front().species);
+  EXPECT_EQ(r.snapshots.back().events, 0u);  // layout 1 does not say
+  EXPECT_EQ(r.spec.system.species[0].name, "big grain");
+  const Series t = read_series(old, "temperature");
+  EXPECT_EQ(t.step.front(), 0);
+  EXPECT_EQ(t.step.back(), 10);  // layout 1: the sample's index
+  EXPECT_EQ(t.unit, "T0");
+  EXPECT_TRUE(t.per_species);
 }
 
 TEST_F(H5WriterTest, NoSnapshotsNoParticlesGroupAndEmptyVacf) {

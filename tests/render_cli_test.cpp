@@ -318,17 +318,21 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
 }
 
 // A copy of the tiny run with one value of a frame overwritten: element
-// `offset` of /particles/all/<name>/value[frame], stored as `type`.
+// `offset` of /particles/all/<name>/value[frame], stored as `type`. A
+// time-independent element (species) is /particles/all/<name> itself, [N].
 fs::path damaged_copy(const std::string& copy, const char* name, hid_t type, hsize_t offset, const void* value,
                       hsize_t frame = 0) {
   const fs::path out = work() / copy;
   fs::copy_file(tiny_run(0.9), out, fs::copy_options::overwrite_existing);
   const hid_t file = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(file, ("/particles/all/" + std::string(name) + "/value").c_str(), H5P_DEFAULT);
+  const std::string element = "/particles/all/" + std::string(name);
+  const bool time_dependent = H5Lexists(file, (element + "/value").c_str(), H5P_DEFAULT) > 0;
+  const hid_t d = H5Dopen2(file, (time_dependent ? element + "/value" : element).c_str(), H5P_DEFAULT);
   const hid_t space = H5Dget_space(d);
   hsize_t dims[3] = {0, 0, 0};
   const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
   hsize_t start[3] = {frame, offset / (rank == 3 ? 3 : 1), rank == 3 ? offset % 3 : 0};
+  if (!time_dependent) start[0] = offset;
   hsize_t count[3] = {1, 1, 1};
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   const hid_t mem = H5Screate_simple(1, count, nullptr);

@@ -17,14 +17,26 @@ namespace {
   throw io::OutputError("cannot aggregate '" + b.string() + "' with '" + a.string() + "': " + what);
 }
 
-// The same samples: equal steps, and times equal to 1e-9 relative. A time
-// stored as k * interval and the same time stored as now - relax_time differ
-// in the last bits; run files holding either aggregate together.
+// The same samples: the same number, at times equal to 1e-9 relative (a
+// time stored as k * interval and the same time stored as now - relax_time
+// differ in the last bits; run files holding either aggregate together).
+// The steps are the runs' event counts, which differ from replica to replica.
 bool same_times(const io::Series& a, const io::Series& b) {
-  if (a.step != b.step || a.time.size() != b.time.size()) return false;
+  if (a.time.size() != b.time.size()) return false;
   for (std::size_t k = 0; k < a.time.size(); ++k)
     if (std::abs(a.time[k] - b.time[k]) > 1e-9 * std::max(1.0, std::abs(a.time[k]))) return false;
   return true;
+}
+
+// The replicas' mean step at each sample, rounded.
+std::vector<std::int64_t> mean_step(const std::vector<io::Series>& runs) {
+  std::vector<std::int64_t> out;
+  for (std::size_t k = 0; k < runs.front().step.size(); ++k) {
+    double sum = 0.0;
+    for (const io::Series& r : runs) sum += static_cast<double>(r.step[k]);
+    out.push_back(std::llround(sum / static_cast<double>(runs.size())));
+  }
+  return out;
 }
 
 // The mean and standard error over the runs, element by element, of one
@@ -43,9 +55,20 @@ void aggregate_species(const fs::path& first, io::EnsemblePoint& p) {
   }
 }
 
-// Every time series of the first run, averaged over the runs.
+// Every time series of the first run, averaged over the runs; one that some
+// run lacks (a file of an older build) is left out and named in p.left_out.
 void aggregate_observables(const std::vector<fs::path>& files, io::EnsemblePoint& p) {
-  for (const std::string& name : io::list_series(files[0])) {
+  std::vector<std::vector<std::string>> names;
+  for (const fs::path& f : files) names.push_back(io::list_series(f));
+  for (const std::string& name : names.front()) {
+    const auto lacking = std::find_if(names.begin(), names.end(), [&](const std::vector<std::string>& n) {
+      return std::find(n.begin(), n.end(), name) == n.end();
+    });
+    if (lacking != names.end()) {
+      p.left_out.push_back(name + " (" + files[static_cast<std::size_t>(lacking - names.begin())].string() +
+                           " lacks it)");
+      continue;
+    }
     std::vector<io::Series> s;
     for (const fs::path& f : files) {
       s.push_back(io::read_series(f, name));
@@ -56,9 +79,12 @@ void aggregate_observables(const std::vector<fs::path>& files, io::EnsemblePoint
     }
     SeriesEstimate m = mean_of(s, &io::Series::value);
     io::EnsembleSeries e;
-    e.step = s[0].step;
+    e.step = mean_step(s);
     e.time = s[0].time;
     e.shape = s[0].shape;
+    e.unit = s[0].unit;
+    e.description = s[0].description;
+    e.per_species = s[0].per_species;
     e.value = std::move(m.mean);
     e.std_error = std::move(m.error);
     p.observables.emplace_back(name, std::move(e));
@@ -170,9 +196,13 @@ io::EnsembleOutput aggregate_plan(const Plan& plan) {
   return out;
 }
 
-fs::path write_plan_ensemble(const Plan& plan) {
+fs::path write_plan_ensemble(const Plan& plan, std::vector<std::string>* left_out) {
   const fs::path out = plan.dir / "ensemble.h5";
-  io::write_ensemble(out, aggregate_plan(plan));
+  const io::EnsembleOutput e = aggregate_plan(plan);
+  io::write_ensemble(out, e);
+  if (left_out)
+    for (const io::EnsemblePoint& p : e.points)
+      for (const std::string& what : p.left_out) left_out->push_back(p.label + ": " + what);
   return out;
 }
 

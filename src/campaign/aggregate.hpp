@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "campaign/plan.hpp"
@@ -21,7 +22,9 @@ io::EnsemblePoint aggregate_runs(const std::vector<std::filesystem::path>& files
 // Every point of the plan (all its run files must be complete).
 io::EnsembleOutput aggregate_plan(const Plan& plan);
 
-// aggregate_plan, written to DIR/ensemble.h5. Returns the path.
-std::filesystem::path write_plan_ensemble(const Plan& plan);
+// aggregate_plan, written to DIR/ensemble.h5. Returns the path; the
+// observables left out at a point ("<label>: <name> (<file> lacks it)") are
+// added to `left_out` when given.
+std::filesystem::path write_plan_ensemble(const Plan& plan, std::vector<std::string>* left_out = nullptr);
 
 }  // namespace granmix::campaign

@@ -181,12 +181,15 @@ int finish_campaign(const Plan& plan, const Dispatcher::Summary& s, bool interru
     return cli::kExitFailure;
   }
   fs::path out;
+  std::vector<std::string> left_out;
   try {
-    out = write_plan_ensemble(plan);
+    out = write_plan_ensemble(plan, &left_out);
   } catch (const io::OutputError& e) {
     cli::print_error(std::string("cannot aggregate the campaign: ") + e.what());
     return cli::kExitFailure;
   }
+  for (const std::string& what : left_out)
+    std::fprintf(stderr, "granmix campaign: note: not in the ensemble: %s, written by an older granmix\n", what.c_str());
   std::printf("granmix campaign: %s (%zu now, %zu before) in %s wall, %s of run time\n", counts.c_str(),
               s.done - s.done_before, s.done_before, cli::format_duration(s.wall_seconds).c_str(),
               cli::format_duration(s.run_seconds).c_str());

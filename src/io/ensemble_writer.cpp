@@ -1,7 +1,11 @@
 // DIR/ensemble.h5: writer and readers. See ensemble_writer.hpp.
 // HDF5 C API, through the helpers shared with h5_writer.cpp (h5_support.hpp).
 #include "io/ensemble_writer.hpp"
+
 #include "io/h5_support.hpp"
+#include "io/h5_writer.hpp"
+#include "io/quantities.hpp"
+#include "io/units.hpp"
 
 #include <hdf5.h>
 
@@ -16,6 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using namespace h5;
+namespace q = quantity;
 
 std::vector<std::string> list_links(hid_t loc, const std::string& group) {
   Handle g = group_open(loc, group);
@@ -58,6 +63,22 @@ std::vector<hsize_t> dims_of(const std::vector<std::size_t>& shape) { return {sh
 
 // ---- Writing ------------------------------------------------------------------
 
+constexpr Quantity kSeeds{unit::kNumber, "run.seed of each replica, the same at every point"};
+constexpr Quantity kMeanStep{unit::kNumber, "the replicas' mean step (events run since the start), rounded"};
+
+// `name` (the mean over the replicas, holding `what`) and `name`_stderr
+// beside it; `species`: the names, for a table with species axes.
+void mean_and_error(hid_t g, const std::string& name, const std::vector<hsize_t>& dims, const std::vector<double>& mean,
+                    const std::vector<double>& error, const Quantity& what, const std::vector<std::string>& species) {
+  const std::string error_text = "one standard error of " + name + " over the replicas (NaN for one replica)";
+  Handle m = write_dataset<double>(g, name, dims, mean, what);
+  Handle e = write_dataset<double>(g, name + "_stderr", dims, error, {what.unit, error_text});
+  if (!species.empty()) {
+    write_attr_strings(m, "species", species);
+    write_attr_strings(e, "species", species);
+  }
+}
+
 void write_point(hid_t points, std::uint64_t index, const EnsemblePoint& p, const std::vector<std::string>& keys) {
   Handle g = group_create(points, p.label);
   write_attr<std::uint64_t>(g, "index", index);
@@ -70,10 +91,11 @@ void write_point(hid_t points, std::uint64_t index, const EnsemblePoint& p, cons
     else
       write_attr<double>(g, keys[a], p.values[a]);
   }
-  write_dataset<std::uint64_t>(g, "seeds", {p.seeds.size()}, p.seeds);
+  write_dataset<std::uint64_t>(g, "seeds", {p.seeds.size()}, p.seeds, kSeeds);
   write_strings_dataset(g, "files", p.files, {p.files.size()});
   write_strings_dataset(g, "species_names", p.species_names, {p.species_names.size()});
-  write_dataset<double>(g, "masses", {p.masses.size()}, p.masses);
+  write_attr_strings(write_dataset<double>(g, "masses", {p.masses.size()}, p.masses, q::kMasses), "species",
+                     p.species_names);
 
   // Observables: the first element owns step and time, the others link to
   // them (as in a run's file).
@@ -88,15 +110,21 @@ void write_point(hid_t points, std::uint64_t index, const EnsemblePoint& p, cons
         check_status(H5Lcreate_hard(obs, (owner + "/" + d).c_str(), e, d, H5P_DEFAULT, H5P_DEFAULT),
                      "cannot link " + name + "/" + d);
     } else {
-      write_dataset<std::int64_t>(e, "step", {s.step.size()}, s.step);
-      write_dataset<double>(e, "time", {s.time.size()}, s.time);
+      write_dataset<std::int64_t>(e, "step", {s.step.size()}, s.step, kMeanStep);
+      write_dataset<double>(e, "time", {s.time.size()}, s.time, q::kTime);
       if (!owner_series) {
         owner = name;
         owner_series = &s;
       }
     }
-    write_dataset<double>(e, "value", dims_of(s.shape), s.value);
-    write_dataset<double>(e, "stderr", dims_of(s.shape), s.std_error);
+    const std::string mean = "mean over the replicas of: " + s.description;
+    const std::string error = "one standard error of value over the replicas (NaN for one replica)";
+    Handle value = write_dataset<double>(e, "value", dims_of(s.shape), s.value, {s.unit, mean});
+    Handle std_error = write_dataset<double>(e, "stderr", dims_of(s.shape), s.std_error, {s.unit, error});
+    if (s.per_species) {
+      write_attr_strings(value, "species", p.species_names);
+      write_attr_strings(std_error, "species", p.species_names);
+    }
   }
 
   Handle analysis = group_create(g, "analysis");
@@ -104,29 +132,26 @@ void write_point(hid_t points, std::uint64_t index, const EnsemblePoint& p, cons
     const VacfResult& v = p.vacf.mean;
     Handle vg = group_create(analysis, "vacf");
     const std::size_t W = v.waiting_times.size(), K = v.lag.size(), S = v.species;
-    write_dataset<double>(vg, "waiting_times", {W}, v.waiting_times);
-    write_dataset<double>(vg, "lag", {K}, v.lag);
-    write_dataset<std::uint64_t>(vg, "origins", {W}, v.origins_used);
-    write_dataset<double>(vg, "raw", {W, K, S}, v.raw);
-    write_dataset<double>(vg, "raw_stderr", {W, K, S}, p.vacf.raw_stderr);
-    write_dataset<double>(vg, "normalized", {W, K, S}, v.normalized);
-    write_dataset<double>(vg, "normalized_stderr", {W, K, S}, p.vacf.normalized_stderr);
-    if (!v.paper_form.empty()) {
-      write_dataset<double>(vg, "paper_form", {W, K, S}, v.paper_form);
-      write_dataset<double>(vg, "paper_form_stderr", {W, K, S}, p.vacf.paper_form_stderr);
-    }
+    write_dataset<double>(vg, "waiting_times", {W}, v.waiting_times, q::kWaitingTimes);
+    write_dataset<double>(vg, "lag", {K}, v.lag, q::kLag);
+    write_dataset<std::uint64_t>(vg, "origins", {W}, v.origins_used, q::kVacfOrigins);
+    mean_and_error(vg, "raw", {W, K, S}, v.raw, p.vacf.raw_stderr, q::kVacfRaw, p.species_names);
+    mean_and_error(vg, "normalized", {W, K, S}, v.normalized, p.vacf.normalized_stderr, q::kVacfNormalized,
+                   p.species_names);
+    if (!v.paper_form.empty())
+      mean_and_error(vg, "paper_form", {W, K, S}, v.paper_form, p.vacf.paper_form_stderr, q::kVacfPaperForm,
+                     p.species_names);
   }
   {
     const HeightProfiles& h = p.profiles.mean;
     Handle pg = group_create(analysis, "profiles");
     const std::size_t B = h.z.size(), S = B ? h.density.size() / B : 0;
-    write_dataset<double>(pg, "z", {B}, h.z);
-    write_dataset<double>(pg, "density", {B, S}, h.density);
-    write_dataset<double>(pg, "density_stderr", {B, S}, p.profiles.density_stderr);
-    write_dataset<double>(pg, "temperature", {B, S}, h.temperature);
-    write_dataset<double>(pg, "temperature_stderr", {B, S}, p.profiles.temperature_stderr);
-    write_dataset<double>(pg, "temperature_total", {B}, h.temperature_total);
-    write_dataset<double>(pg, "temperature_total_stderr", {B}, p.profiles.temperature_total_stderr);
+    write_dataset<double>(pg, "z", {B}, h.z, q::kProfileZ);
+    mean_and_error(pg, "density", {B, S}, h.density, p.profiles.density_stderr, q::kProfileDensity, p.species_names);
+    mean_and_error(pg, "temperature", {B, S}, h.temperature, p.profiles.temperature_stderr, q::kProfileTemperature,
+                   p.species_names);
+    mean_and_error(pg, "temperature_total", {B}, h.temperature_total, p.profiles.temperature_total_stderr,
+                   q::kProfileTemperatureTotal, {});
     write_attr<double>(pg, "bin_width", h.bin_width);
     write_attr<std::uint64_t>(pg, "samples", h.samples);
     write_attr<double>(pg, "fit_T0", h.fit_t0);
@@ -146,6 +171,17 @@ EnsembleSeries read_series_at(hid_t f, const std::string& group) {
   s.time = read_dataset<double>(f, group + "/time");
   s.value = read_dataset<double>(f, group + "/value", &s.shape);
   s.std_error = read_dataset<double>(f, group + "/stderr");
+  Handle value(check(H5Dopen2(f, (group + "/value").c_str(), H5P_DEFAULT), "no dataset " + group + "/value"),
+               H5Dclose);
+  if (H5Aexists(value, "unit") > 0) {
+    s.unit = read_attr_string(value, "unit");
+    s.per_species = H5Aexists(value, "species") > 0;
+  } else {  // an ensemble of an older layout
+    const SeriesQuantity known = observable_quantity(group.substr(group.rfind('/') + 1));
+    s.unit = known.unit;
+    s.per_species = known.per_species;
+  }
+  s.description = observable_quantity(group.substr(group.rfind('/') + 1)).description;
   return s;
 }
 
@@ -206,7 +242,7 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
   AtomicFile atomic(out);
   {
     Handle file = create_file(atomic.temp_path());
-    write_h5md(file);
+    write_h5md(file, default_unit_notes());
     {
       Handle g = group_create(file, "/parameters");
       write_attr_string(g, "config", e.campaign_text);
@@ -225,9 +261,11 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
       }
       write_strings_dataset(g, "labels", labels, {P});
       write_strings_dataset(g, "value_text", text, {P, A});
-      write_dataset<double>(g, "values", {P, A}, values);
-      write_dataset<std::uint64_t>(g, "replicas", {P}, replicas);
-      write_dataset<std::uint64_t>(g, "seeds", {e.seeds.size()}, e.seeds);
+      write_dataset<double>(g, "values", {P, A}, values,
+                            {"", "each point's swept values as numbers (NaN for text), [point][key], each in its "
+                                 "key's unit"});
+      write_dataset<std::uint64_t>(g, "replicas", {P}, replicas, {unit::kNumber, "replicas averaged at each point"});
+      write_dataset<std::uint64_t>(g, "seeds", {e.seeds.size()}, e.seeds, kSeeds);
     }
     {
       Handle points = ordered_group(file, "/points");

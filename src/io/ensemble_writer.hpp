@@ -72,6 +72,11 @@ struct EnsembleSeries {
   std::vector<double> value;      // mean over the replicas
   std::vector<double> std_error;  // same shape as value
   std::vector<std::size_t> shape;  // of value; shape[0] == time.size()
+  // As in Series: the runs' unit and description, whether the axis after
+  // time runs over the species.
+  std::string unit;
+  std::string description;
+  bool per_species = false;
   std::size_t width() const;
   double at(std::size_t t, std::size_t j = 0) const { return value[t * width() + j]; }
   double error_at(std::size_t t, std::size_t j = 0) const { return std_error[t * width() + j]; }
@@ -100,6 +105,9 @@ struct EnsemblePoint {
   std::string config_text;              // the point's resolved config (base seed)
   std::vector<std::string> species_names;
   std::vector<double> masses;
+  // Observables some replica's file lacks (an older build's), not averaged
+  // (not written; for the campaign's note).
+  std::vector<std::string> left_out;
   // The data (empty in what read_ensemble_index returns).
   std::vector<std::pair<std::string, EnsembleSeries>> observables;  // in file order
   EnsembleVacf vacf;

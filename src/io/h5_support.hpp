@@ -14,7 +14,9 @@
 #include <filesystem>
 #include <numeric>
 #include <string>
+#include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "io/atomic_file.hpp"
@@ -252,10 +254,44 @@ Handle create_dataset(hid_t loc, const std::string& name, const std::vector<hsiz
           H5Dclose};
 }
 
-// Creates and writes a whole dataset.
+// What a numeric dataset holds, written beside it as the attributes `unit`
+// (H5MD's units module; the strings of io/units.hpp) and `description` (one
+// line for a reader of the file). docs/file-format.md lists every dataset
+// with the same unit, and a test holds the two together.
+struct Quantity {
+  std::string_view unit;
+  std::string_view description;
+};
+
+void write_attr_string(hid_t loc, const std::string& name, const std::string& value);
+
+// A scalar attribute of fixed-length ASCII text, as H5MD asks for `unit`
+// (h5py reads it as bytes).
+inline void write_attr_ascii(hid_t loc, const std::string& name, const std::string& value) {
+  Handle type(check(H5Tcopy(H5T_C_S1), "cannot create string type"), H5Tclose);
+  check_status(H5Tset_size(type, std::max<std::size_t>(1, value.size())), "cannot create string type");
+  check_status(H5Tset_cset(type, H5T_CSET_ASCII), "cannot create string type");
+  Handle space = scalar_space();
+  Handle a(check(H5Acreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "cannot create attribute " + name),
+           H5Aclose);
+  std::string padded = value;
+  padded.resize(std::max<std::size_t>(1, value.size()), '\0');
+  check_status(H5Awrite(a, type, padded.data()), "cannot write attribute " + name);
+}
+
+// The attributes of `q` on `ds`; no `unit` when q.unit is empty (a table
+// whose columns differ in unit says so in its description).
+inline void describe(hid_t ds, const Quantity& q) {
+  if (!q.unit.empty()) write_attr_ascii(ds, "unit", std::string(q.unit));
+  write_attr_string(ds, "description", std::string(q.description));
+}
+
+// Creates and writes a whole dataset holding `q`; returns it open (for more
+// attributes).
 template <class T>
-void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
-                   const std::vector<T>& data, bool time_axis = false) {
+Handle write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
+                     const std::vector<T>& data, const Quantity& q, bool time_axis = false) {
   if (data.size() != product(dims))
     fail("internal error: dataset " + name + " has " + std::to_string(data.size()) +
          " values for " + std::to_string(product(dims)));
@@ -263,6 +299,8 @@ void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t
   if (!data.empty())
     check_status(H5Dwrite(ds, H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
                  "cannot write dataset " + name);
+  describe(ds, q);
+  return ds;
 }
 
 // A dataset of strings, of shape `dims` (default: 1-D, v.size()).
@@ -316,8 +354,32 @@ inline void write_attr_string(hid_t loc, const std::string& name, const std::str
   check_status(H5Awrite(a, type, &p), "cannot write attribute " + name);
 }
 
-// The H5MD 1.1 header: /h5md with version, creator and author.
-inline void write_h5md(hid_t file) {
+inline void write_attr_strings(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
+  Handle type = vl_string_type();
+  Handle space = simple_space({values.size()});
+  Handle a(check(H5Acreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                 "cannot create attribute " + name),
+           H5Aclose);
+  std::vector<const char*> ptrs;
+  for (const std::string& s : values) ptrs.push_back(s.c_str());
+  check_status(H5Awrite(a, type, ptrs.data()), "cannot write attribute " + name);
+}
+
+// What each symbol of io/units.hpp stands for, as the attributes of
+// /h5md/modules/units say it (a run's file adds what its config made them).
+inline std::vector<std::pair<std::string, std::string>> default_unit_notes() {
+  return {
+      {"sigma", "length: the unit of the config's species diameters"},
+      {"m0", "mass: the unit of the config's species masses"},
+      {"t0", "time: the unit of the config's times and frequencies, t0 = sigma sqrt(m0 / T0)"},
+      {"T0", "energy and temperature (k_B = 1): m0 sigma^2 / t0^2, the unit of run.initial_temperature"},
+  };
+}
+
+// The H5MD 1.1 header: /h5md with version, creator and author, and the units
+// module (H5MD's /h5md/modules/units) naming granmix's unit system with a
+// note on each symbol.
+inline void write_h5md(hid_t file, const std::vector<std::pair<std::string, std::string>>& unit_notes) {
   Handle h5md = group_create(file, "/h5md");
   write_attr_array<std::int32_t>(h5md, "version", {1, 1});
   Handle creator = group_create(h5md, "creator");
@@ -326,6 +388,11 @@ inline void write_h5md(hid_t file) {
   Handle author = group_create(h5md, "author");
   const char* user = std::getenv("USER");
   write_attr_string(author, "name", user && *user ? user : "unknown");
+  Handle modules = group_create(h5md, "modules");
+  Handle units = group_create(modules, "units");
+  write_attr_array<std::int32_t>(units, "version", {1, 0});
+  write_attr_ascii(units, "system", "granmix");
+  for (const auto& [symbol, note] : unit_notes) write_attr_string(units, symbol, note);
 }
 
 // ---------------------------------------------------------------------------
@@ -371,6 +438,19 @@ inline bool exists(hid_t loc, const std::string& path) {
   return true;
 }
 
+// Whether `path` below `loc` is a dataset (not a group; false when missing).
+inline bool is_dataset(hid_t loc, const std::string& path) {
+  if (!exists(loc, path)) return false;
+  const hid_t id = H5Oopen(loc, path.c_str(), H5P_DEFAULT);
+  if (id < 0) {
+    h5_error_text();
+    return false;
+  }
+  const bool dataset = H5Iget_type(id) == H5I_DATASET;
+  H5Oclose(id);
+  return dataset;
+}
+
 template <class T>
 std::vector<T> read_dataset(hid_t loc, const std::string& name, std::vector<std::size_t>* shape = nullptr) {
   Handle ds(check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "no dataset " + name), H5Dclose);
@@ -408,8 +488,17 @@ T read_attr(hid_t loc, const std::string& name) {
   return v;
 }
 
+// A scalar text attribute, variable-length (granmix's own) or fixed-length
+// (H5MD's `unit`).
 inline std::string read_attr_string(hid_t loc, const std::string& name) {
   Handle a(check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "no attribute " + name), H5Aclose);
+  Handle stored(check(H5Aget_type(a), "cannot read attribute " + name), H5Tclose);
+  if (H5Tget_class(stored) == H5T_STRING && H5Tis_variable_str(stored) == 0) {
+    std::string s(H5Tget_size(stored), '\0');
+    check_status(H5Aread(a, stored, s.data()), "cannot read attribute " + name);
+    s.resize(std::min(s.size(), s.find('\0')));
+    return s;
+  }
   Handle type = vl_string_type();
   char* p = nullptr;
   check_status(H5Aread(a, type, &p), "cannot read attribute " + name);

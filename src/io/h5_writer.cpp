@@ -1,5 +1,6 @@
-// HDF5 (H5MD 1.1) output of a run, and readers. See h5_writer.hpp.
-// Uses the HDF5 C API: small, explicit, and with no exceptions of its own.
+// HDF5 (H5MD 1.1) output of a run, and readers. See h5_writer.hpp and, for
+// users, docs/file-format.md. Uses the HDF5 C API: small, explicit, and with
+// no exceptions of its own.
 #include "io/h5_writer.hpp"
 
 #include <hdf5.h>
@@ -15,6 +16,8 @@
 #include "granmix/parameters.hpp"
 #include "io/config.hpp"
 #include "io/h5_support.hpp"
+#include "io/quantities.hpp"
+#include "io/units.hpp"
 
 namespace granmix::io {
 
@@ -23,39 +26,55 @@ namespace fs = std::filesystem;
 namespace {
 
 using namespace h5;
+namespace u = unit;
+namespace q = quantity;
 
 // ---------------------------------------------------------------------------
 // What a sample and the final counters hold, by the names the file gives
-// them: the writer writes and read_run reads back these lists (momentum,
-// collisions_by_pair and kinetic_energy_total are written on their own).
+// them, with their units and a line on each: the writer writes and read_run
+// reads back these lists. A new observable is one row here (and one in
+// docs/file-format.md, which a test checks against a written file).
 
-struct SpeciesSeries {  // /observables/<name>, [n][S]
+struct SpeciesSeries {  // /observables/<name>, [n][S] (or [n][S][k] for k values a species)
   const char* name;
   std::vector<double> Sample::*member;
+  Quantity what;
 };
 constexpr SpeciesSeries kSpeciesSeries[] = {
-    {"kinetic_energy", &Sample::kinetic_energy},
-    {"temperature", &Sample::temperature},
-    {"mean_square_velocity", &Sample::mean_square_velocity},
+    {"kinetic_energy", &Sample::kinetic_energy, {u::kEnergy, "per species: the sum of m v^2 / 2 over its particles"}},
+    {"temperature", &Sample::temperature, {u::kEnergy, "per species: T_a = m_a <v^2>_a / 3 (k_B = 1)"}},
+    {"mean_square_velocity", &Sample::mean_square_velocity,
+     {u::kVelocitySquared, "per species: <v^2>_a / 3, the paper's mass-free temperature"}},
 };
 // Rough spheres' series that read_run reads back (the writer also writes
 // rotational_energy_total and rotational_temperature_ratio, derived from these).
 constexpr SpeciesSeries kRotationSeries[] = {
-    {"rotational_energy", &Sample::rotational_energy},
-    {"rotational_temperature", &Sample::rotational_temperature},
+    {"rotational_energy", &Sample::rotational_energy,
+     {u::kEnergy, "per species: the sum of I w^2 / 2 over its particles (rough spheres)"}},
+    {"rotational_temperature", &Sample::rotational_temperature,
+     {u::kEnergy, "per species: T_rot,a = I_a <w^2>_a / 3 (rough spheres)"}},
 };
+constexpr Quantity kRotationalEnergyTotal{u::kEnergy, "the sum of rotational_energy over the species"};
+constexpr Quantity kRotationalTemperatureRatio{
+    u::kNumber, "per species: T_rot,a / T_a; NaN where T_a = 0"};
 
 struct SampleValue {  // /observables/<name>, [n]
   const char* name;
   double Sample::*member;
+  Quantity what;
 };
 constexpr SampleValue kSampleValues[] = {
-    {"temperature_ratio", &Sample::temperature_ratio},
-    {"cooling_rate", &Sample::cooling_rate},
-    {"enskog_cooling_rate", &Sample::enskog_cooling_rate},
-    {"potential_energy", &Sample::potential_energy},
-    {"plate_height", &Sample::plate_height},
-    {"plate_velocity", &Sample::plate_velocity},
+    {"temperature_ratio", &Sample::temperature_ratio,
+     {u::kNumber, "T_0 / T_1 of the first two species; NaN with one species, a species without particles, or T_1 = 0"}},
+    {"cooling_rate", &Sample::cooling_rate,
+     {u::kRate, "measured collisional cooling rate: energy lost in pair collisions since the sample before, "
+                "per unit time, over the kinetic energy; 0 at the first sample"}},
+    {"enskog_cooling_rate", &Sample::enskog_cooling_rate,
+     {u::kRate, "Enskog cooling rate (Garzo-Dufty) of a homogeneous mixture at the measured T_a and the box's "
+                "mean densities"}},
+    {"potential_energy", &Sample::potential_energy, {u::kEnergy, "sum of m g z over the particles (0 without gravity)"}},
+    {"plate_height", &Sample::plate_height, {u::kLength, "height z_b of the plate's surface (0 in a periodic box)"}},
+    {"plate_velocity", &Sample::plate_velocity, {u::kVelocity, "velocity v_b of the plate (0 in a periodic box)"}},
 };
 
 // A count, as the time series /observables/<series> and as the attribute
@@ -64,31 +83,47 @@ struct CountField {
   const char* series;
   const char* attribute;
   std::uint64_t Counters::*member;
+  const char* description;
   bool optional = false;
 };
 constexpr CountField kCounts[] = {
-    {"collisions", "pair_collisions", &Counters::pair_collisions},
-    {"plate_contacts", "plate_contacts", &Counters::plate_contacts},
-    {"lid_contacts", "lid_contacts", &Counters::lid_contacts},
-    {"tc_activations", "tc_activations", &Counters::tc_activations},
-    {"tc_wall_activations", "tc_wall_activations", &Counters::tc_wall_activations, true},
-    {"kick_reversals", "kick_reversals", &Counters::kick_reversals},
-    {"cell_crossings", "cell_crossings", &Counters::cell_crossings},
-    {"events", "events", &Counters::events},
-    {"stale_events", "stale_events", &Counters::stale_events},
+    {"collisions", "pair_collisions", &Counters::pair_collisions, "pair collisions since the start of the run"},
+    {"plate_contacts", "plate_contacts", &Counters::plate_contacts, "contacts with the plate since the start"},
+    {"lid_contacts", "lid_contacts", &Counters::lid_contacts, "contacts with the lid since the start"},
+    {"tc_activations", "tc_activations", &Counters::tc_activations,
+     "collisions (pair and wall) the TC model made elastic since the start"},
+    {"tc_wall_activations", "tc_wall_activations", &Counters::tc_wall_activations,
+     "the plate and lid contacts among tc_activations", true},
+    {"kick_reversals", "kick_reversals", &Counters::kick_reversals,
+     "velocity-kick plate contacts that would have sent a particle into the plate (reversed instead)"},
+    {"cell_crossings", "cell_crossings", &Counters::cell_crossings, "neighbour-grid cell crossings since the start"},
+    {"events", "events", &Counters::events, "events run since the start, stale ones included (the step)"},
+    {"stale_events", "stale_events", &Counters::stale_events, "events found invalid when their turn came"},
 };
 
 // An energy sum of the counters, under the same name in both places.
 struct CounterSum {
   const char* name;
   double Counters::*member;
+  Quantity what;
 };
 constexpr CounterSum kCounterSums[] = {
-    {"energy_injected", &Counters::energy_injected},
-    {"energy_dissipated", &Counters::energy_dissipated},
-    {"pair_energy_dissipated", &Counters::pair_energy_dissipated},
-    {"virial", &Counters::virial},
+    {"energy_injected", &Counters::energy_injected,
+     {u::kEnergy, "work done by the plate since the start, net of the losses in wall contacts"}},
+    {"energy_dissipated", &Counters::energy_dissipated,
+     {u::kEnergy, "energy lost in inelastic pair and wall collisions since the start"}},
+    {"pair_energy_dissipated", &Counters::pair_energy_dissipated,
+     {u::kEnergy, "the part of energy_dissipated lost in pair collisions"}},
+    {"virial", &Counters::virial,
+     {u::kVirial, "sum over pair collisions of sigma_ij |J| (J the impulse); elastic gas: p = n T + virial / (3 V t)"}},
 };
+
+constexpr Quantity kMomentum{u::kMomentum, "total momentum (x, y, z)"};
+constexpr Quantity kKineticEnergyTotal{u::kEnergy, "the sum of kinetic_energy over the species"};
+constexpr Quantity kCollisionsByPair{
+    u::kNumber,
+    "pair collisions between species a (row) and b (column) since the start; symmetric: an a-b collision "
+    "(a != b) counts in [a][b] and in [b][a], so the total is the diagonal plus the upper triangle"};
 
 // Writes `count` values (whole rows along the first axis) starting at row
 // `row` of a dataset.
@@ -113,15 +148,16 @@ void write_rows(hid_t ds, const std::string& name, hsize_t row, const T* data, s
                "cannot write dataset " + name);
 }
 
-void write_attr_strings(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
-  Handle type = vl_string_type();
-  Handle space = simple_space({values.size()});
-  Handle a(check(H5Acreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                 "cannot create attribute " + name),
-           H5Aclose);
-  std::vector<const char*> ptrs;
-  for (const std::string& s : values) ptrs.push_back(s.c_str());
-  check_status(H5Awrite(a, type, ptrs.data()), "cannot write attribute " + name);
+// The /h5md/modules/units notes of a run: what each symbol is, and what the
+// config's numbers made it.
+std::vector<std::pair<std::string, std::string>> unit_notes(const Spec& spec) {
+  auto notes = default_unit_notes();
+  if (spec.system.species.empty()) return notes;
+  const SpeciesSpec& first = spec.system.species.front();
+  notes[0].second += "; in this run species '" + first.name + "' has diameter " + shortest_text(first.diameter);
+  notes[1].second += "; in this run species '" + first.name + "' has mass " + shortest_text(first.mass);
+  notes[3].second += "; this run started at initial_temperature = " + shortest_text(spec.run.initial_temperature);
+  return notes;
 }
 
 // ---------------------------------------------------------------------------
@@ -130,10 +166,12 @@ void write_attr_strings(hid_t loc, const std::string& name, const std::vector<st
 class RunWriter {
  public:
   RunWriter(hid_t file, const RunOutput& r)
-      : file_(file), r_(r), S_(r.spec.system.species.size()), n_(r.samples.size()) {}
+      : file_(file), r_(r), S_(r.spec.system.species.size()), n_(r.samples.size()) {
+    for (const SpeciesSpec& s : r.spec.system.species) names_.push_back(s.name);
+  }
 
   void write_all() {
-    write_h5md();
+    write_h5md(file_, unit_notes(r_.spec));
     write_observables();
     write_vacf();
     write_profiles();
@@ -148,7 +186,9 @@ class RunWriter {
   }
 
  private:
-  void write_h5md() { h5::write_h5md(file_); }
+  // The attribute `species` (the names, in index order) of a dataset with
+  // one or more axes over the species.
+  void label_species(hid_t ds) { write_attr_strings(ds, "species", names_); }
 
   // Hard links `step` and `time` in group g to those of the element `from`.
   void link_step_time(hid_t g, const std::string& from, const std::string& to) {
@@ -157,25 +197,37 @@ class RunWriter {
                    "cannot link " + to + "/" + d);
   }
 
-  // One H5MD time-dependent element: group `name` with step, time, value.
-  // The first element written under a parent owns step and time; the others
-  // link to them.
-  template <class T>
-  void element(hid_t parent, const std::string& parent_path, const std::string& name,
-               std::vector<hsize_t> value_dims, const std::vector<T>& value,
-               const std::vector<double>& time, std::string* shared) {
-    Handle g = group_create(parent, name);
-    if (shared && !shared->empty()) {
-      link_step_time(g, *shared, parent_path + "/" + name);
-    } else {
-      std::vector<std::int64_t> step(time.size());
-      std::iota(step.begin(), step.end(), std::int64_t{0});
-      write_dataset(g, "step", {time.size()}, step, true);
-      write_dataset(g, "time", {time.size()}, time, true);
-      if (shared) *shared = parent_path + "/" + name;
+  // The time axis of the elements under one group: step and time, written by
+  // the first element, hard links in the others.
+  struct Clock {
+    std::string path;  // of the group holding the elements
+    std::vector<std::int64_t> step;
+    std::vector<double> time;
+    std::string owner;  // the element that holds step and time
+  };
+
+  // step and time of group g: the clock's own datasets the first time, then links.
+  void write_step_time(hid_t g, Clock& clock, const std::string& name) {
+    if (!clock.owner.empty()) {
+      link_step_time(g, clock.owner, clock.path + "/" + name);
+      return;
     }
-    value_dims.insert(value_dims.begin(), time.size());
-    write_dataset(g, "value", value_dims, value, true);
+    write_dataset(g, "step", {clock.step.size()}, clock.step, q::kStep, true);
+    write_dataset(g, "time", {clock.time.size()}, clock.time, q::kTime, true);
+    clock.owner = clock.path + "/" + name;
+  }
+
+  // One H5MD time-dependent element: group `name` with step, time and value
+  // [n](value_dims) holding `what`; `per_species`: value_dims[0] (and
+  // value_dims[1] for a pair table) run over the species.
+  template <class T>
+  void element(hid_t parent, Clock& clock, const std::string& name, std::vector<hsize_t> value_dims,
+               const std::vector<T>& value, const Quantity& what, bool per_species) {
+    Handle g = group_create(parent, name);
+    write_step_time(g, clock, name);
+    value_dims.insert(value_dims.begin(), clock.time.size());
+    Handle ds = write_dataset(g, "value", value_dims, value, what, true);
+    if (per_species) label_species(ds);
   }
 
   // Collects one value (or `width` values) per sample, checking sizes.
@@ -196,49 +248,57 @@ class RunWriter {
 
   void write_observables() {
     Handle obs = group_create(file_, "/observables");
-    std::vector<double> time;
-    for (const Sample& s : r_.samples) time.push_back(s.tau);
-    std::string shared;
-    const std::string P = "/observables";
+    Clock clock{"/observables", {}, {}, {}};
+    for (const Sample& s : r_.samples) {
+      clock.step.push_back(static_cast<std::int64_t>(s.counters.events));
+      clock.time.push_back(s.tau);
+    }
     const std::size_t S = S_;
 
-    auto per_species = [&](const char* name, std::vector<double> Sample::*field) {
-      auto v = gather<double>(name, S, [&](const Sample& s, std::vector<double>& o) {
-        o.insert(o.end(), (s.*field).begin(), (s.*field).end());
+    auto per_species = [&](const SpeciesSeries& x) {
+      // [S], or [S][k] for a member with k values per species
+      const std::size_t width = n_ ? (r_.samples.front().*x.member).size() : S;
+      if (S == 0 || width % S != 0)
+        fail(std::string(x.name) + " has " + std::to_string(width) + " values for " + std::to_string(S) + " species");
+      auto v = gather<double>(x.name, width, [&](const Sample& s, std::vector<double>& o) {
+        o.insert(o.end(), (s.*x.member).begin(), (s.*x.member).end());
       });
-      element(obs, P, name, {S}, v, time, &shared);
+      std::vector<hsize_t> dims{S};
+      if (width != S) dims.push_back(width / S);
+      element(obs, clock, x.name, dims, v, x.what, true);
     };
-    auto scalar = [&](const char* name, auto get) {
+    auto scalar = [&](const char* name, const Quantity& what, auto get) {
       auto v = gather<double>(name, 1, [&](const Sample& s, std::vector<double>& o) { o.push_back(get(s)); });
-      element(obs, P, name, {}, v, time, &shared);
+      element(obs, clock, name, {}, v, what, false);
     };
-    auto count = [&](const char* name, auto get) {
-      auto v = gather<std::uint64_t>(name, 1, [&](const Sample& s, std::vector<std::uint64_t>& o) {
-        o.push_back(get(s.counters));
+    auto count = [&](const CountField& x) {
+      auto v = gather<std::uint64_t>(x.series, 1, [&](const Sample& s, std::vector<std::uint64_t>& o) {
+        o.push_back(s.counters.*x.member);
       });
-      element(obs, P, name, {}, v, time, &shared);
+      element(obs, clock, x.series, {}, v, {u::kNumber, x.description}, false);
     };
 
-    for (const SpeciesSeries& x : kSpeciesSeries) per_species(x.name, x.member);
-    scalar("kinetic_energy_total", [](const Sample& s) { return s.total_kinetic_energy(); });
-    for (const SampleValue& x : kSampleValues) scalar(x.name, [&](const Sample& s) { return s.*x.member; });
+    for (const SpeciesSeries& x : kSpeciesSeries) per_species(x);
+    scalar("kinetic_energy_total", kKineticEnergyTotal, [](const Sample& s) { return s.total_kinetic_energy(); });
+    for (const SampleValue& x : kSampleValues) scalar(x.name, x.what, [&](const Sample& s) { return s.*x.member; });
     {
       auto v = gather<double>("momentum", 3, [](const Sample& s, std::vector<double>& o) {
         o.insert(o.end(), s.momentum.begin(), s.momentum.end());
       });
-      element(obs, P, "momentum", {3}, v, time, &shared);
+      element(obs, clock, "momentum", {3}, v, kMomentum, false);
     }
-    for (const CountField& x : kCounts) count(x.series, [&](const Counters& c) { return c.*x.member; });
+    for (const CountField& x : kCounts) count(x);
     {
       auto v = gather<std::uint64_t>("collisions_by_pair", S * S,
                                      [](const Sample& s, std::vector<std::uint64_t>& o) {
                                        const auto& b = s.counters.pair_collisions_by_species;
                                        o.insert(o.end(), b.begin(), b.end());
                                      });
-      element(obs, P, "collisions_by_pair", {S * S}, v, time, &shared);
+      element(obs, clock, "collisions_by_pair", {S, S}, v, kCollisionsByPair, true);
     }
-    for (const CounterSum& x : kCounterSums) scalar(x.name, [&](const Sample& s) { return s.counters.*x.member; });
-    if (rotating()) write_rotation(obs, time, shared);
+    for (const CounterSum& x : kCounterSums)
+      scalar(x.name, x.what, [&](const Sample& s) { return s.counters.*x.member; });
+    if (rotating()) write_rotation(obs, clock);
   }
 
   // Rough spheres: the rotational energy and temperature per species and
@@ -248,24 +308,24 @@ class RunWriter {
     return std::any_of(r_.samples.begin(), r_.samples.end(),
                        [](const Sample& s) { return !s.rotational_energy.empty(); });
   }
-  void write_rotation(hid_t obs, const std::vector<double>& time, std::string& shared) {
-    const std::string P = "/observables";
+  void write_rotation(hid_t obs, Clock& clock) {
     const std::size_t S = S_;
-    auto per_species = [&](const char* name, auto get) {
+    auto per_species = [&](const char* name, const Quantity& what, auto get) {
       auto v = gather<double>(name, S, [&](const Sample& s, std::vector<double>& o) {
         for (std::size_t a = 0; a < S; ++a) o.push_back(get(s, a));
       });
-      element(obs, P, name, {S}, v, time, &shared);
+      element(obs, clock, name, {S}, v, what, true);
     };
     auto at = [](const std::vector<double>& v, std::size_t a) { return a < v.size() ? v[a] : 0.0; };
-    per_species("rotational_energy", [&](const Sample& s, std::size_t a) { return at(s.rotational_energy, a); });
+    per_species("rotational_energy", kRotationSeries[0].what,
+                [&](const Sample& s, std::size_t a) { return at(s.rotational_energy, a); });
     auto total = gather<double>("rotational_energy_total", 1, [](const Sample& s, std::vector<double>& o) {
       o.push_back(s.total_rotational_energy());
     });
-    element(obs, P, "rotational_energy_total", {}, total, time, &shared);
-    per_species("rotational_temperature",
+    element(obs, clock, "rotational_energy_total", {}, total, kRotationalEnergyTotal, false);
+    per_species("rotational_temperature", kRotationSeries[1].what,
                 [&](const Sample& s, std::size_t a) { return at(s.rotational_temperature, a); });
-    per_species("rotational_temperature_ratio", [&](const Sample& s, std::size_t a) {
+    per_species("rotational_temperature_ratio", kRotationalTemperatureRatio, [&](const Sample& s, std::size_t a) {
       return s.temperature[a] > 0.0 ? at(s.rotational_temperature, a) / s.temperature[a]
                                     : std::numeric_limits<double>::quiet_NaN();
     });
@@ -292,12 +352,12 @@ class RunWriter {
     if (v.origins_used.size() != W)
       fail("vacf: origins has " + std::to_string(v.origins_used.size()) + " values for " +
            std::to_string(W) + " waiting times");
-    write_dataset(g, "waiting_times", {W}, v.waiting_times);
-    write_dataset(g, "lag", {K}, v.lag);
-    write_dataset(g, "raw", {W, K, S}, v.raw);
-    write_dataset(g, "normalized", {W, K, S}, v.normalized);
-    if (!v.paper_form.empty()) write_dataset(g, "paper_form", {W, K, S}, v.paper_form);
-    write_dataset(g, "origins", {W}, v.origins_used);
+    write_dataset(g, "waiting_times", {W}, v.waiting_times, q::kWaitingTimes);
+    write_dataset(g, "lag", {K}, v.lag, q::kLag);
+    label_species(write_dataset(g, "raw", {W, K, S}, v.raw, q::kVacfRaw));
+    label_species(write_dataset(g, "normalized", {W, K, S}, v.normalized, q::kVacfNormalized));
+    if (!v.paper_form.empty()) label_species(write_dataset(g, "paper_form", {W, K, S}, v.paper_form, q::kVacfPaperForm));
+    write_dataset(g, "origins", {W}, v.origins_used, q::kVacfOrigins);
     write_attr<std::int32_t>(g, "origins_per_waiting_time", r_.spec.run.vacf_origins);
     write_attr<double>(g, "origin_spacing", r_.spec.run.vacf_origin_spacing);
   }
@@ -315,10 +375,10 @@ class RunWriter {
     check_size("density", p.density.size(), B * S);
     check_size("temperature", p.temperature.size(), B * S);
     check_size("temperature_total", p.temperature_total.size(), B);
-    write_dataset(g, "z", {B}, p.z);
-    write_dataset(g, "density", {B, S}, p.density);
-    write_dataset(g, "temperature", {B, S}, p.temperature);
-    write_dataset(g, "temperature_total", {B}, p.temperature_total);
+    write_dataset(g, "z", {B}, p.z, q::kProfileZ);
+    label_species(write_dataset(g, "density", {B, S}, p.density, q::kProfileDensity));
+    label_species(write_dataset(g, "temperature", {B, S}, p.temperature, q::kProfileTemperature));
+    write_dataset(g, "temperature_total", {B}, p.temperature_total, q::kProfileTemperatureTotal);
     write_attr<double>(g, "bin_width", p.bin_width);
     write_attr<std::uint64_t>(g, "samples", p.samples);
     write_attr<double>(g, "fit_T0", p.fit_t0);
@@ -332,12 +392,11 @@ class RunWriter {
     return {"periodic", "periodic", "periodic"};
   }
 
-  void write_particles() {
+  // Checks that every snapshot holds N particles and the species of the
+  // first (a particle never changes species).
+  void check_snapshots(std::size_t N) const {
     const auto& snaps = r_.snapshots;
-    if (snaps.empty()) return;
-    const std::size_t F = snaps.size(), N = snaps.front().species.size();
-    std::vector<double> time, plate, plate_v;
-    for (std::size_t f = 0; f < F; ++f) {
+    for (std::size_t f = 0; f < snaps.size(); ++f) {
       const Snapshot& s = snaps[f];
       if (s.species.size() != N || s.position.size() != 3 * N || s.velocity.size() != 3 * N)
         fail("snapshot " + std::to_string(f) + " (tau = " + std::to_string(s.tau) + ") has " +
@@ -345,7 +404,44 @@ class RunWriter {
              " position and " + std::to_string(s.velocity.size()) +
              " velocity values; expected " + std::to_string(N) + ", " + std::to_string(3 * N) +
              ", " + std::to_string(3 * N));
-      time.push_back(s.tau);
+      if (s.species != snaps.front().species)
+        fail("snapshot " + std::to_string(f) + " (tau = " + std::to_string(s.tau) +
+             ") gives particles other species than the first");
+    }
+  }
+
+  // The time-independent elements of /particles/all: each particle's id,
+  // species, mass and diameter, in the particles' order.
+  void write_particle_constants(hid_t all, const std::vector<std::uint8_t>& species) {
+    const std::size_t N = species.size();
+    const auto& sp = r_.spec.system.species;
+    std::vector<std::int64_t> id(N);
+    std::iota(id.begin(), id.end(), std::int64_t{0});
+    std::vector<double> mass(N), diameter(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (species[i] >= sp.size())
+        fail("particle " + std::to_string(i) + " has species " + std::to_string(species[i]) + " of " +
+             std::to_string(sp.size()));
+      mass[i] = sp[species[i]].mass;
+      diameter[i] = sp[species[i]].diameter;
+    }
+    write_dataset(all, "id", {N}, id, {u::kNumber, "each particle's id: its index in the initial state"});
+    label_species(write_dataset(all, "species", {N}, species,
+                                {u::kNumber, "each particle's species, an index into the attribute species"}));
+    write_dataset(all, "mass", {N}, mass, {u::kMass, "each particle's mass"});
+    write_dataset(all, "diameter", {N}, diameter, {u::kLength, "each particle's diameter"});
+  }
+
+  void write_particles() {
+    const auto& snaps = r_.snapshots;
+    if (snaps.empty()) return;
+    const std::size_t F = snaps.size(), N = snaps.front().species.size();
+    check_snapshots(N);
+    Clock clock{"/particles/all", {}, {}, {}};
+    std::vector<double> plate, plate_v;
+    for (const Snapshot& s : snaps) {
+      clock.step.push_back(static_cast<std::int64_t>(s.events));
+      clock.time.push_back(s.tau);
       plate.push_back(s.plate_height);
       plate_v.push_back(s.plate_velocity);
     }
@@ -355,49 +451,44 @@ class RunWriter {
       Handle box = group_create(all, "box");
       write_attr<std::int32_t>(box, "dimension", 3);
       write_attr_strings(box, "boundary", boundary_names());
-      write_dataset(box, "edges", {3}, std::vector<double>(r_.box.begin(), r_.box.end()));
+      write_dataset(box, "edges", {3}, std::vector<double>(r_.box.begin(), r_.box.end()),
+                    {u::kLength, "the box's edges Lx, Ly, Lz"});
     }
+    write_particle_constants(all, snaps.front().species);
     // Frame by frame: no copy of all the snapshots at once.
-    std::string shared;
-    const std::string P = "/particles/all";
-    auto frames_of = [&](const std::vector<Snapshot>& list, const std::string& name, std::vector<hsize_t> dims,
-                         auto member) {
-      using T = typename std::decay_t<decltype(list.front().*member)>::value_type;
+    auto frames_of = [&](const std::vector<Snapshot>& list, const std::string& name, const Quantity& what,
+                         std::vector<double> Snapshot::*member) {
       Handle g = group_create(all, name);
-      if (shared.empty()) {
-        std::vector<std::int64_t> step(F);
-        std::iota(step.begin(), step.end(), std::int64_t{0});
-        write_dataset(g, "step", {F}, step, true);
-        write_dataset(g, "time", {F}, time, true);
-        shared = P + "/" + name;
-      } else {
-        link_step_time(g, shared, P + "/" + name);
-      }
-      dims.insert(dims.begin(), F);
-      Handle ds = create_dataset<T>(g, "value", dims, true);
+      write_step_time(g, clock, name);
+      Handle ds = create_dataset<double>(g, "value", {F, N, 3}, true);
       for (std::size_t f = 0; f < F; ++f) {
         const auto& v = list[f].*member;
-        write_rows<T>(ds, P + "/" + name + "/value", f, v.data(), v.size());
+        write_rows<double>(ds, clock.path + "/" + name + "/value", f, v.data(), v.size());
       }
+      describe(ds, what);
     };
-    auto frames = [&](const std::string& name, std::vector<hsize_t> dims, auto member) {
-      frames_of(snaps, name, std::move(dims), member);
+    auto frames = [&](const std::string& name, const Quantity& what, std::vector<double> Snapshot::*member) {
+      frames_of(snaps, name, what, member);
     };
-    frames("position", {N, 3}, &Snapshot::position);
-    frames("velocity", {N, 3}, &Snapshot::velocity);
-    frames("species", {N}, &Snapshot::species);
+    frames("position", {u::kLength, "[frame][particle][x, y, z], wrapped into the box along its periodic axes"},
+           &Snapshot::position);
+    frames("velocity", {u::kVelocity, "[frame][particle][x, y, z]"}, &Snapshot::velocity);
+    const Quantity spin{u::kRate, "[frame][particle][x, y, z], rough spheres only (0 in frames from before "
+                                  "smooth spheres were made rough)"};
     auto spinning = [&](const Snapshot& s) { return s.angular_velocity.size() == 3 * N; };
     if (std::all_of(snaps.begin(), snaps.end(), spinning)) {
-      frames("angular_velocity", {N, 3}, &Snapshot::angular_velocity);
+      frames("angular_velocity", spin, &Snapshot::angular_velocity);
     } else if (std::any_of(snaps.begin(), snaps.end(), spinning)) {
       // frames from before smooth spheres were made rough: at rest
       std::vector<Snapshot> spins(F);
       for (std::size_t f = 0; f < F; ++f)
         spins[f].angular_velocity = spinning(snaps[f]) ? snaps[f].angular_velocity : std::vector<double>(3 * N, 0.0);
-      frames_of(spins, "angular_velocity", {N, 3}, &Snapshot::angular_velocity);
+      frames_of(spins, "angular_velocity", spin, &Snapshot::angular_velocity);
     }
-    element(all, P, "plate_height", {}, plate, time, &shared);
-    element(all, P, "plate_velocity", {}, plate_v, time, &shared);
+    element(all, clock, "plate_height", {}, plate, {u::kLength, "height z_b of the plate's surface at each frame"},
+            false);
+    element(all, clock, "plate_velocity", {}, plate_v, {u::kVelocity, "velocity v_b of the plate at each frame"},
+            false);
   }
 
   void write_parameters() {
@@ -411,7 +502,7 @@ class RunWriter {
       tau.push_back(c.tau);
       text.push_back(c.what);
     }
-    write_dataset(log, "tau", {tau.size()}, tau);
+    write_dataset(log, "tau", {tau.size()}, tau, {u::kTime, "when each change was made"});
     write_strings_dataset(log, "text", text);
   }
 
@@ -419,32 +510,35 @@ class RunWriter {
     const SystemSpec& sys = r_.spec.system;
     Handle g = group_create(file_, "/granmix");
     write_attr_string(g, "version", GRANMIX_VERSION);
+    write_attr<std::int32_t>(g, "layout", kRunFileLayout);
     write_attr_string(g, "boundary", sys.boundary == Boundary::vibrated ? "vibrated" : "periodic");
     write_attr_array<double>(g, "box", {r_.box[0], r_.box[1], r_.box[2]});
     write_attr<std::uint64_t>(g, "particles", sys.particles);
     write_attr<std::uint64_t>(g, "seed", r_.spec.run.seed);
     write_attr<double>(g, "wall_seconds", r_.wall_seconds);
     write_attr<double>(g, "collisions_per_second", r_.collisions_per_second);
-    std::vector<std::string> names;
     std::vector<double> masses, diameters, fractions;
     for (const SpeciesSpec& s : sys.species) {
-      names.push_back(s.name);
       masses.push_back(s.mass);
       diameters.push_back(s.diameter);
       fractions.push_back(s.fraction);
     }
-    write_strings_dataset(g, "species_names", names);
-    write_dataset(g, "masses", {S_}, masses);
-    write_dataset(g, "diameters", {S_}, diameters);
-    write_dataset(g, "fractions", {S_}, fractions);
+    write_strings_dataset(g, "species_names", names_);
+    label_species(write_dataset(g, "masses", {S_}, masses, q::kMasses));
+    label_species(write_dataset(g, "diameters", {S_}, diameters, {u::kLength, "each species' diameter sigma_a"}));
+    label_species(write_dataset(g, "fractions", {S_}, fractions, {u::kNumber, "each species' number fraction x_a"}));
     if (sys.restitution.size() != S_ * S_)
       fail("spec: restitution has " + std::to_string(sys.restitution.size()) + " entries for " +
            std::to_string(S_) + " species");
-    write_dataset(g, "restitution", {S_, S_}, sys.restitution);
+    label_species(write_dataset(g, "restitution", {S_, S_}, sys.restitution,
+                                {u::kNumber, "restitution e_ab of each pair of species at the start (steering in "
+                                             "/parameters/parameter_log)"}));
     std::vector<double> inertia;
     for (const SpeciesSpec& s : sys.species) inertia.push_back(s.inertia);
-    write_dataset(g, "inertia", {S_}, inertia);
-    write_dataset(g, "tangential_restitution", {S_, S_}, tangential_matrix(sys));
+    label_species(write_dataset(g, "inertia", {S_}, inertia,
+                                {u::kNumber, "each species' inertia factor q_a: I_a = q_a m_a (sigma_a / 2)^2"}));
+    label_species(write_dataset(g, "tangential_restitution", {S_, S_}, tangential_matrix(sys),
+                                {u::kNumber, "tangential restitution beta_ab of each pair of species (-1: smooth)"}));
     write_attr_string(g, "restitution_model",
                       sys.restitution_model == RestitutionModel::viscoelastic ? "viscoelastic" : "constant");
 
@@ -456,13 +550,15 @@ class RunWriter {
       fail("counters: pair_collisions_by_species has " +
            std::to_string(c.pair_collisions_by_species.size()) + " entries, expected " +
            std::to_string(S_ * S_));
-    write_dataset(cg, "pair_collisions_by_species", {S_, S_}, c.pair_collisions_by_species);
+    label_species(write_dataset(cg, "pair_collisions_by_species", {S_, S_}, c.pair_collisions_by_species,
+                                {u::kNumber, "pair collisions over the whole run by species, as collisions_by_pair"}));
   }
 
   hid_t file_;
   const RunOutput& r_;
   std::size_t S_;
   std::size_t n_;
+  std::vector<std::string> names_;  // the species'
 };
 
 // ---------------------------------------------------------------------------
@@ -473,12 +569,50 @@ Series read_series_in(hid_t file, const std::string& group) {
   s.step = read_dataset<std::int64_t>(file, group + "/step");
   s.time = read_dataset<double>(file, group + "/time");
   s.value = read_dataset<double>(file, group + "/value", &s.shape);
+  Handle value(check(H5Dopen2(file, (group + "/value").c_str(), H5P_DEFAULT), "no dataset " + group + "/value"),
+               H5Dclose);
+  if (H5Aexists(value, "unit") > 0) {
+    s.unit = read_attr_string(value, "unit");
+    if (H5Aexists(value, "description") > 0) s.description = read_attr_string(value, "description");
+    s.per_species = H5Aexists(value, "species") > 0;
+  } else {  // an older layout
+    const std::string name = group.substr(group.rfind('/') + 1);
+    const SeriesQuantity q = observable_quantity(name);
+    s.unit = q.unit;
+    s.description = q.description;
+    s.per_species = q.per_species;
+    // layout 1 stored the pair table flat, [n][S*S]: given in today's shape
+    const auto S = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(s.width()))));
+    if (name == "collisions_by_pair" && s.shape.size() == 2 && S * S == s.width()) s.shape = {s.shape[0], S, S};
+  }
   return s;
 }
 
 }  // namespace
 
 std::size_t Series::width() const { return h5::row_width(shape); }
+
+SeriesQuantity observable_quantity(std::string_view name) {
+  auto found = [](const Quantity& q, bool per_species = false) {
+    return SeriesQuantity{std::string(q.unit), std::string(q.description), per_species};
+  };
+  for (const SpeciesSeries& x : kSpeciesSeries)
+    if (name == x.name) return found(x.what, true);
+  for (const SampleValue& x : kSampleValues)
+    if (name == x.name) return found(x.what);
+  for (const CountField& x : kCounts)
+    if (name == x.series) return {unit::kNumber, x.description};
+  for (const CounterSum& x : kCounterSums)
+    if (name == x.name) return found(x.what);
+  for (const SpeciesSeries& x : kRotationSeries)
+    if (name == x.name) return found(x.what, true);
+  if (name == "rotational_energy_total") return found(kRotationalEnergyTotal);
+  if (name == "rotational_temperature_ratio") return found(kRotationalTemperatureRatio, true);
+  if (name == "momentum") return found(kMomentum);
+  if (name == "kinetic_energy_total") return found(kKineticEnergyTotal);
+  if (name == "collisions_by_pair") return found(kCollisionsByPair, true);
+  return {};
+}
 
 RunOutput make_run_output(const Simulation& sim, std::string config_text, double wall_seconds) {
   RunOutput out;
@@ -670,14 +804,25 @@ std::vector<Simulation::ParameterChange> read_parameter_log(hid_t f) {
   return log;
 }
 
+// /granmix/layout, 1 for a file written before the attribute.
+int file_layout(hid_t f) {
+  if (!exists(f, "/granmix")) return 1;
+  Handle g = group_open(f, "/granmix");
+  return H5Aexists(g, "layout") > 0 ? read_attr<std::int32_t>(g, "layout") : 1;
+}
+
 std::vector<Snapshot> read_snapshots(hid_t f) {
   std::vector<Snapshot> snapshots;
   if (!exists(f, "/particles/all")) return snapshots;
   std::vector<std::size_t> shape;
   const auto time = read_dataset<double>(f, "/particles/all/position/time");
+  const auto step = read_dataset<std::int64_t>(f, "/particles/all/position/step");
+  const bool step_is_events = file_layout(f) >= 2;  // layout 1: the frame's index
   const auto pos = read_dataset<double>(f, "/particles/all/position/value", &shape);
   const auto vel = read_dataset<double>(f, "/particles/all/velocity/value");
-  const auto spc = read_dataset<std::uint8_t>(f, "/particles/all/species/value");
+  // Layout 2: one species a particle; layout 1: a row of them a frame.
+  const bool per_frame = !is_dataset(f, "/particles/all/species");
+  const auto spc = read_dataset<std::uint8_t>(f, per_frame ? "/particles/all/species/value" : "/particles/all/species");
   const auto plate = read_dataset<double>(f, "/particles/all/plate_height/value");
   const auto plate_v = read_dataset<double>(f, "/particles/all/plate_velocity/value");
   const auto edges = read_dataset<double>(f, "/particles/all/box/edges");
@@ -685,12 +830,13 @@ std::vector<Snapshot> read_snapshots(hid_t f) {
   const auto spin = rough ? read_dataset<double>(f, "/particles/all/angular_velocity/value") : std::vector<double>{};
   const std::size_t F = time.size();
   const std::size_t N = shape.size() == 3 ? shape[1] : 0;
-  if (pos.size() != F * N * 3 || vel.size() != F * N * 3 || spc.size() != F * N || plate.size() != F ||
-      plate_v.size() != F || edges.size() != 3 || (rough && spin.size() != F * N * 3))
+  if (pos.size() != F * N * 3 || vel.size() != F * N * 3 || spc.size() != (per_frame ? F : 1) * N || plate.size() != F ||
+      plate_v.size() != F || edges.size() != 3 || step.size() != F || (rough && spin.size() != F * N * 3))
     fail("/particles/all has inconsistent shapes");
   for (std::size_t k = 0; k < F; ++k) {
     Snapshot s;
     s.tau = time[k];
+    s.events = step_is_events ? static_cast<std::uint64_t>(step[k]) : 0;
     s.phase = s.tau < 0 ? Phase::relaxation : Phase::inelastic;
     s.box = {edges[0], edges[1], edges[2]};
     const auto off3 = static_cast<std::ptrdiff_t>(k * N * 3);
@@ -698,7 +844,8 @@ std::vector<Snapshot> read_snapshots(hid_t f) {
     const auto n3 = static_cast<std::ptrdiff_t>(N * 3);
     s.position.assign(pos.begin() + off3, pos.begin() + off3 + n3);
     s.velocity.assign(vel.begin() + off3, vel.begin() + off3 + n3);
-    s.species.assign(spc.begin() + off1, spc.begin() + off1 + static_cast<std::ptrdiff_t>(N));
+    const auto from = per_frame ? off1 : 0;
+    s.species.assign(spc.begin() + from, spc.begin() + from + static_cast<std::ptrdiff_t>(N));
     if (rough) s.angular_velocity.assign(spin.begin() + off3, spin.begin() + off3 + n3);
     s.plate_height = plate[k];
     s.plate_velocity = plate_v[k];

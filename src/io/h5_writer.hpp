@@ -1,48 +1,20 @@
 // A run's results as an HDF5 file following H5MD 1.1 where it fits.
-//
-// Layout (S species, n samples, W waiting times, K lags, B bins, F frames):
-//   /h5md                      attr version = [1, 1]
-//     creator                  attrs name = "granmix", version
-//     author                   attr name ($USER or "unknown")
-//   /observables/<name>/{step [n] int64, time [n] double (tau), value [n](...)}
-//     kinetic_energy [n][S], kinetic_energy_total [n], temperature [n][S],
-//     mean_square_velocity [n][S], temperature_ratio [n], momentum [n][3],
-//     cooling_rate [n], enskog_cooling_rate [n], energy_injected [n],
-//     energy_dissipated [n], pair_energy_dissipated [n], virial [n],
-//     potential_energy [n], plate_height [n], plate_velocity [n], and the
-//     cumulative counts (uint64) collisions [n], collisions_by_pair [n][S*S]
-//     (row-major a*S+b), plate_contacts, lid_contacts, tc_activations,
-//     tc_wall_activations (the plate and lid part of tc_activations),
-//     kick_reversals, cell_crossings, events, stale_events [n]; with rough
-//     spheres also rotational_energy [n][S], rotational_energy_total [n],
-//     rotational_temperature [n][S] (T_rot,a = I_a <w^2>_a / 3) and
-//     rotational_temperature_ratio [n][S] (T_rot,a / T_a).
-//     step is the sample index; every element's step and time are hard links
-//     to the same two datasets.
-//   /analysis/vacf/{waiting_times [W], lag [K], raw [W][K][S],
-//     normalized [W][K][S], origins [W], paper_form [W][K][S] when computed}
-//   /analysis/profiles/{z [B], density [B][S], temperature [B][S],
-//     temperature_total [B]}; attrs bin_width, samples, fit_T0, fit_lambda,
-//     fit_lambda_stderr (from fit_lambda_blocks time blocks), fit_lambda_blocks
-//   /particles/all (only with snapshots)
-//     box                      attrs dimension = 3, boundary = ["periodic",
-//                              "periodic", "none"] (vibrated) or all
-//                              "periodic"; dataset edges [3] = Lx, Ly, Lz
-//     position, velocity       {step [F], time [F], value [F][N][3]}
-//     angular_velocity         {step [F], time [F], value [F][N][3]}, rough spheres only
-//     species                  {step [F], time [F], value [F][N] uint8}
-//     plate_height, plate_velocity  {step [F], time [F], value [F]}
-//   /parameters                attr config = the resolved TOML text
-//     parameter_log/{tau [m], text [m]}   only when the run was steered
-//   /granmix                   attrs completed (1 when the run finished),
-//                              version, boundary, box [3], particles, seed,
-//                              wall_seconds, collisions_per_second; datasets
-//                              species_names [S], masses [S], diameters [S],
-//                              fractions [S], restitution [S][S], inertia [S],
-//                              tangential_restitution [S][S]; attr
-//                              restitution_model ("constant", "viscoelastic")
-//     counters                 final counts as attributes, dataset
-//                              pair_collisions_by_species [S][S]
+// docs/file-format.md documents every group, dataset and attribute for users
+// (tests/file_format_test.cpp holds it to a written file); in short:
+//   /h5md                 H5MD header; modules/units names granmix's units
+//   /observables/<name>   time series {step, time, value}: step the events
+//                         run so far, time tau; per-species values along
+//                         the axis after time
+//   /analysis/vacf, /analysis/profiles
+//   /particles/all        snapshots: box, id, species, mass, diameter (one
+//                         value a particle) and position, velocity,
+//                         plate_height, plate_velocity (one row a frame),
+//                         angular_velocity with rough spheres
+//   /parameters           the resolved config text, the steering log
+//   /granmix              completed (written last), version, layout, the
+//                         species table, the final counters
+// Every numeric dataset carries `unit` (io/units.hpp) and `description`;
+// datasets with species axes carry the names as `species`.
 //
 // The file is written under a temporary name and renamed when complete
 // (atomic_file.hpp), and `completed` is the last thing written.
@@ -61,6 +33,12 @@
 #include "io/atomic_file.hpp"
 
 namespace granmix::io {
+
+// The layout this build writes, as the attribute /granmix/layout: 2 has
+// units, steps counting events, time-independent particle data and S x S
+// pair tables; files without the attribute are layout 1 (docs/file-format.md
+// says what the readers do with them).
+inline constexpr int kRunFileLayout = 2;
 
 // Everything a run writes.
 struct RunOutput {
@@ -101,10 +79,26 @@ struct Series {
   std::vector<double> time;
   std::vector<double> value;
   std::vector<std::size_t> shape;
+  // The value's attributes unit and description, and whether its axis
+  // after time runs over the species (for a file without them, an older
+  // layout: what this build writes under the same name; unit "" for a name
+  // it does not write).
+  std::string unit;
+  std::string description;
+  bool per_species = false;
   // Values per time (the product of shape[1..]).
   std::size_t width() const;
   double at(std::size_t t, std::size_t j = 0) const { return value[t * width() + j]; }
 };
+
+// The unit and description this build writes for the observable `name`;
+// unit "" for a name it does not write.
+struct SeriesQuantity {
+  std::string unit;
+  std::string description;
+  bool per_species = false;
+};
+SeriesQuantity observable_quantity(std::string_view name);
 
 std::vector<std::string> list_series(const std::filesystem::path& file);
 Series read_series(const std::filesystem::path& file, std::string_view name);
