@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -327,7 +328,10 @@ TEST_F(CampaignRun, AggregateEqualsTheMeanComputedByHandFromTheRunFiles) {
       const io::EnsembleSeries e = io::read_ensemble_series(ens, p.label, name);
       ASSERT_EQ(e.shape, a.shape) << name;
       EXPECT_EQ(e.time, a.time);
-      EXPECT_EQ(e.step, a.step);
+      EXPECT_EQ(e.unit, a.unit);
+      ASSERT_EQ(e.step.size(), a.step.size());
+      for (std::size_t k = 0; k < a.step.size(); ++k)  // the replicas' mean events, rounded
+        EXPECT_EQ(e.step[k], std::llround((a.step[k] + b.step[k] + c.step[k]) / 3.0)) << name << " step " << k;
       for (std::size_t i = 0; i < a.value.size(); ++i) {
         double mean, err;
         mean_and_error(a.value[i], b.value[i], c.value[i], mean, err);
@@ -892,6 +896,47 @@ TEST(Aggregate, RunFilesWhoseSampleTimesDifferOnlyInTheLastBitsAggregate) {
   } catch (const io::OutputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("the sample times of"));
   }
+}
+
+// ---- Files of the layout before docs/file-format.md's (tests/data/layout1) -------
+
+const fs::path kLayout1 = fs::path(GRANMIX_TEST_DATA_DIR) / "layout1" / "campaign";
+
+// The old build's ensemble (read by today's reader) equals today's aggregate
+// of the old build's run files: the same formula over the same numbers.
+TEST(Aggregate, RunFilesOfTheOlderLayoutAggregateAsTheOlderBuildDid) {
+  const fs::path point = kLayout1 / "runs" / "restitution=0.9";
+  const io::EnsemblePoint now = aggregate_runs({point / "replica-0.h5", point / "replica-1.h5"});
+  const io::EnsembleOutput then = io::read_ensemble(kLayout1 / "ensemble.h5");
+  const auto at = std::find_if(then.points.begin(), then.points.end(),
+                               [](const io::EnsemblePoint& p) { return p.label == "restitution=0.9"; });
+  ASSERT_NE(at, then.points.end());
+  ASSERT_EQ(now.observables.size(), at->observables.size());
+  for (std::size_t k = 0; k < now.observables.size(); ++k) {
+    EXPECT_EQ(now.observables[k].first, at->observables[k].first);
+    expect_same_values(now.observables[k].second.value, at->observables[k].second.value, now.observables[k].first);
+    // units the old files lacked, from today's table of the same names
+    EXPECT_FALSE(now.observables[k].second.unit.empty()) << now.observables[k].first;
+  }
+  expect_same_values(now.vacf.mean.raw, at->vacf.mean.raw, "vacf raw");
+  expect_same_values(now.profiles.mean.density, at->profiles.mean.density, "density profile");
+  EXPECT_TRUE(now.left_out.empty());
+}
+
+// A campaign of the older build extended by this one (a third replica): the
+// old run files are kept and averaged with the new ones.
+TEST_F(CampaignRun, ACampaignOfTheOlderLayoutIsExtendedWithNewRuns) {
+  const fs::path d = work_dir("layout1_extended");
+  fs::copy(kLayout1, d / "out", fs::copy_options::recursive);
+  const fs::path kept = d / "out" / "runs" / "restitution=0.9" / "replica-0.h5";
+  const auto size_before = fs::file_size(kept);
+  ASSERT_EQ(campaign(d / "out" / "campaign.toml", d / "out", {"ensemble.replicas=3"}), 0);
+  EXPECT_EQ(fs::file_size(kept), size_before);
+  EXPECT_FALSE(io::read_series(kept, "temperature").unit.empty());  // the reader's table
+  const io::EnsembleOutput e = io::read_ensemble(d / "out" / "ensemble.h5");
+  EXPECT_EQ(e.replicas, 3u);
+  ASSERT_EQ(e.points.size(), 2u);
+  for (const auto& [name, series] : e.points[0].observables) EXPECT_FALSE(series.unit.empty()) << name;
 }
 
 TEST(RunCommand, ACheckpointOfAnotherConfigIsIgnoredWithANote) {

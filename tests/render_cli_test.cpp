@@ -977,6 +977,37 @@ TEST(ExportCommand, ExtendedXyzWritesASpeciesNameWithASpaceAsOneColumn) {
   }
 }
 
+// ---- files of the layout before docs/file-format.md's (tests/data/layout1) -------
+
+// render, export and figures read a run file and an ensemble written by the
+// build before today's layout (per-frame species, a flat pair table, no
+// units), and draw or export the same particles as read_run reads.
+TEST(OlderLayout, RenderExportAndFiguresReadItsFiles) {
+  const fs::path data = fs::path(GRANMIX_TEST_DATA_DIR) / "layout1";
+  const fs::path run = data / "run.h5";
+  Result r = granmix("render '" + run.string() + "' --out layout1_frames --size 320x240 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(count_files(work() / "layout1_frames", ".png"), 5u);
+  r = granmix("export '" + run.string() + "' --format xyz --out layout1_xyz -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const io::RunOutput old = io::read_run(run);
+  std::ifstream in(work() / "layout1_xyz" / "run.xyz");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u * 62u);
+  const std::string first_species = old.snapshots[0].species[0] == 0 ? "big_grain" : "B";
+  EXPECT_EQ(lines[2].substr(0, lines[2].find(' ')), first_species) << lines[2];
+  r = granmix("export '" + run.string() + "' --format vtp --out layout1_vtp -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(count_files(work() / "layout1_vtp", ".vtp"), 5u);
+  r = granmix("figures '" + run.string() + "' --out layout1_figs --format png --dpi 60");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(work() / "layout1_figs" / "fig1_energy_semilog.png"));
+  r = granmix("figures '" + (data / "campaign" / "ensemble.h5").string() + "' --out layout1_ensemble --format png --dpi 60");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(work() / "layout1_ensemble" / "fig5_temperature_ratio.png"));
+}
+
 TEST(ExportCommand, BadInput) {
   EXPECT_EQ(granmix("export '" + tiny_run(0.9).string() + "' --format csv --out e").status, 2);
   EXPECT_EQ(granmix("export missing.h5 --out e").status, 2);
