@@ -237,20 +237,43 @@ TEST(Worker, PauseStopsTheClockAndStepAdvancesIt) {
   ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.tau > before + 1.0; }));
 }
 
-// Steps sent faster than they finish (taps queued in one UI frame) add up.
+// Steps sent faster than they finish add up. Sent together (taps queued in
+// one UI frame), the worker applies the later ones while the first runs;
+// sent one at a time, the worker may take each before or after the previous
+// one ended, and the total is the same. The waits are for the state the
+// steps must end in, never for the first pause (which may be an
+// intermediate one when the steps are taken one at a time).
 TEST(Worker, StepsSentWhileOneRunsAddUp) {
   Worker::Options o = flat_out(300);
   o.start_playing = false;
   Worker w(small_spec(), "", "test", o, kFiles);
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
-  const double start = w.frame().status.tau;
-  for (int k = 0; k < 3; ++k) w.send(Step{0.5});
-  ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.state == RunState::paused && f.status.tau > start; }));
+  auto paused_at_or_after = [&](double tau) {
+    return pump(w, [&](const Frame& f) { return f.status.state == RunState::paused && f.status.tau >= tau - 1e-9; });
+  };
+  auto paused_after_events = [&](std::uint64_t events) {
+    return pump(w, [&](const Frame& f) {
+      return f.status.state == RunState::paused && f.status.counters.events >= events;
+    });
+  };
+
+  double start = w.frame().status.tau;
+  w.send_together({Step{0.5}, Step{0.5}, Step{0.5}});
+  ASSERT_TRUE(paused_at_or_after(start + 1.5)) << "three steps of 0.5 sent together did not add up to 1.5";
   EXPECT_NEAR(w.frame().status.tau, start + 1.5, 1e-9);
-  const std::uint64_t events = w.frame().status.counters.events;
+  std::uint64_t events = w.frame().status.counters.events;
+  w.send_together({Step{}, Step{}});
+  ASSERT_TRUE(paused_after_events(events + 600)) << "two batch steps sent together ran fewer than two batches";
+  EXPECT_EQ(w.frame().status.counters.events, events + 600) << "two batches of 300 events";
+
+  start = w.frame().status.tau;
+  for (int k = 0; k < 3; ++k) w.send(Step{0.5});
+  ASSERT_TRUE(paused_at_or_after(start + 1.5)) << "three steps of 0.5 sent one at a time did not add up to 1.5";
+  EXPECT_NEAR(w.frame().status.tau, start + 1.5, 1e-9);
+  events = w.frame().status.counters.events;
   w.send(Step{});
   w.send(Step{});
-  ASSERT_TRUE(pump(w, [&](const Frame& f) { return f.status.state == RunState::paused && f.status.counters.events > events; }));
+  ASSERT_TRUE(paused_after_events(events + 600)) << "two batch steps sent one at a time ran fewer than two batches";
   EXPECT_EQ(w.frame().status.counters.events, events + 600) << "two batches of 300 events";
 }
 

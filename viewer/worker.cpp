@@ -120,9 +120,15 @@ Worker::~Worker() {
 }
 
 void Worker::send(Command command) {
+  std::vector<Command> one;
+  one.push_back(std::move(command));
+  send_together(std::move(one));
+}
+
+void Worker::send_together(std::vector<Command> commands) {
   {
     std::lock_guard lock(queue_mutex_);
-    queue_.push_back(std::move(command));
+    for (Command& c : commands) queue_.push_back(std::move(c));
   }
   queue_cv_.notify_all();
 }

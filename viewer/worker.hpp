@@ -200,6 +200,9 @@ class Worker {
 
   // ---- any thread but the worker's; never waits for the engine ----
   void send(Command command);
+  // Several commands at once (what one UI frame queued): the worker takes
+  // them together and applies them in order before its next batch.
+  void send_together(std::vector<Command> commands);
 
   // ---- the one reader thread ----
   // Takes the newest frame; true when it is new.
