@@ -388,6 +388,10 @@ TEST(Worker, SavesTheCurrentStateAndObservablesAsHdf5) {
   std::filesystem::remove_all(dir);
 }
 
+// The worker's simulated time never runs ahead of the requested speed: every
+// frame read, from the start until the run is 3 time units in (0.3 s at the
+// requested 10 per second, however long a loaded machine takes to get there),
+// is checked against the wall time since before the worker was made.
 TEST(Worker, FollowsTheRequestedSpeedAndNeverRunsAhead) {
   Worker::Options o = flat_out(500);
   o.flat_out = false;
@@ -396,11 +400,13 @@ TEST(Worker, FollowsTheRequestedSpeedAndNeverRunsAhead) {
   // The worker's clock starts when it has built the run, after this.
   const auto t0 = Clock::now();
   Worker w(spec, "", "test", o, kFiles);
-  pump(w, [](const Frame&) { return false; }, 700ms);
-  const double advanced = w.frame().status.tau + spec.run.relax_time;
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  EXPECT_GT(advanced, 0.0);
-  EXPECT_LE(advanced, 10.0 * wall + 1e-6) << "ahead of the requested 10 per second";
+  ASSERT_TRUE(pump(w, [&](const Frame& f) {
+    // read after the frame was published: a bound the worker must keep
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double advanced = f.status.tau + spec.run.relax_time;
+    EXPECT_LE(advanced, 10.0 * wall + 1e-6) << "ahead of the requested 10 per second, after " << wall << " s";
+    return advanced >= 3.0 || ::testing::Test::HasFailure();
+  }, 120s)) << "the run never got 3 time units in";
 }
 
 TEST(Worker, ReachesTheEndAndReportsFinished) {
