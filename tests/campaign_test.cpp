@@ -623,32 +623,52 @@ TEST(CampaignResume, AfterKill9FinishedRunsAreKeptAndTheEnsembleIsTheSame) {
   expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
 }
 
+// `granmix campaign cfg` on one thread, with runs of about half a second
+// (3000 particles to tau = 300) and periodic checkpoints. With two replicas,
+// base/replica-1's checkpoint appearing says that the first run is done and
+// the second is running (a signal sent when the first run's file appears
+// may arrive before the second run starts: a stop with no run in progress).
+std::vector<std::string> stop_args(const fs::path& cfg, const fs::path& out) {
+  return {"campaign", cfg.string(), "-o", out.string(), "--quiet", "--jobs", "1", "--checkpoint-every", "0.05",
+          "--set", "system.particles=3000", "--set", "run.time=300"};
+}
+const char* kStoppedRun = "base/replica-1";
+
+// What follows `before` in `text`, up to `end`; empty when `before` is not there.
+std::string text_between(const std::string& text, const std::string& before, const std::string& end) {
+  const std::size_t from = text.find(before);
+  if (from == std::string::npos) return "";
+  const std::size_t start = from + before.size();
+  return text.substr(start, text.find(end, start) - start);
+}
+
 // SIGTERM (a cluster's scheduler ending the job) or Ctrl-C: the running run
 // saves a checkpoint, the command exits with 130, and the next start goes on
-// from there.
+// from there: from the checkpoint written at the stop (the same tau), not
+// from an earlier periodic one.
 TEST(CampaignResume, SigtermCheckpointsTheRunningRunAndTheNextStartResumesIt) {
   const fs::path d = work_dir("sigterm");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
-  auto args = [&](const fs::path& out) {
-    return std::vector<std::string>{"campaign", cfg.string(), "-o", out.string(), "--quiet", "--jobs", "1",
-                                    "--set", "system.particles=3000", "--set", "run.time=300"};
-  };
-  ASSERT_EQ(wait_for(spawn(args(d / "reference"), d / "reference.log")), 0) << read_text(d / "reference.log");
-  const pid_t pid = spawn(args(d / "resumed"), d / "stopped.log");
-  wait_until([&] { return !files_named(d / "resumed" / "runs", ".h5").empty(); });
+  ASSERT_EQ(wait_for(spawn(stop_args(cfg, d / "reference"), d / "reference.log")), 0) << read_text(d / "reference.log");
+  const fs::path checkpoint = d / "resumed" / "runs" / (std::string(kStoppedRun) + ".ckpt");
+  const pid_t pid = spawn(stop_args(cfg, d / "resumed"), d / "stopped.log");
+  wait_until([&] { return fs::exists(checkpoint); });
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   const int status = wait_for(pid);
   const std::string stopped = read_text(d / "stopped.log");
   if (status == 0) GTEST_SKIP() << "the campaign finished before SIGTERM arrived";
   EXPECT_EQ(status, 130) << stopped;
-  EXPECT_THAT(stopped, AllOf(HasSubstr("base/replica-1 stopped at tau"), HasSubstr("its checkpoint keeps the progress"),
-                             HasSubstr("interrupted; 1/2 runs done")));
-  EXPECT_TRUE(fs::exists(d / "resumed" / "runs" / "base" / "replica-1.ckpt"));
-  ASSERT_EQ(wait_for(spawn(args(d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
+  EXPECT_THAT(stopped, AllOf(HasSubstr(std::string(kStoppedRun) + " stopped at tau"),
+                             HasSubstr("its checkpoint keeps the progress"), HasSubstr("interrupted; 1/2 runs done")));
+  EXPECT_TRUE(fs::exists(checkpoint));
+  const std::string stopped_at = text_between(stopped, std::string(kStoppedRun) + " stopped at tau = ", ";");
+  ASSERT_FALSE(stopped_at.empty()) << stopped;
+  ASSERT_EQ(wait_for(spawn(stop_args(cfg, d / "resumed"), d / "resumed.log")), 0) << read_text(d / "resumed.log");
   const std::string resumed = read_text(d / "resumed.log");
   EXPECT_THAT(resumed, AllOf(HasSubstr("1 already done, 1 to run (1 from its checkpoint)"),
-                             HasSubstr("base/replica-1 done"), HasSubstr("resumed from its checkpoint at tau")));
-  EXPECT_FALSE(fs::exists(d / "resumed" / "runs" / "base" / "replica-1.ckpt"));
+                             HasSubstr(std::string(kStoppedRun) + " done"),
+                             HasSubstr("resumed from its checkpoint at tau = " + stopped_at + "\n")));
+  EXPECT_FALSE(fs::exists(checkpoint));
   expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
 }
 
