@@ -25,6 +25,7 @@
 
 #include "campaign/aggregate.hpp"
 #include "campaign/campaign.hpp"
+#include "cli/interrupt.hpp"
 #include "cli/memory_check.hpp"
 #include "campaign/checkpoint.hpp"
 #include "campaign/job.hpp"
@@ -545,6 +546,16 @@ void wait_until(const std::function<bool()>& ready) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
+// Whether `signal`, sent to the process `pid` as a whole (kill(2)), is
+// still pending: not yet taken by one of its threads (ShdPnd in
+// /proc/PID/status, a mask with bit `signal - 1`).
+bool signal_pending(pid_t pid, int signal) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("ShdPnd:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (signal - 1)) & 1u;
+  return false;
+}
+
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -675,24 +686,44 @@ TEST(CampaignResume, SigtermCheckpointsTheRunningRunAndTheNextStartResumesIt) {
 // GNU timeout(1) signals its child and then the child's process group: the
 // campaign gets SIGTERM twice within a millisecond. That is one request, a
 // clean stop with checkpoints, not a second interrupt that loses the runs'
-// progress (`timeout 3600 granmix campaign ...` in a batch script).
+// progress (`timeout 3600 granmix campaign ...` in a batch script). The
+// second signal is sent as soon as the first has been taken, so that the
+// two are two deliveries (the kernel merges a signal sent while the same one
+// is pending) within the 50 ms that count as one request.
 TEST(CampaignResume, ASignalDeliveredTwiceAtOnceIsOneCleanStop) {
   const fs::path d = work_dir("sigterm_twice");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
-  const std::vector<std::string> args = {"campaign", cfg.string(), "-o", (d / "out").string(), "--quiet", "--jobs",
-                                         "1", "--set", "system.particles=3000", "--set", "run.time=300"};
-  const pid_t pid = spawn(args, d / "stopped.log");
-  wait_until([&] { return !files_named(d / "out" / "runs", ".h5").empty(); });
+  const fs::path checkpoint = d / "out" / "runs" / (std::string(kStoppedRun) + ".ckpt");
+  const pid_t pid = spawn(stop_args(cfg, d / "out"), d / "stopped.log");
+  wait_until([&] { return fs::exists(checkpoint); });
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const auto sent = std::chrono::steady_clock::now();
+  while (signal_pending(pid, SIGTERM) && std::chrono::steady_clock::now() - sent < std::chrono::seconds(60))
+    std::this_thread::yield();
+  const auto taken = std::chrono::steady_clock::now();
+  ASSERT_FALSE(signal_pending(pid, SIGTERM)) << "the campaign never took the first SIGTERM";
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const double apart_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - taken).count();
   const int status = wait_for(pid);
   const std::string stopped = read_text(d / "stopped.log");
   if (status == 0) GTEST_SKIP() << "the campaign finished before SIGTERM arrived";
-  EXPECT_EQ(status, 130) << stopped;
+  EXPECT_EQ(status, 130) << stopped << "(the second SIGTERM was sent " << apart_ms << " ms after the first was taken)";
   EXPECT_THAT(stopped, Not(HasSubstr("second interrupt")));
+  EXPECT_THAT(stopped, HasSubstr(std::string(kStoppedRun) + " stopped at tau"));
   EXPECT_THAT(stopped, HasSubstr("its checkpoint keeps the progress"));
-  EXPECT_TRUE(fs::exists(d / "out" / "runs" / "base" / "replica-1.ckpt"));
+  EXPECT_TRUE(fs::exists(checkpoint));
+}
+
+// The rule that makes those two signals one request, without a clock: less
+// than 50 ms after the first, the same request; from 50 ms on, a second one
+// (a person pressing Ctrl-C twice).
+TEST(StopRequest, ASignalLessThan50msAfterTheFirstIsTheSameRequest) {
+  const long long first = 1'000'000'000;
+  EXPECT_TRUE(cli::same_stop_request(first, first));
+  EXPECT_TRUE(cli::same_stop_request(first, first + 1'000'000));
+  EXPECT_TRUE(cli::same_stop_request(first, first + 49'999'999));
+  EXPECT_FALSE(cli::same_stop_request(first, first + 50'000'000));
+  EXPECT_FALSE(cli::same_stop_request(first, first + 120'000'000));
 }
 
 // `granmix run` of kTiny in `d` (config d/c.toml, output d/out.h5) with

@@ -31,7 +31,7 @@ long long monotonic_ns() {  // clock_gettime is async-signal-safe
 extern "C" void on_stop_signal(int sig) {
   const long long now = monotonic_ns();
   if (g_stop.load()) {
-    if (!g_second_ends.load() || now - g_first_stop_ns.load() < kSameRequestNs) return;
+    if (!g_second_ends.load() || same_stop_request(g_first_stop_ns.load(), now)) return;
     [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, g_second_line.data(), g_second_line.size());
     std::signal(sig, SIG_DFL);
     std::raise(sig);
@@ -42,6 +42,8 @@ extern "C" void on_stop_signal(int sig) {
 }
 
 }  // namespace
+
+bool same_stop_request(long long first_ns, long long now_ns) { return now_ns - first_ns < kSameRequestNs; }
 
 void stop_on_interrupt(const char* second_note) {
   static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<long long>::is_always_lock_free);

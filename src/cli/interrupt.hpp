@@ -14,6 +14,10 @@ namespace granmix::cli {
 // signal is the same request again.
 void stop_on_interrupt(const char* second_note = nullptr);
 
+// Whether a stop signal at `now_ns` repeats the request of the first one, at
+// `first_ns` (CLOCK_MONOTONIC nanoseconds): less than 50 ms later.
+bool same_stop_request(long long first_ns, long long now_ns);
+
 // Whether a stop was requested.
 bool interrupted();
 const std::atomic<bool>& interrupt_flag();
