@@ -779,7 +779,8 @@ TEST(RunCommand, InterruptedRunContinuesFromItsCheckpointBitForBit) {
 // finishes the campaign.
 TEST(CampaignResume, ASecondInterruptStopsAtOnceWithAMessage) {
   const fs::path d = work_dir("sigint2");
-  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + kResumeEnsemble);
+  // two runs: the next start finishes the one stopped and the one not begun
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 2\n");
   // Large enough runs that the first interrupt's clean stop (finish the
   // batch, write the checkpoint) is still going when the second arrives; two
   // signals sent at once would merge into one.
