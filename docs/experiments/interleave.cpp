@@ -30,6 +30,8 @@
 //              the event's stage: software pipelining across replicas)
 //   coroutine  K C++20 coroutines, each the event loop with a co_await after
 //              every stage, resumed round-robin
+//   group      K replicas in lockstep: every replica's pop, then every
+//              replica's prepare, ... (group prefetching)
 //   engine     the real granmix::Engine (libgranmix_engine.a), for reference
 // Each replica's trajectory is the same whatever the driver and K: `check`
 // runs the real engine beside `plain` (same events, same state bit for bit),
@@ -59,7 +61,8 @@
 //   /tmp/interleave bench N K DRIVER EVENTS_PER_PARTICLE [--morton] [--resort E] [--seed S]
 //   /tmp/interleave mlp MB [--huge]       ns per load with K dependent chains in flight
 //   /tmp/interleave prefetch MB WORK      does a prefetch one step ahead hide a miss
-// Diagnostics at compile time: -DSTAGE_TIMES (the pipelined driver's rdtsc
+// Diagnostics at compile time: -DNO_PREFETCH (no software prefetch at all),
+// -DSTAGE_TIMES (the pipelined driver's rdtsc
 // ticks per stage, wall-clock), -DDELAY_ITERS=D (D dependent multiply-adds
 // between stages: a prefetch issued at the end of a stage then has that long
 // to arrive before the next stage of the same replica).
@@ -94,13 +97,23 @@ using namespace granmix;
 using motion::kNever;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// -DNO_PREFETCH: every prefetch of the prototype does nothing (what the
+// interleaving costs by itself).
 template <class T>
 void prefetch(const T* p) {
+#ifndef NO_PREFETCH
   __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
 }
 template <class T>
 void prefetch_write(const T* p) {
+#ifndef NO_PREFETCH
   __builtin_prefetch(p, 1);
+#else
+  (void)p;
+#endif
 }
 
 // ---------------------------------------------------------------------------
@@ -601,6 +614,12 @@ class Replica {
     if (more) queue_.locate();
   }
 
+  // The update stage and what follows every event: the re-sort, when one is due.
+  void finish(Flight& f, bool more) {
+    update(f, more);
+    if (resort_every_ && ++since_resort_ >= resort_every_) resort();
+  }
+
   // One stage of the event in flight (the pipelined driver's step). `done`
   // counts the events popped, as the engine's run_until does.
   StepResult step(Flight& f, double t_stop, std::uint64_t& done, std::uint64_t budget) {
@@ -628,9 +647,8 @@ class Replica {
         if (!scan(f)) f.stage = Stage::update;
         return StepResult::running;
       case Stage::update:
-        update(f, done < budget);
+        finish(f, done < budget);
         f.stage = Stage::pop;
-        if (resort_every_ && ++since_resort_ >= resort_every_) resort();
         return StepResult::event_done;
     }
     return StepResult::stopped;
@@ -650,8 +668,7 @@ class Replica {
       if (execute(f)) collect(f);
       while (scan(f)) {
       }
-      update(f, done < budget);
-      if (resort_every_ && ++since_resort_ >= resort_every_) resort();
+      finish(f, done < budget);
     }
     return done;
   }
@@ -1241,6 +1258,68 @@ void run_pipelined(std::vector<Replica*>& replicas, std::uint64_t budget) {
   }
 }
 
+// K replicas in lockstep, stage by stage: every replica takes its pop, then
+// every replica its prepare, and so on (group prefetching: Chen et al.,
+// "Improving Hash Join Performance through Prefetching", ICDE 2004). Each
+// stage's prefetches have the other K - 1 replicas' same stage to arrive,
+// and the code runs each stage's loop K times in a row, so its branches
+// stay as predictable as in the plain loop.
+void run_grouped(std::vector<Replica*>& replicas, std::uint64_t budget) {
+  struct Track {
+    Replica* r;
+    Flight f;
+    std::uint64_t done = 0;
+    bool live = true, busy = false, full = false;
+  };
+  std::vector<Track> tracks;
+  for (Replica* r : replicas) tracks.push_back(Track{r, Flight{}, 0, budget > 0});
+  std::size_t live = budget > 0 ? tracks.size() : 0;
+  while (live > 0) {
+    for (Track& t : tracks) t.busy = t.live;
+    for (bool again = true; again;) {  // the pops, each as many search steps as its queue needs
+      again = false;
+      for (Track& t : tracks) {
+        if (!t.busy) continue;
+        const Pop p = t.r->pop(t.f, kNever);
+        if (p == Pop::again) {
+          again = true;
+          continue;
+        }
+        t.busy = false;
+        if (p == Pop::stopped) {
+          t.live = false;
+          --live;
+        } else {
+          ++t.done;
+        }
+      }
+    }
+    for (Track& t : tracks)
+      if (t.live) t.r->prepare(t.f);
+    for (Track& t : tracks)
+      if (t.live) t.full = t.r->execute(t.f);
+    for (Track& t : tracks)
+      if (t.live && t.full) t.r->collect(t.f);
+    for (Track& t : tracks) t.busy = t.live;
+    for (bool more = true; more;) {  // the scans, one level of every replica per turn
+      more = false;
+      for (Track& t : tracks) {
+        if (!t.busy) continue;
+        t.busy = t.r->scan(t.f);
+        more = more || t.busy;
+      }
+    }
+    for (Track& t : tracks) {
+      if (!t.live) continue;
+      t.r->finish(t.f, t.done < budget);
+      if (t.done == budget) {
+        t.live = false;
+        --live;
+      }
+    }
+  }
+}
+
 // The event loop as a C++20 coroutine: the same stages, a co_await after each.
 struct Lane {
   struct promise_type {
@@ -1275,7 +1354,7 @@ Lane event_loop(Replica& r, std::uint64_t budget) {
     co_await std::suspend_always{};
     while (r.scan(f)) co_await std::suspend_always{};
     co_await std::suspend_always{};
-    r.update(f, done < budget);
+    r.finish(f, done < budget);
     co_await std::suspend_always{};
   }
 }
@@ -1520,7 +1599,7 @@ int check(std::size_t n, double events_per_particle, int k) {
               (unsigned long long)engine.counters().pair_collisions, (unsigned long long)engine.counters().stale_events);
 
   for (const bool morton : {false, true}) {
-    for (const char* driver : {"pipeline", "coroutine", "resort"}) {
+    for (const char* driver : {"pipeline", "coroutine", "group", "resort"}) {
       std::printf("%s driver, K = %d, %s cells: each replica against itself run alone\n", driver, k,
                   morton ? "Morton" : "row-major");
       std::vector<std::unique_ptr<Replica>> alone, together;
@@ -1535,6 +1614,8 @@ int check(std::size_t n, double events_per_particle, int k) {
         run_pipelined(lanes, events);
       } else if (std::string(driver) == "pipeline") {
         run_pipelined(lanes, events);
+      } else if (std::string(driver) == "group") {
+        run_grouped(lanes, events);
       } else {
         run_coroutines(lanes, events);
       }
@@ -1569,6 +1650,8 @@ int check(std::size_t n, double events_per_particle, int k) {
     run_pipelined(lanes, events);
   } else if (driver == "coroutine") {
     run_coroutines(lanes, events);
+  } else if (driver == "group") {
+    run_grouped(lanes, events);
   } else {
     return false;
   }
@@ -1591,7 +1674,7 @@ int ab(std::size_t n, int k, double events_per_particle, int windows, bool morto
     lanes.push_back(replicas.back().get());
   }
   const auto events = static_cast<std::uint64_t>(events_per_particle * static_cast<double>(n));
-  const std::vector<std::string> drivers{"plain", "pipeline", "coroutine"};
+  const std::vector<std::string> drivers{"plain", "pipeline", "coroutine", "group"};
   std::vector<std::vector<double>> ns(drivers.size());
   std::vector<double> cpu(drivers.size(), 0.0), collisions(drivers.size(), 0.0);
   auto all_collisions = [&] {
@@ -1675,7 +1758,7 @@ int bench(std::size_t n, int k, const std::string& driver, double events_per_par
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = cpu_seconds();
     if (!timed_window(driver, lanes, events)) {
-      std::fprintf(stderr, "unknown driver '%s' (plain, pipeline, coroutine, engine)\n", driver.c_str());
+      std::fprintf(stderr, "unknown driver '%s' (plain, pipeline, coroutine, group, engine)\n", driver.c_str());
       return 2;
     }
     cpu = cpu_seconds() - cpu_start;
@@ -1753,7 +1836,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "usage: %s check N EVENTS_PER_PARTICLE [K]\n"
                "       %s ab N K EVENTS_PER_PARTICLE_PER_WINDOW WINDOWS [--morton] [--resort E]\n"
-               "       %s bench N K plain|pipeline|coroutine|engine EVENTS_PER_PARTICLE [--morton] [--resort E] "
+               "       %s bench N K plain|pipeline|coroutine|group|engine EVENTS_PER_PARTICLE [--morton] [--resort E] "
                "[--seed S]\n",
                argv[0], argv[0], argv[0]);
   return 2;
