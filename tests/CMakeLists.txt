@@ -20,6 +20,7 @@ granmix_test(engine_tests
   parameters_test.cpp
   plate_test.cpp
   random_test.cpp
+  riding_test.cpp
   sampler_test.cpp
   sampling_grid_test.cpp
   serialize_test.cpp
@@ -36,6 +37,7 @@ granmix_discover_tests(engine_tests PROPERTIES TIMEOUT 600 SLOW
   ElasticMixture.UnequalDiametersCollideAtTheEnskogRatesWithBmcslContactValues
   HeightProfiles.TheFitErrorFromTimeBlocksMatchesTheScatterBetweenRuns
   PlateContact.AgreesWithAFineBruteForceSearch
+  RidingThePlate.ABedBalancesItsEnergyWithRidingGrainsAndNeverOverlaps
   TcModel.WithoutItTheSameRunStallsInInelasticCollapse
   TcModel.HalvingTcDoesNotChangeTheObservables)
 granmix_test(theory_tests theory_test.cpp rough_theory_test.cpp)

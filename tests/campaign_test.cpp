@@ -900,21 +900,25 @@ TEST(RunCommand, TheSummaryLabelsTheLagsAndTheLastSampleItQuotes) {
   EXPECT_THAT(log, HasSubstr("samples     the last at tau = 9, before the end (run.time = 10, sample_interval = 3)"));
 }
 
-// Under gravity with a plate too weak to lift them (A omega^2 = 3.9 < g = 5)
-// and e = 0.5, particles come to rest on the plate; the TC model keeps them
-// bouncing elastically at a height that no longer shrinks, and the run
-// crawls. It says why, while running, instead of seeming to hang.
-// (With the velocity-kick plate the same particles show as kicks that would
-// point into the plate, reversed instead.)
+// Particles that come to rest on a plate that does not carry them crawl: the
+// TC model keeps them bouncing elastically at a height that no longer
+// shrinks. The run says why, while running, instead of seeming to hang.
+// Without gravity a very inelastic moving plate (e_w = 0.05) does this; under
+// gravity with a plate too weak to lift them (A omega^2 = 3.9 < g = 5) the
+// velocity-kick plane does (its grains show as kicks that would point into
+// the plate, reversed instead), while the moving plate carries them (below).
 TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
   for (const std::string model : {"moving", "velocity-kick"}) {
     const fs::path d = work_dir("run_resting_" + model);
     const fs::path cfg = write_file(d / "c.toml", kTiny);
-    const pid_t pid =
-        spawn({"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set", "system.particles=200", "--set",
-               "run.time=100", "--set", "system.gravity=5", "--set", "collisions.restitution=0.5", "--set",
-               "base.model=\"" + model + "\""},
-              d / "run.log");
+    const std::vector<std::string> resting =
+        model == "moving" ? std::vector<std::string>{"--set", "base.restitution=0.05"}
+                          : std::vector<std::string>{"--set", "system.gravity=5", "--set", "collisions.restitution=0.5"};
+    std::vector<std::string> command = {"run", cfg.string(), "-o", (d / "out.h5").string(), "--quiet", "--set",
+                                        "system.particles=200", "--set", "run.time=100", "--set",
+                                        "base.model=\"" + model + "\""};
+    command.insert(command.end(), resting.begin(), resting.end());
+    const pid_t pid = spawn(command, d / "run.log");
     const std::string note = model == "moving" ? "were wall contacts made elastic by the TC model"
                                                : "were velocity-kick contacts that would have sent a particle into";
     wait_until([&] { return read_text(d / "run.log").find(note) != std::string::npos; });
@@ -924,6 +928,19 @@ TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
     EXPECT_THAT(log, HasSubstr(note)) << model;
     EXPECT_THAT(log, HasSubstr("particles are resting on the plate and the run crawls")) << model;
   }
+}
+
+// The same grains on the moving plate under gravity ride it (base.rest_speed
+// derived from tc): the run ends, with no crawling note.
+TEST(RunCommand, GrainsRestingOnTheMovingPlateRideItAndTheRunEnds) {
+  const fs::path d = work_dir("run_riding");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--set", "system.particles=200", "--set", "run.time=100", "--set", "system.gravity=5", "--set",
+                         "collisions.restitution=0.5"},
+                     log),
+            0)
+      << log;
+  EXPECT_THAT(log, Not(HasSubstr("crawls")));
 }
 
 // A campaign extended with a newer build reuses the older run files, whose

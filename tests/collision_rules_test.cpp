@@ -78,6 +78,36 @@ TEST(CollisionRules, PapersEqualMassRuleCreatesMomentumForUnequalMasses) {
   EXPECT_GT(std::abs(b.momentum(0) - before), 0.1);
 }
 
+// A sphere riding the plate (j, vertical velocity the plate's, v_b) hit from
+// above so that the impulse pushes it down (n_z > 0): the plate holds it.
+// Its vertical velocity stays v_b, the horizontal momentum is conserved, g_n
+// is reversed and scaled by e, and the kinetic energy changes by the plate's
+// work (its impulse on j times v_b) minus the loss returned.
+TEST(CollisionRules, ASphereHeldByThePlateKeepsThePlatesVelocityAndBalancesTheBooks) {
+  TwoBody b;
+  const double v_plate = 0.35;
+  b.vj[2] = v_plate;
+  b.vi[0] = -1.0;  // approaching along n
+  b.vi[2] = -1.0;
+  const double gn = b.normal_velocity();
+  ASSERT_LT(gn, 0.0);
+  const double before[2] = {b.momentum(0), b.momentum(1)};
+  const double e_before = b.energy();
+  double impulse = 0.0, held = 0.0;
+  const double lost = rules::collide_pair_held(b.vi, b.vj, b.mi, b.mj, b.n, 0.7, false, true, &impulse, &held);
+  EXPECT_EQ(b.vj[2], v_plate);
+  EXPECT_NEAR(b.momentum(0), before[0], 1e-15);
+  EXPECT_NEAR(b.momentum(1), before[1], 1e-15);
+  EXPECT_NEAR(b.normal_velocity(), -0.7 * gn, 1e-14);
+  EXPECT_GT(held, 0.0);  // the plate pushes j up
+  EXPECT_GT(lost, 0.0);
+  EXPECT_NEAR(b.energy() - e_before, held * v_plate - lost, 1e-14);
+  // the loss is that of a pair whose j has inverse mass (1 - n_z^2)/m_j along n
+  const double w = 1.0 / b.mi + (1.0 - b.n[2] * b.n[2]) / b.mj;
+  EXPECT_NEAR(lost, 0.5 * (1.0 - 0.49) * gn * gn / w, 1e-14);
+  EXPECT_NEAR(impulse, 1.7 * -gn / w, 1e-14);
+}
+
 TEST(CollisionRules, MovingWallReflectsInTheWallFrame) {
   double vz = -0.5;
   const double v_wall = 0.3, e = 0.8;

@@ -154,7 +154,38 @@ TEST(Config, RestitutionZeroOrNegativeRejected) {
               HasSubstr("collisions.restitution must be in (0, 1] (got 0)"));
   EXPECT_THAT(error_of("[lid]\nrestitution = -0.5\n"), HasSubstr("lid.restitution must be in (0, 1]"));
   EXPECT_THAT(error_of("[base]\nrestitution = [0.9, 0]\n"),
-              HasSubstr("base.restitution[1] must be in (0, 1] (got 0)"));
+              HasSubstr("base.restitution[1] = 0 (completely inelastic) needs a plate that carries the grains it "
+                        "stops: system.gravity > 0, base.model = \"moving\" and base.rest_speed > 0"));
+  EXPECT_THAT(error_of("[base]\nrestitution = [0.9, -0.1]\n"), HasSubstr("base.restitution[1] must be in [0, 1]"));
+}
+
+// Grains carried by the plate: base.rest_speed, derived when left out, and
+// the combinations that cannot carry them.
+TEST(Config, RestSpeedIsDerivedUnderGravityAndRefusedWhereNoGrainCanRide) {
+  const Spec derived = spec_of("[system]\ngravity = 1\n");
+  EXPECT_FALSE(derived.system.base.rest_speed.has_value());
+  const double omega = 2.0 * M_PI;
+  EXPECT_DOUBLE_EQ(rest_speed_of(derived.system), (1.0 + 0.1 * omega * omega) * 1e-5);
+  EXPECT_EQ(rest_speed_of(spec_of("").system), 0.0);  // no gravity: none rides
+  EXPECT_EQ(rest_speed_of(spec_of("[system]\ngravity = 1\n[base]\nmodel = \"velocity-kick\"\n").system), 0.0);
+  EXPECT_EQ(*spec_of("[base]\nrest_speed = 0.01\n").system.base.rest_speed, 0.01);
+  EXPECT_THAT(error_of("[base]\nrest_speed = -1\n"),
+              HasSubstr("base.rest_speed must be zero (no grain rides the plate) or positive (got -1)"));
+  EXPECT_THAT(error_of("[system]\ngravity = 1\n[base]\nmodel = \"velocity-kick\"\nrest_speed = 0.001\n"),
+              HasSubstr("base.rest_speed = 0.001 asks the plate to carry grains, which the fixed velocity-kick plane "
+                        "cannot"));
+  // rough spheres do not ride: none derived, none accepted
+  EXPECT_EQ(rest_speed_of(spec_of("[system]\ngravity = 1\n[collisions]\ntangential_restitution = 0.5\n").system), 0.0);
+  EXPECT_THAT(error_of("[system]\ngravity = 1\n[lid]\ntangential_restitution = 0\n[base]\nrest_speed = 0.001\n"),
+              HasSubstr("base.rest_speed = 0.001 asks the plate to carry grains, which rough spheres cannot ride"));
+  // completely inelastic walls need a plate that carries what they stop
+  EXPECT_EQ(spec_of("[system]\ngravity = 1\n[base]\nrestitution = 0\n").system.base.restitution,
+            (std::vector<double>{0.0, 0.0}));
+  EXPECT_THAT(error_of("[system]\ngravity = 1\n[base]\nrestitution = 0\nrest_speed = 0\n"),
+              HasSubstr("base.restitution[0] = 0 (completely inelastic) needs a plate that carries"));
+  // the resolved config says what it derived
+  const Config c = load_config_string("[system]\ngravity = 1\n", {}, "test.toml");
+  EXPECT_THAT(c.resolved_toml, HasSubstr("# rest_speed omitted: (g + A omega^2) tc = "));
 }
 
 TEST(Config, RestitutionMatrixShapeAndSymmetryChecked) {

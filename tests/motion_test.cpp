@@ -113,6 +113,18 @@ double brute_force_contact(double z, double vz, double g, double half, const mot
   return kNever;
 }
 
+// A search's answer (found, from time `at`, after following its "look
+// again" answers) against the brute-force one; counts the contacts.
+void expect_same_contact(double expected, const motion::PlateContact& found, double at, int trial, int& contacts) {
+  if (expected == kNever) {
+    EXPECT_FALSE(found.contact) << "trial " << trial;
+    return;
+  }
+  ASSERT_TRUE(found.contact) << "missed contact at " << expected << " in trial " << trial;
+  EXPECT_NEAR(at + found.time, expected, 1e-8) << "trial " << trial;
+  ++contacts;
+}
+
 TEST(PlateContact, AgreesWithAFineBruteForceSearch) {
   Random rng(7);
   motion::PlateMotion plate;
@@ -135,13 +147,7 @@ TEST(PlateContact, AgreesWithAFineBruteForceSearch) {
       if (found.time == kNever) break;
       if (!found.contact) now += found.time;
     }
-    if (expected == kNever) {
-      EXPECT_FALSE(found.contact) << "trial " << trial;
-      continue;
-    }
-    ASSERT_TRUE(found.contact) << "missed contact at " << expected << " in trial " << trial;
-    EXPECT_NEAR(now + found.time, expected, 1e-8) << "trial " << trial;
-    ++contacts;
+    expect_same_contact(expected, found, now, trial, contacts);
   }
   EXPECT_GT(contacts, 100);
 }
@@ -159,6 +165,82 @@ TEST(PlateContact, RisingPlateCatchesAParticleAtRest) {
   const motion::PlateContact c = motion::plate_contact_time(0.0, 0.55, 0.0, 0.0, 0.5, plate, 1.0);
   ASSERT_TRUE(c.contact);
   EXPECT_NEAR(c.time, 1.0 / 12.0, 1e-9);
+}
+
+// A grain leaving the plate at the plate's velocity (here at the takeoff
+// phase of Gamma = 2, sin(phase) = 1/2, where the relative acceleration is 0
+// too) starts at a triple root of the gap: the first step is taken from the
+// gap's Taylor bound, and the flight still ends at the landing a brute-force
+// search of the same gap finds (Mehta & Luck's flight, 4.6588514757 rad).
+TEST(PlateContact, AGrainLeavingAtThePlatesVelocityFindsItsLanding) {
+  motion::PlateMotion plate;
+  plate.omega = 2.0 * M_PI;
+  plate.amplitude = 2.0 / (plate.omega * plate.omega);  // Gamma = 2 with g = 1
+  const double now = std::asin(0.5) / plate.omega;
+  const double z = plate.height(now) + 0.5, vz = plate.velocity(now);
+  const double first = motion::departure_step(now, 1.0, plate);
+  EXPECT_GT(first, 0.1 / plate.omega);
+  for (double s = 1e-4; s <= first; s += 1e-4)  // the step is safe
+    EXPECT_GT(z + vz * s - 0.5 * s * s - 0.5 - plate.height(now + s), 0.0) << s;
+  double at = now;
+  motion::PlateContact c{0.0, false};
+  for (int k = 0; k < 10 && !c.contact; ++k) {
+    const double zk = z + vz * (at - now) - 0.5 * (at - now) * (at - now), vk = vz - (at - now);
+    c = motion::plate_contact_time(at, zk, vk, 1.0, 0.5, plate, 10.0);
+    ASSERT_NE(c.time, kNever);
+    at += c.time;
+  }
+  ASSERT_TRUE(c.contact);
+  EXPECT_NEAR(plate.omega * (at - now), 4.6588514757, 1e-9);
+}
+
+// The pair search with one sphere on a curved vertical path agrees with a
+// brute-force scan of the distance (here the upper sphere falls freely and
+// the lower one rides a plate, z = 0.5 + A sin(omega t)).
+TEST(CurvedPairContact, AgreesWithABruteForceSearch) {
+  Random rng(11);
+  const double g = 1.0, amplitude = 0.1, omega = 2.0 * M_PI;
+  const double bound = g + amplitude * omega * omega;
+  int contacts = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double dr[3] = {-1.5 + 3.0 * rng.uniform(), -1.5 + 3.0 * rng.uniform(), 1.2 + rng.uniform()};
+    const double dv[3] = {-0.5 + rng.uniform(), -0.5 + rng.uniform(), -1.0 + rng.uniform()};
+    const double phase = 2.0 * M_PI * rng.uniform();
+    auto vertical = [&](double s, double& dz, double& dvz) {  // dr_z(s): the free one minus the rider
+      dz = dr[2] + dv[2] * s - 0.5 * g * s * s - amplitude * (std::sin(phase + omega * s) - std::sin(phase)) +
+           amplitude * omega * std::cos(phase) * s;
+      dvz = dv[2] - g * s - amplitude * omega * (std::cos(phase + omega * s) - std::cos(phase));
+    };
+    auto distance = [&](double s) {
+      double dz = 0.0, dvz = 0.0;
+      vertical(s, dz, dvz);
+      const double x = dr[0] + dv[0] * s, y = dr[1] + dv[1] * s;
+      return std::sqrt(x * x + y * y + dz * dz) - 1.0;
+    };
+    double expected = kNever;
+    for (double s = 0.0; s < 3.0; s += 1e-4) {
+      if (distance(s + 1e-4) > 0.0) continue;
+      double lo = s, hi = s + 1e-4;
+      for (int k = 0; k < 60; ++k) (distance(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+      expected = hi;
+      break;
+    }
+    double now = 0.0;
+    motion::PlateContact found{0.0, false};
+    for (int k = 0; k < 100 && !found.contact; ++k) {  // follow rechecks
+      auto shifted = [&](double s, double& dz, double& dvz) { vertical(now + s, dz, dvz); };
+      double d[3], v[3];
+      double dz0 = 0.0, dvz0 = 0.0;
+      vertical(now, dz0, dvz0);
+      d[0] = dr[0] + dv[0] * now, d[1] = dr[1] + dv[1] * now, d[2] = dz0;
+      v[0] = dv[0], v[1] = dv[1], v[2] = dvz0;
+      found = motion::curved_pair_contact_time(d, v, 1.0, bound, 3.0 - now, shifted);
+      if (found.time == kNever) break;
+      if (!found.contact) now += found.time;
+    }
+    expect_same_contact(expected, found, now, trial, contacts);
+  }
+  EXPECT_GT(contacts, 40);
 }
 
 }  // namespace

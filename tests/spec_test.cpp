@@ -98,7 +98,7 @@ TEST(Spec, ValidateNamesEveryBadField) {
   EXPECT_THAT(problems([](Spec& s) { s.system.base.amplitude = -0.1; }), HasSubstr("base.amplitude"));
   EXPECT_THAT(problems([](Spec& s) { s.system.base.frequency = 0; }), HasSubstr("base.frequency"));
   EXPECT_THAT(problems([](Spec& s) { s.system.base.restitution = {0.9, 1.5}; }),
-              HasSubstr("base.restitution[1] must be in (0, 1]"));
+              HasSubstr("base.restitution[1] must be in [0, 1]"));
   EXPECT_THAT(problems([](Spec& s) { s.system.base.restitution = {0.9}; }),
               HasSubstr("base.restitution must have one value per species"));
   EXPECT_THAT(problems([](Spec& s) { s.system.lid_restitution = 0; }), HasSubstr("lid.restitution"));

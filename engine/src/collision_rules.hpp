@@ -128,6 +128,36 @@ inline double collide_rough_wall_tangential(double* v, double m, Spin spin, cons
   return lost;
 }
 
+// A pair collision in which one sphere rides the plate and is pushed into it
+// (held_i: i is, n_z < 0; held_j: j is, n_z > 0). The plate holds it: its
+// vertical velocity stays the plate's and the plate takes the vertical part
+// of its impulse, while horizontally it recoils with its own mass. Along n
+// its inverse mass is then (1 - n_z^2) / m, and with w_i, w_j the two
+// inverse masses the impulse P n on i (and -P n on j) is
+//   P = -(1 + e) g_n / (w_i + w_j),
+// which again reverses g_n and scales it by e. The horizontal momentum is
+// conserved; the energy lost is (1 - e^2) g_n^2 / (2 (w_i + w_j)) in the
+// plate's frame, and `held_impulse` receives the plate's vertical impulse on
+// the held sphere (its work is held_impulse times the plate's velocity).
+// Returns the energy lost; `impulse` receives |P|.
+inline double collide_pair_held(double* vi, double* vj, double mi, double mj, const double* n, double e,
+                                bool held_i, bool held_j, double* impulse, double* held_impulse) {
+  const double gn = n[0] * (vi[0] - vj[0]) + n[1] * (vi[1] - vj[1]) + n[2] * (vi[2] - vj[2]);
+  const double horizontal = 1.0 - n[2] * n[2];
+  const double wi = (held_i ? horizontal : 1.0) / mi;
+  const double wj = (held_j ? horizontal : 1.0) / mj;
+  const double p = -(1.0 + e) * gn / (wi + wj);
+  for (int d = 0; d < 2; ++d) {
+    vi[d] += p * n[d] / mi;
+    vj[d] -= p * n[d] / mj;
+  }
+  if (!held_i) vi[2] += p * n[2] / mi;
+  if (!held_j) vj[2] -= p * n[2] / mj;
+  *impulse = p < 0 ? -p : p;
+  *held_impulse = held_i ? -p * n[2] : held_j ? p * n[2] : 0.0;
+  return 0.5 * (1.0 - e * e) * gn * gn / (wi + wj);
+}
+
 // Energy bookkeeping of one wall contact of a particle of mass m: the work
 // done by the wall, J v_wall with J = m (v_z' - v_z), and the energy lost in
 // the wall's frame, m (1 - e^2) u^2 / 2 with u = v_z - v_wall. Their

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "collision_rules.hpp"
 #include "granmix/simulation.hpp"
@@ -62,6 +63,8 @@ void Engine::set_up() {
   last_collision_.assign(n, -kNever);
   spin_.clear();
   pair_.assign(n, PairCandidate{});
+  riding_.assign(n, 0);
+  riders_ = 0;
   id_.resize(n);
   for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
   const std::size_t s = model.species;
@@ -94,6 +97,7 @@ void Engine::sort_by_cell() {
     for (std::size_t slot = 0; slot < n; ++slot)
       for (int d = 0; d < 3; ++d) spin_[3 * slot + d] = old[3 * order[slot] + d];
   }
+  permute(riding_);
   grid_.clear();
   // insert in reverse so that each cell's list runs in memory order
   for (std::size_t slot = n; slot-- > 0;) grid_.insert(static_cast<std::uint32_t>(slot), kin_[slot].cell);
@@ -115,6 +119,8 @@ void transfer(Archive& a, Counters& c) {
   a.field(c.tc_activations);
   a.field(c.tc_wall_activations);
   a.field(c.kick_reversals);
+  a.field(c.rides);
+  a.field(c.takeoffs);
   a.field(c.stale_events);
   a.field(c.energy_injected);
   a.field(c.energy_dissipated);
@@ -141,6 +147,8 @@ void Engine::transfer_state(Archive& a) {
   a.field(last_collision_);
   a.field(spin_);
   a.field(pair_);
+  a.field(riding_);
+  a.field(riders_);
   transfer(a, counters_);
   motion::PlateMotion plate_motion = plate_.motion();
   a.field(plate_motion);
@@ -198,6 +206,7 @@ void Engine::execute_next() {
     case EventKind::cross: execute_crossing(i, event_tag::face(tag)); break;
     case EventKind::plate: execute_plate(i); break;
     case EventKind::lid: execute_lid(i); break;
+    case EventKind::takeoff: execute_takeoff(i); break;
     case EventKind::recheck:
     case EventKind::none: schedule(i); break;
   }
@@ -215,6 +224,10 @@ void Engine::bring_to_now(std::uint32_t i) {
   Kinematics& k = kin_[i];
   const double dt = now_ - k.t;
   if (dt == 0.0) return;
+  if (riders_ != 0 && riding_[i]) {
+    carry_to_now(i);
+    return;
+  }
   motion::free_flight(k.r, k.v, model_.gravity, dt, k.r, k.v);
   k.t = now_;
 }
@@ -247,13 +260,26 @@ Restitution Engine::restitution(std::uint32_t i, std::uint32_t j, double impact_
   return r;
 }
 
+bool Engine::tc_makes_wall_elastic(std::uint32_t i) const {
+  return model_.tc > 0.0 && now_ - last_collision_[i] < model_.tc;
+}
+
+// The normal restitution of a plate contact of i at the given impact speed,
+// before the TC model: the steered e_w, or the viscoelastic one.
+double Engine::plate_coefficient(std::uint32_t i, double impact_speed) const {
+  return wall_coefficient(i, parameters_.plate_restitution[species_[i]], impact_speed);
+}
+
+double Engine::wall_coefficient(std::uint32_t i, double e, double impact_speed) const {
+  if (!model_.viscoelastic) return e;
+  return viscoelastic::restitution(viscoelastic::scaled_speed(model_.wall_delta[species_[i]], impact_speed));
+}
+
 // The same for a plate or lid contact of particle i with coefficients e and beta.
 Restitution Engine::wall_restitution(std::uint32_t i, double e, double beta, double impact_speed) {
   if (elastic_) return {1.0, -1.0};
-  Restitution r{e, rotating() ? beta : -1.0};
-  if (model_.viscoelastic)
-    r.e = viscoelastic::restitution(viscoelastic::scaled_speed(model_.wall_delta[species_[i]], impact_speed));
-  if (model_.tc > 0.0 && now_ - last_collision_[i] < model_.tc) {
+  Restitution r{wall_coefficient(i, e, impact_speed), rotating() ? beta : -1.0};
+  if (tc_makes_wall_elastic(i)) {
     if (dissipative(r)) {
       ++counters_.tc_activations;
       ++counters_.tc_wall_activations;
@@ -271,6 +297,10 @@ rules::Spin Engine::spin_of(std::uint32_t i) {
 
 void Engine::execute_pair(std::uint32_t i) {
   const std::uint32_t j = pair_[i].partner;
+  if (j == i) {  // a recheck (PairCandidate)
+    schedule(i);
+    return;
+  }
   bring_to_now(i);
   bring_to_now(j);
   Kinematics& ki = kin_[i];
@@ -297,9 +327,11 @@ void Engine::execute_pair(std::uint32_t i) {
   const Restitution r = restitution(i, j, impact);
   double impulse = 0.0;
   const double mi = model_.mass[si], mj = model_.mass[sj];
-  const double lost = rotating()
-                          ? rules::collide_rough_pair(ki.v, kj.v, mi, mj, spin_of(i), spin_of(j), n, r.e, r.beta, &impulse)
-                          : rules::collide_pair(ki.v, kj.v, mi, mj, n, r.e, &impulse);
+  // riders and rough spheres never meet: spec validation refuses the pair
+  const double lost =
+      riders_ != 0 && (riding_[i] || riding_[j]) ? collide_with_rider(i, j, n, r.e, impulse)
+      : rotating() ? rules::collide_rough_pair(ki.v, kj.v, mi, mj, spin_of(i), spin_of(j), n, r.e, r.beta, &impulse)
+                   : rules::collide_pair(ki.v, kj.v, mi, mj, n, r.e, &impulse);
   ++counters_.pair_collisions;
   ++counters_.pair_collisions_by_species[si * s + sj];
   if (si != sj) ++counters_.pair_collisions_by_species[sj * s + si];
@@ -319,8 +351,9 @@ void Engine::execute_crossing(std::uint32_t i, int face) {
   const int direction = (face & 1) ? 1 : -1;
   const int from = CellGrid::coord(k.cell, axis);
   grid_.remove(i, k.cell);
-  // land exactly on the face, so round-off never leaves a particle outside its cell
-  k.r[axis] = grid_.face_ahead(axis, from, direction > 0);
+  // land exactly on the face, so round-off never leaves a particle outside
+  // its cell (a riding grain's height is the plate's: it stays as it is)
+  if (axis != 2 || riders_ == 0 || !riding_[i]) k.r[axis] = grid_.face_ahead(axis, from, direction > 0);
   // crossings are never scheduled through a wall, so the step exists; through
   // a periodic edge the particle takes the image inside the box
   const CellGrid::Step& to = grid_.step(axis, from, direction);
@@ -344,14 +377,18 @@ void Engine::execute_plate(std::uint32_t i) {
   Kinematics& k = kin_[i];
   const std::uint8_t si = species_[i];
   const double m = model_.mass[si];
-  const Restitution r = wall_restitution(i, parameters_.plate_restitution[si], model_.plate_tangential[si],
-                                         plate_.impact_speed(now_, k.v[2]));
-  bool reversed = false;
-  const rules::WallExchange x = plate_.collide(now_, k.r[2], k.v[2], m, 0.5 * model_.diameter[si], r.e, reversed);
-  if (reversed) ++counters_.kick_reversals;
-  if (rotating()) collide_with_wall_tangentially(i, 1.0, r.beta);
-  counters_.energy_injected += x.work;
-  counters_.energy_dissipated += x.dissipated;
+  if (comes_to_rest(i)) {
+    start_ride(i);
+  } else {
+    const Restitution r = wall_restitution(i, parameters_.plate_restitution[si], model_.plate_tangential[si],
+                                           plate_.impact_speed(now_, k.v[2]));
+    bool reversed = false;
+    const rules::WallExchange x = plate_.collide(now_, k.r[2], k.v[2], m, 0.5 * model_.diameter[si], r.e, reversed);
+    if (reversed) ++counters_.kick_reversals;
+    if (rotating()) collide_with_wall_tangentially(i, 1.0, r.beta);
+    counters_.energy_injected += x.work;
+    counters_.energy_dissipated += x.dissipated;
+  }
   ++counters_.plate_contacts;
   ++k.counter;
   schedule(i);
@@ -370,6 +407,234 @@ void Engine::execute_lid(std::uint32_t i) {
   ++counters_.lid_contacts;
   ++k.counter;
   schedule(i);
+}
+
+// ---------------------------------------------------------------------------
+// Riding the plate
+//
+// A grain whose speed relative to the plate after a contact would be below
+// model_.rest_speed, at a time when the plate holds it (its downward
+// acceleration is less than g), comes to rest on it and rides: its height is
+// the plate's surface plus its radius, its vertical velocity the plate's, its
+// horizontal motion free flight. It schedules no plate contact; it leaves at
+// the takeoff, where A omega^2 sin(phase) = g with the plate decelerating
+// (the same time for every rider), or when a collision knocks it off.
+// Without riders (riders_ == 0) none of this is on the event path.
+
+bool Engine::comes_to_rest(std::uint32_t i) const {
+  if (elastic_ || !(model_.rest_speed > 0.0)) return false;
+  const Kinematics& k = kin_[i];
+  const double u = k.v[2] - plate_.velocity(now_);
+  const double e = tc_makes_wall_elastic(i) ? 1.0 : plate_coefficient(i, std::abs(u));
+  return e * std::abs(u) < model_.rest_speed && plate_.holds(now_, model_.gravity);
+}
+
+// The contact that stops the grain is completely inelastic (e = 0 in the
+// plate's frame, booked as one), and the grain is set onto the surface it
+// touched within the search's tolerance (the plate's work on that last bit
+// of height is booked too).
+void Engine::start_ride(std::uint32_t i) {
+  Kinematics& k = kin_[i];
+  const std::uint8_t si = species_[i];
+  const double m = model_.mass[si];
+  const rules::WallExchange x = rules::collide_moving_wall(k.v[2], m, plate_.velocity(now_), 0.0);
+  counters_.energy_injected += x.work;
+  counters_.energy_dissipated += x.dissipated;
+  const double on_plate = plate_.surface(now_) + 0.5 * model_.diameter[si];
+  counters_.energy_injected += m * model_.gravity * (on_plate - k.r[2]);
+  k.r[2] = on_plate;
+  last_collision_[i] = now_;
+  riding_[i] = 1;
+  ++riders_;
+  ++counters_.rides;
+}
+
+void Engine::end_ride(std::uint32_t i) {
+  riding_[i] = 0;
+  --riders_;
+}
+
+void Engine::execute_takeoff(std::uint32_t i) {
+  bring_to_now(i);
+  end_ride(i);
+  ++counters_.takeoffs;
+  ++kin_[i].counter;
+  schedule(i);
+}
+
+void Engine::release_riders() {
+  if (riders_ == 0) return;
+  for (std::uint32_t i = 0; i < kin_.size(); ++i) {
+    if (!riding_[i]) continue;
+    bring_to_now(i);
+    end_ride(i);
+    ++kin_[i].counter;
+  }
+}
+
+void Engine::carried_state(std::uint32_t i, double t, double* r, double* v) const {
+  const Kinematics& k = kin_[i];
+  const double dt = t - k.t;
+  r[0] = k.r[0] + k.v[0] * dt;
+  r[1] = k.r[1] + k.v[1] * dt;
+  r[2] = plate_.surface(t) + 0.5 * model_.diameter[species_[i]];
+  v[0] = k.v[0];
+  v[1] = k.v[1];
+  v[2] = plate_.velocity(t);
+}
+
+// m v_z^2 / 2 + m g z: the part of a grain's energy that riding changes.
+double Engine::vertical_energy(std::uint32_t i, const double* r, const double* v) const {
+  return model_.mass[species_[i]] * (0.5 * v[2] * v[2] + model_.gravity * r[2]);
+}
+
+// The plate's work on a riding grain is the change of that energy.
+void Engine::carry_to_now(std::uint32_t i) {
+  Kinematics& k = kin_[i];
+  const double before = vertical_energy(i, k.r, k.v);
+  carried_state(i, now_, k.r, k.v);
+  k.t = now_;
+  counters_.energy_injected += vertical_energy(i, k.r, k.v) - before;
+}
+
+double Engine::unbooked_ride_work() const {
+  double work = 0.0;
+  if (riders_ == 0) return work;
+  for (std::uint32_t i = 0; i < kin_.size(); ++i) {
+    if (!riding_[i]) continue;
+    double r[3], v[3];
+    carried_state(i, now_, r, v);
+    work += vertical_energy(i, r, v) - vertical_energy(i, kin_[i].r, kin_[i].v);
+  }
+  return work;
+}
+
+// A collision of i and j (n from j to i, both at now) of which at least one
+// rides. A rider pushed into the plate is held by it (rules::collide_pair_held;
+// the plate's impulse on it does work at the plate's velocity). A rider
+// pushed up leaves the plate, unless its speed relative to the plate stays
+// below rest_speed (settle_after_push).
+double Engine::collide_with_rider(std::uint32_t i, std::uint32_t j, const double* n, double e, double& impulse) {
+  const bool held_i = riding_[i] && n[2] < 0.0;
+  const bool held_j = riding_[j] && n[2] > 0.0;
+  double held_impulse = 0.0;
+  const double lost = rules::collide_pair_held(kin_[i].v, kin_[j].v, model_.mass[species_[i]],
+                                               model_.mass[species_[j]], n, e, held_i, held_j, &impulse,
+                                               &held_impulse);
+  counters_.energy_injected += held_impulse * plate_.velocity(now_);
+  if (riding_[i] && !held_i) settle_after_push(i);
+  if (riding_[j] && !held_j) settle_after_push(j);
+  return lost;
+}
+
+// A rider pushed up by a collision at speed u relative to the plate leaves
+// it when u > rest_speed; slower, it stays (it would land again within
+// 2 u / (g + plate acceleration)), and the plate takes u as a completely
+// inelastic contact would, booked as one.
+void Engine::settle_after_push(std::uint32_t i) {
+  Kinematics& k = kin_[i];
+  const double v_plate = plate_.velocity(now_);
+  if (k.v[2] - v_plate > model_.rest_speed) {
+    end_ride(i);
+    return;
+  }
+  const rules::WallExchange x = rules::collide_moving_wall(k.v[2], model_.mass[species_[i]], v_plate, 0.0);
+  counters_.energy_injected += x.work;
+  counters_.energy_dissipated += x.dissipated;
+}
+
+// A rider's next event: a pair collision, a cell crossing (horizontally in
+// straight flight, vertically with the plate) or the takeoff.
+void Engine::finish_schedule_rider(std::uint32_t i) {
+  const std::array<int, 3> c = grid_.coords(kin_[i].cell);
+  double when = pair_[i].time;
+  EventKind kind = when == kNever ? EventKind::none : EventKind::pair;
+  int cross_code = 0;
+  auto consider = [&](double t, EventKind k, int code) {
+    if (t < when) {
+      when = t;
+      kind = k;
+      cross_code = code;
+    }
+  };
+  for (int axis = 0; axis < 2; ++axis) {
+    int code = 0;
+    const double s = straight_crossing(i, axis, c, code);
+    consider(now_ + s, EventKind::cross, code);
+  }
+  int face = 0;
+  const double up_or_down = carried_crossing(i, face);
+  consider(up_or_down, EventKind::cross, face);
+  consider(plate_.takeoff_after(now_, model_.gravity), EventKind::takeoff, 0);
+  queue_->update(i, when, event_tag::make(kind, kind == EventKind::cross ? cross_code : 0));
+}
+
+// When a rider's height, the plate's surface plus its radius, passes a face
+// of its layer of cells (absolute time). One already beyond a face by
+// round-off and moving on through it crosses at once (up: at or above the
+// upper face; down: strictly below the lower one, so no grain can pass to
+// and fro at one instant).
+double Engine::carried_crossing(std::uint32_t i, int& face) const {
+  const int layer = CellGrid::coord(kin_[i].cell, 2);
+  const double half = 0.5 * model_.diameter[species_[i]];
+  const double surface = plate_.surface(now_), v_plate = plate_.velocity(now_);
+  const double amplitude = plate_.motion().amplitude;
+  double best = kNever;
+  if (layer + 1 < grid_.count()[2]) {
+    const double level = grid_.upper(2, layer) - half;
+    const bool through = surface >= level && (v_plate > 0.0 || level <= -amplitude);
+    best = through ? now_ : plate_.surface_passes(now_, level, true);
+    face = 2 * 2 + 1;
+  }
+  if (layer > 0) {
+    const double level = grid_.lower(2, layer) - half;
+    const bool through = surface < level && (v_plate < 0.0 || level >= amplitude);
+    const double down = through ? now_ : plate_.surface_passes(now_, level, false);
+    if (down < best) {
+      best = down;
+      face = 2 * 2;
+    }
+  }
+  return best;
+}
+
+// The first contact of i (at ri, the batch's image of it, with velocity vi)
+// and j, of which at least one rides, up to the earlier of `best_time` and
+// the takeoff (at which every rider rescans). Two riders move alike
+// vertically: a straight line. A rider and a free grain: the curved search,
+// over at most one plate period; finding nothing in it, i looks again then
+// (a recheck), since the free grain may yet come down onto the rider.
+motion::PlateContact Engine::carried_pair_contact(std::uint32_t i, std::uint32_t j, const double* ri,
+                                                  const double* vi, double sigma, double best_time) const {
+  double rj[3], vj[3];
+  state_at_unwrapped(j, now_, rj, vj);
+  const double dr[3] = {rj[0] - ri[0], rj[1] - ri[1], rj[2] - ri[2]};
+  const double dv[3] = {vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]};
+  const double horizon = std::min(best_time, plate_.takeoff_after(now_, model_.gravity)) - now_;
+  const bool i_rides = riding_[i], j_rides = riding_[j];
+  if (i_rides && j_rides) {
+    const double s = motion::pair_contact_time(dr, dv, sigma);
+    return {s <= horizon ? s : kNever, true};
+  }
+  const double g = model_.gravity, p = riding_[i] ? 1.0 : -1.0;  // p: +1 when i rides, -1 when j does
+  const motion::PlateMotion& plate = plate_.motion();
+  const double now = now_, surface_now = plate.height(now_);
+  const double vz_free = i_rides ? vj[2] : vi[2];
+  // dr_z(s) = dr_z + (rise of j - rise of i): the free one's parabola against the plate's surface
+  auto vertical = [&](double s, double& dz, double& dvz) {
+    double surface = 0.0, v_plate = 0.0;
+    plate.height_and_velocity(now + s, surface, v_plate);
+    const double free_rise = vz_free * s - 0.5 * g * s * s;
+    const double free_v = motion::vertical_velocity_after(vz_free, g, s);
+    dz = dr[2] + p * (free_rise - (surface - surface_now));
+    dvz = p * (free_v - v_plate);
+  };
+  const double period = 2.0 * std::numbers::pi / plate.omega;
+  const double window = std::min(horizon, period);
+  const motion::PlateContact c = motion::curved_pair_contact_time(dr, dv, sigma, g + plate.max_acceleration(),
+                                                                  window, vertical);
+  if (c.time == kNever && window < horizon) return {window, false};
+  return c;
 }
 
 // ---------------------------------------------------------------------------
@@ -473,15 +738,22 @@ void Engine::prefetch_first(std::int32_t head) const {
 
 void Engine::scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const {
   const bool gravity = model_.gravity != 0.0;
-  if (gravity && uniform_contact_) scan_cells_of<true, true>(i, batch, best);
-  else if (gravity) scan_cells_of<true, false>(i, batch, best);
-  else if (uniform_contact_) scan_cells_of<false, true>(i, batch, best);
-  else scan_cells_of<false, false>(i, batch, best);
+  if (riders_ != 0) {  // a pair with a grain riding the plate is searched on its true motion
+    if (gravity && uniform_contact_) scan_cells_of<true, true, true>(i, batch, best);
+    else if (gravity) scan_cells_of<true, false, true>(i, batch, best);
+    else if (uniform_contact_) scan_cells_of<false, true, true>(i, batch, best);
+    else scan_cells_of<false, false, true>(i, batch, best);
+    return;
+  }
+  if (gravity && uniform_contact_) scan_cells_of<true, true, false>(i, batch, best);
+  else if (gravity) scan_cells_of<true, false, false>(i, batch, best);
+  else if (uniform_contact_) scan_cells_of<false, true, false>(i, batch, best);
+  else scan_cells_of<false, false, false>(i, batch, best);
 }
 
 // The hot loop: test particle i (already at time now) against every particle
 // of the batch's cells, each brought to now on the fly from its own clock.
-template <bool kGravity, bool kUniformContact>
+template <bool kGravity, bool kUniformContact, bool kRiders>
 void Engine::scan_cells_of(std::uint32_t i, const CellBatch& batch, PairCandidate& best) const {
   const Kinematics* kin = kin_.data();
   const Kinematics& ki = kin[i];
@@ -493,11 +765,25 @@ void Engine::scan_cells_of(std::uint32_t i, const CellBatch& batch, PairCandidat
   // the running best in locals: stores to it cannot alias the particle data
   double best_time = best.time;
   std::uint32_t best_partner = best.partner, best_counter = best.partner_counter;
+  [[maybe_unused]] const bool i_rides = kRiders && riding_[i];
   for (int k = 0; k < batch.size; ++k) {
     const double* ri = batch.origin[k];
     for (std::int32_t j = batch.head[k]; j != CellGrid::kEmpty; j = grid_.next(static_cast<std::uint32_t>(j))) {
       if (static_cast<std::uint32_t>(j) == i) continue;
       const Kinematics& kj = kin[j];
+      if constexpr (kRiders) {
+        if (i_rides || riding_[j]) {
+          const double sigma = kUniformContact ? sigma_uniform : contact_row[species_[j]];
+          const motion::PlateContact c =
+              carried_pair_contact(i, static_cast<std::uint32_t>(j), ri, vi, sigma, best_time);
+          if (now + c.time < best_time) {
+            best_time = now + c.time;
+            best_partner = c.contact ? static_cast<std::uint32_t>(j) : i;
+            best_counter = c.contact ? kj.counter : ki.counter;
+          }
+          continue;
+        }
+      }
       double rj[3], vj[3];
       motion::free_flight<kGravity>(kj.r, kj.v, g, now - kj.t, rj, vj);
       const double dr[3] = {rj[0] - ri[0], rj[1] - ri[1], rj[2] - ri[2]};
@@ -517,6 +803,10 @@ void Engine::scan_cells_of(std::uint32_t i, const CellBatch& batch, PairCandidat
 // Add the cell crossing and the wall contacts to the pair candidate and put
 // the earliest into the queue.
 void Engine::finish_schedule(std::uint32_t i) {
+  if (riders_ != 0 && riding_[i]) {
+    finish_schedule_rider(i);
+    return;
+  }
   const Kinematics& k = kin_[i];
   const std::array<int, 3> c = grid_.coords(k.cell);
   const double g = model_.gravity;
@@ -537,12 +827,9 @@ void Engine::finish_schedule(std::uint32_t i) {
       consider(wall_below ? kNever : motion::ballistic_down_time(k.r[2], k.v[2], g, grid_.lower(2, c[2])), 4);
       continue;
     }
-    // straight flight: only the face ahead can be reached
-    const double v = k.v[axis];
-    const bool up = v > 0.0;
-    const double face = grid_.face_ahead(axis, c[axis], up);
-    const bool blocked = v == 0.0 || (up ? wall_above : wall_below);
-    consider(blocked ? kNever : std::max(0.0, (face - k.r[axis]) / v), axis * 2 + (up ? 1 : 0));
+    int code = 0;
+    const double s = straight_crossing(i, axis, c, code);
+    consider(s, code);
   }
   const double pair = pair_[i].time;
   double when = pair;
@@ -560,6 +847,21 @@ void Engine::finish_schedule(std::uint32_t i) {
     }
   }
   queue_->update(i, when, event_tag::make(kind, cross_code));
+}
+
+// Straight flight along `axis` from cell coordinates c: only the face ahead
+// can be reached (walls, not cell faces, bound the outer layers of a
+// non-periodic axis). The time from now, and the face's code.
+double Engine::straight_crossing(std::uint32_t i, int axis, const std::array<int, 3>& c, int& code) const {
+  const Kinematics& k = kin_[i];
+  const bool wall_below = !grid_.periodic(axis) && c[axis] == 0;
+  const bool wall_above = !grid_.periodic(axis) && c[axis] == grid_.count()[axis] - 1;
+  const double v = k.v[axis];
+  const bool up = v > 0.0;
+  const double face = grid_.face_ahead(axis, c[axis], up);
+  const bool blocked = v == 0.0 || (up ? wall_above : wall_below);
+  code = axis * 2 + (up ? 1 : 0);
+  return blocked ? kNever : std::max(0.0, (face - k.r[axis]) / v);
 }
 
 // Only the layers next to the plate or the lid can reach them: wall_event
@@ -605,6 +907,7 @@ void Engine::reschedule_all() {
 // Steering
 
 void Engine::set_elastic_phase(bool elastic) {
+  release_riders();
   elastic_ = elastic;
   reschedule_all();
 }
@@ -616,7 +919,11 @@ void Engine::set_parameters(const RunParameters& parameters) {
   if (rough && !rotating()) spin_.assign(3 * kin_.size(), 0.0);
 }
 
+// The riding grains leave the old motion with its velocity: at a steering
+// change (the plate's zero crossing, where its height is 0 for any motion) a
+// slower plate lets them fly on and a faster one meets them at once.
 void Engine::set_plate_motion(const motion::PlateMotion& plate) {
+  release_riders();
   plate_ = Plate(model_.plate_model, plate);
   reschedule_all();
 }
@@ -636,6 +943,10 @@ void Engine::state_at(std::uint32_t i, double t, double* r, double* v) const {
 }
 
 void Engine::state_at_unwrapped(std::uint32_t i, double t, double* r, double* v) const {
+  if (riders_ != 0 && riding_[i]) {
+    carried_state(i, t, r, v);
+    return;
+  }
   const Kinematics& k = kin_[i];
   motion::free_flight(k.r, k.v, model_.gravity, t - k.t, r, v);
 }
@@ -691,7 +1002,7 @@ double Engine::min_plate_gap() const {
 }
 
 std::size_t Engine::memory_bytes() const {
-  return kin_.capacity() * sizeof(Kinematics) + species_.capacity() +
+  return kin_.capacity() * sizeof(Kinematics) + species_.capacity() + riding_.capacity() +
          (last_collision_.capacity() + spin_.capacity()) * sizeof(double) +
          pair_.capacity() * sizeof(PairCandidate) +
          grid_.memory_bytes() + queue_->memory_bytes();

@@ -48,9 +48,13 @@ struct alignas(64) Kinematics {
 };
 static_assert(sizeof(Kinematics) == 64);
 
-enum class EventKind : std::uint8_t { none, pair, cross, plate, lid, recheck };
+// takeoff: a grain riding the plate leaves it (the plate decelerates faster
+// than gravity).
+enum class EventKind : std::uint8_t { none, pair, cross, plate, lid, recheck, takeoff };
 
-// The best pair collision found so far for a particle.
+// The best pair collision found so far for a particle. A particle named as
+// its own partner is a recheck: no collision before `time`, look again then
+// (the search with a grain riding the plate may stop short, as the plate's).
 struct PairCandidate {
   double time = motion::kNever;  // absolute
   std::uint32_t partner = 0;
@@ -135,6 +139,13 @@ class Engine {
   void state_at_unwrapped(std::uint32_t i, double t, double* r, double* v) const;
   double min_gap() const;
   double min_plate_gap() const;
+  // Grains riding the plate: their height is the plate's surface plus their
+  // radius, their vertical velocity the plate's.
+  std::size_t riders() const { return riders_; }
+  bool rides(std::uint32_t i) const { return riding_[i] != 0; }
+  // The plate's work on the riding grains from their clocks to now: counters()
+  // books it as each grain is brought forward, so a sample adds this part.
+  double unbooked_ride_work() const;
   std::size_t memory_bytes() const;
   const CellGrid& grid() const { return grid_; }
 
@@ -149,6 +160,21 @@ class Engine {
   void execute_crossing(std::uint32_t i, int face);
   void execute_plate(std::uint32_t i);
   void execute_lid(std::uint32_t i);
+  void execute_takeoff(std::uint32_t i);
+  // riding the plate
+  bool comes_to_rest(std::uint32_t i) const;  // at a plate contact now
+  void start_ride(std::uint32_t i);
+  void end_ride(std::uint32_t i);
+  void release_riders();
+  void carry_to_now(std::uint32_t i);
+  void carried_state(std::uint32_t i, double t, double* r, double* v) const;
+  double vertical_energy(std::uint32_t i, const double* r, const double* v) const;
+  double collide_with_rider(std::uint32_t i, std::uint32_t j, const double* n, double e, double& impulse);
+  void settle_after_push(std::uint32_t i);
+  void finish_schedule_rider(std::uint32_t i);
+  double carried_crossing(std::uint32_t i, int& face) const;
+  motion::PlateContact carried_pair_contact(std::uint32_t i, std::uint32_t j, const double* ri, const double* vi,
+                                            double sigma, double best_time) const;
   // scheduling
   void schedule(std::uint32_t i);                       // full neighbourhood scan
   void schedule_after_crossing(std::uint32_t i, int axis, int direction);
@@ -163,18 +189,22 @@ class Engine {
   void collect(CellBatch& batch, std::int32_t cell_index, const double* r, double sx, double sy, double sz) const;
   void prefetch_first(std::int32_t head) const;
   void scan_cells(std::uint32_t i, CellBatch& batch, PairCandidate& best) const;
-  template <bool kGravity, bool kUniformContact>
+  template <bool kGravity, bool kUniformContact, bool kRiders>
   void scan_cells_of(std::uint32_t i, const CellBatch& batch, PairCandidate& best) const;
   void scan_neighbourhood(std::uint32_t i, PairCandidate& best) const;
   void scan_face(std::uint32_t i, int axis, int direction, PairCandidate& best) const;
   // motion helpers
   void bring_to_now(std::uint32_t i);
+  double straight_crossing(std::uint32_t i, int axis, const std::array<int, 3>& c, int& code) const;
   bool layer_near_a_wall(int layer) const;
   double wall_event(std::uint32_t i, double horizon, EventKind& kind) const;
   Restitution restitution(std::uint32_t i, std::uint32_t j, double gn);
   Restitution wall_restitution(std::uint32_t i, double e, double beta, double impact_speed);
   void collide_with_wall_tangentially(std::uint32_t i, double normal_z, double beta);
   rules::Spin spin_of(std::uint32_t i);
+  bool tc_makes_wall_elastic(std::uint32_t i) const;
+  double wall_coefficient(std::uint32_t i, double e, double impact_speed) const;
+  double plate_coefficient(std::uint32_t i, double impact_speed) const;
 
   const Model model_;
   RunParameters parameters_;
@@ -188,6 +218,8 @@ class Engine {
   // changed only at collisions, never by pair tests. Empty for smooth spheres.
   std::vector<double> spin_;
   std::vector<PairCandidate> pair_;  // each particle's best pair collision found
+  std::vector<std::uint8_t> riding_;  // 1 while the grain rides the plate
+  std::size_t riders_ = 0;            // how many do: 0 keeps every rider branch off the hot path
   Counters counters_;
   Plate plate_;
   bool elastic_ = true;

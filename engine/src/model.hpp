@@ -23,6 +23,7 @@ struct Model {
   double gravity = 0.0;
   double tc = 0.0;
   double lid_restitution = 1.0;
+  double rest_speed = 0.0;  // grains slower than this relative to the plate ride it (0: none do)
   double grid_bottom = 0.0;  // lowest z of the cell grid (below the lowest plate position)
   double max_amplitude = 0.0;  // the plate may not go below grid_bottom
   std::vector<double> mass;          // [species]

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace granmix::motion {
 
@@ -90,9 +91,30 @@ struct PlateMotion {
   double omega = 0.0;
   double t0 = 0.0;      // absolute time at which phase = phase0
   double phase0 = 0.0;
+  double phase(double t) const { return phase0 + omega * (t - t0); }
   double height(double t) const { return amplitude * std::sin(phase0 + omega * (t - t0)); }
   double velocity(double t) const { return amplitude * omega * std::cos(phase0 + omega * (t - t0)); }
+  double acceleration(double t) const { return -max_acceleration() * std::sin(phase(t)); }
+  // height(t) and velocity(t) from one phase (the compiler makes one sincos of it)
+  void height_and_velocity(double t, double& h, double& v) const {
+    const double phi = phase0 + omega * (t - t0);
+    h = amplitude * std::sin(phi);
+    v = amplitude * omega * std::cos(phi);
+  }
   double max_acceleration() const { return amplitude * omega * omega; }
+  // The first time after `now` at which the phase equals `target` modulo
+  // 2 pi (kNever for a plate that does not move).
+  double next_time_at_phase(double now, double target) const {
+    if (!(omega > 0.0) || !(amplitude > 0.0)) return kNever;
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    double cycles = std::ceil((phase(now) - target) / kTwoPi);
+    double t = t0 + (target + kTwoPi * cycles - phase0) / omega;
+    if (!(t > now)) {
+      cycles += 1.0;
+      t = t0 + (target + kTwoPi * cycles - phase0) / omega;
+    }
+    return t;
+  }
 };
 
 // Result of the plate contact search.
@@ -100,6 +122,26 @@ struct PlateContact {
   double time = kNever;  // from now
   bool contact = false;  // false with a finite time: no contact before `time`; look again then
 };
+
+// The first step of the plate search for a sphere that leaves the plate at
+// exactly its velocity. With h(0) = h'(0) = 0 the gap is h(s) = h''(0) s^2/2 + h'''(0) s^3/6 + R,
+// |R| <= K s^4 / 24 with K = A omega^4 (the third and fourth derivatives of
+// the free flight vanish), so h > 0 wherever h''/2 + h''' s/6 - K s^2/24 > 0:
+// between 0 and that quadratic's positive root s_r when h''(0) >= 0 (an h''
+// below zero by round-off is taken as zero). Half of s_r is the step; 0
+// when there is none (the plate accelerating into the sphere: the search's
+// own steps then find that contact at once).
+inline double departure_step(double now, double gravity, const PlateMotion& plate) {
+  const double bound = gravity + plate.max_acceleration();
+  double h2 = -gravity - plate.acceleration(now);
+  if (h2 < -1e-12 * bound) return 0.0;
+  h2 = std::max(h2, 0.0);
+  const double h3 = plate.omega * plate.max_acceleration() * std::cos(plate.phase(now));
+  const double a = plate.omega * plate.omega * plate.max_acceleration() / 24.0, b = h3 / 6.0, c = 0.5 * h2;
+  if (!(a > 0.0)) return 0.0;
+  const double root = (b + std::sqrt(b * b + 4.0 * a * c)) / (2.0 * a);
+  return root > 0.0 ? 0.5 * root : 0.0;
+}
 
 // First contact of a sphere's bottom with the moving plate, searched up to
 // `horizon` (from now). The gap h(s) = z(s) - sigma/2 - z_b(s) obeys
@@ -109,6 +151,12 @@ struct PlateContact {
 // a contact is a gap below `tolerance` while approaching. A grazing
 // trajectory could take many steps: after `max_steps` the search stops and
 // asks to be called again at the time reached, so nothing is ever missed.
+//
+// A sphere that leaves the plate at exactly the plate's velocity (a takeoff,
+// or a completely inelastic contact where the plate falls away faster than
+// gravity) starts at a double root of the gap, where that bound gives no
+// step: departure_step() takes the first one.
+
 inline PlateContact plate_contact_time(double now, double z, double vz, double gravity, double half_sigma,
                                        const PlateMotion& plate, double horizon,
                                        double tolerance = 1e-11, int max_steps = 64) {
@@ -122,6 +170,11 @@ inline PlateContact plate_contact_time(double now, double z, double vz, double g
     const double h = z + vz * s - 0.5 * gravity * s * s - half_sigma - plate.height(t);
     const double rate = vertical_velocity_after(vz, gravity, s) - plate.velocity(t);
     if (h <= tolerance && rate < 0.0) return {s, true};
+    if (step == 0 && rate == 0.0 && h <= tolerance) {
+      s = departure_step(now, gravity, plate);
+      if (s > horizon) return {kNever, false};
+      if (s > 0.0) continue;
+    }
     const double gap = std::max(h, 0.0);
     double advance;
     if (bound > 0.0) {
@@ -131,6 +184,38 @@ inline PlateContact plate_contact_time(double now, double z, double vz, double g
     }
     // Separating at zero gap: step by the time the lower bound needs to dip
     // back to zero, which is 2 h'/M > 0.
+    if (!(advance > 0.0)) advance = std::max(1e-15, 1e-12 * (1.0 + s));
+    s += advance;
+    if (s > horizon) return {kNever, false};
+  }
+  return {s, false};
+}
+
+// First contact of two spheres whose relative motion is a straight line
+// horizontally, dr + dv s, but not vertically (one of them rides the plate):
+// vertical(s, dz, dvz) gives their relative height and vertical velocity at
+// s from now, and `bound` bounds the relative vertical acceleration. The
+// distance d(s) = |dr(s)| - sigma then obeys
+//   d(s + t) >= d(s) + d'(s) t - bound t^2 / 2:
+// |dr| is convex along the straight line dr + dr' t, so it lies above its
+// tangent, and the curved vertical part strays from that line by at most
+// bound t^2 / 2. The same conservative advancement as the plate's, on d,
+// with the same recheck after max_steps.
+template <class Vertical>
+PlateContact curved_pair_contact_time(const double* dr, const double* dv, double sigma, double bound, double horizon,
+                                      Vertical vertical, double tolerance = 1e-11, int max_steps = 64) {
+  double s = 0.0;
+  for (int step = 0; step < max_steps; ++step) {
+    double dz = 0.0, dvz = 0.0;
+    vertical(s, dz, dvz);
+    const double x = dr[0] + dv[0] * s, y = dr[1] + dv[1] * s;
+    const double dist2 = x * x + y * y + dz * dz;
+    const double dist = std::sqrt(dist2);
+    const double gap = (dist2 - sigma * sigma) / (dist + sigma);
+    const double rate = (x * dv[0] + y * dv[1] + dz * dvz) / dist;
+    if (gap <= tolerance && rate < 0.0) return {s, true};
+    const double clearance = std::max(gap, 0.0);
+    double advance = (rate + std::sqrt(rate * rate + 2.0 * bound * clearance)) / bound;
     if (!(advance > 0.0)) advance = std::max(1e-15, 1e-12 * (1.0 + s));
     s += advance;
     if (s > horizon) return {kNever, false};

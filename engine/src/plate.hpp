@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "collision_rules.hpp"
 #include "granmix/spec.hpp"
@@ -62,6 +63,27 @@ class Plate {
   double impact_speed(double t, double vz) const {
     const double u = vz - motion_.velocity(t);
     return moving() || u < 0.0 ? std::abs(u) : std::abs(vz);
+  }
+
+  // Grains carried by the moving plate (engine.cpp, "Riding the plate"). A
+  // grain at rest on the plate stays on it while the plate's downward
+  // acceleration is less than g, A omega^2 sin(phase) < g.
+  bool holds(double t, double g) const { return moving() && -motion_.acceleration(t) < g; }
+  // The first time after `now` at which a grain at rest on the plate leaves
+  // it: the plate decelerates through -g, A omega^2 sin(phase) = g with the
+  // sine growing (kNever when A omega^2 <= g: it never does).
+  double takeoff_after(double now, double g) const {
+    const double peak = motion_.max_acceleration();
+    if (!moving() || !(peak > g)) return motion::kNever;
+    return motion_.next_time_at_phase(now, std::asin(g / peak));
+  }
+  // The first time after `now` at which the surface passes `level` going up
+  // (or down), kNever when it never reaches it.
+  double surface_passes(double now, double level, bool up) const {
+    const double q = level / motion_.amplitude;
+    if (!(std::abs(q) < 1.0)) return motion::kNever;
+    const double phase = up ? std::asin(q) : std::numbers::pi - std::asin(q);
+    return motion_.next_time_at_phase(now, phase);
   }
 
   // The contact at time t of a sphere of mass m and radius `half` at height

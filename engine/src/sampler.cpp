@@ -94,6 +94,8 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
   if (engine.rotating()) measure_rotation(engine, out);
   out.counters = engine.counters();
+  out.counters.energy_injected += engine.unbooked_ride_work();
+  out.riding = engine.riders();
   out.plate_height = engine.plate().surface(t);
   out.plate_velocity = engine.plate().velocity(t);
   // relaxation is elastic: no cooling
@@ -367,6 +369,7 @@ void transfer(Archive& a, Sample& s) {
   a.field(s.cooling_rate);
   a.field(s.enskog_cooling_rate);
   transfer(a, s.counters);
+  a.field(s.riding);
   a.field(s.plate_height);
   a.field(s.plate_velocity);
 }

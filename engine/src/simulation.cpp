@@ -39,6 +39,7 @@ Model Model::from_spec(const Spec& spec) {
   m.gravity = m.vibrated ? sys.gravity : 0.0;
   m.tc = sys.tc;
   m.lid_restitution = sys.lid_restitution;
+  m.rest_speed = m.vibrated ? rest_speed_of(sys) : 0.0;
   for (const SpeciesSpec& s : sys.species) {
     m.mass.push_back(s.mass);
     m.diameter.push_back(s.diameter);
@@ -85,7 +86,7 @@ const Spec& checked(const Spec& spec) {
 
 // The version names the state layout: bump it whenever the archived fields
 // change. A checkpoint of another version is refused by name.
-constexpr char kCheckpointMagic[] = "granmix-checkpoint-v7";
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v8";
 
 class Driver {
  public:
@@ -419,6 +420,7 @@ double Simulation::rotational_energy() const {
   return e;
 }
 bool Simulation::rotating() const { return driver_->engine().rotating(); }
+std::size_t Simulation::riding() const { return driver_->engine().riders(); }
 double Simulation::min_gap() const { return driver_->engine().min_gap(); }
 double Simulation::min_plate_gap() const { return driver_->engine().min_plate_gap(); }
 std::size_t Simulation::memory_bytes() const { return driver_->memory_bytes(); }

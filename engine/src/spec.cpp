@@ -150,6 +150,15 @@ std::vector<std::size_t> species_counts(const SystemSpec& sys) {
   return species_counts(sys.particles, fractions);
 }
 
+double rest_speed_of(const SystemSpec& sys) {
+  if (sys.base.rest_speed) return *sys.base.rest_speed;
+  if (sys.boundary != Boundary::vibrated || sys.base.model != PlateModel::moving || !(sys.gravity > 0.0) ||
+      is_rough(sys))
+    return 0.0;
+  const double omega = 2.0 * std::numbers::pi * sys.base.frequency;
+  return (sys.gravity + sys.base.amplitude * omega * omega) * sys.tc;
+}
+
 std::array<double, 3> box_edges(const SystemSpec& sys) {
   const double volume = static_cast<double>(sys.particles) / sys.number_density;
   const double scale = std::cbrt(volume / (sys.box_aspect[0] * sys.box_aspect[1] * sys.box_aspect[2]));
@@ -374,10 +383,18 @@ void check_base_and_lid(const SystemSpec& sys, Errors& err) {
   if (!base.restitution.empty() && base.restitution.size() != S)
     err.push_back("base.restitution must have one value per species (" + std::to_string(S) + "), got " +
                   std::to_string(base.restitution.size()));
-  for (std::size_t a = 0; a < base.restitution.size(); ++a)
-    if (!restitution_ok(base.restitution[a]))
-      err.push_back("base.restitution[" + std::to_string(a) + "] must be in (0, 1] (got " +
-                    num(base.restitution[a]) + ")");
+  // A completely inelastic plate (e_w = 0) leaves a grain at rest on it: only
+  // a plate that carries grains can have it.
+  const bool carries = rest_speed_of(sys) > 0.0;
+  for (std::size_t a = 0; a < base.restitution.size(); ++a) {
+    const double e = base.restitution[a];
+    const std::string key = "base.restitution[" + std::to_string(a) + "]";
+    if (e == 0.0 && !carries)
+      err.push_back(key + " = 0 (completely inelastic) needs a plate that carries the grains it stops: "
+                          "system.gravity > 0, base.model = \"moving\" and base.rest_speed > 0");
+    else if (e != 0.0 && !restitution_ok(e))
+      err.push_back(key + " must be in [0, 1] (got " + num(e) + ")");
+  }
   if (!restitution_ok(sys.lid_restitution))
     err.push_back("lid.restitution must be in (0, 1] (got " + num(sys.lid_restitution) + ")");
   const std::vector<double>& beta = base.tangential_restitution;
@@ -395,6 +412,23 @@ void check_base_and_lid(const SystemSpec& sys, Errors& err) {
 void check_restitution_model(const SystemSpec& sys, Errors& err) {
   if (!(std::isfinite(sys.viscoelastic_delta) && sys.viscoelastic_delta >= 0.0))
     err.push_back("collisions.viscoelastic_delta must be zero or positive (got " + num(sys.viscoelastic_delta) + ")");
+}
+
+// Grains carried by the plate: a speed of at least zero, and a plate that can
+// carry them (the fixed velocity-kick plane has no motion to carry them with).
+void check_rest_speed(const SystemSpec& sys, Errors& err) {
+  if (!sys.base.rest_speed) return;
+  const double v = *sys.base.rest_speed;
+  if (!(std::isfinite(v) && v >= 0.0))
+    err.push_back("base.rest_speed must be zero (no grain rides the plate) or positive (got " + num(v) + ")");
+  else if (v > 0.0 && sys.base.model == PlateModel::velocity_kick)
+    err.push_back("base.rest_speed = " + num(v) +
+                  " asks the plate to carry grains, which the fixed velocity-kick plane cannot (it hands out "
+                  "v_b(t) but does not move): use base.model = \"moving\", or leave base.rest_speed out");
+  else if (v > 0.0 && is_rough(sys))
+    err.push_back("base.rest_speed = " + num(v) +
+                  " asks the plate to carry grains, which rough spheres cannot ride (a carried grain does not "
+                  "spin): set every tangential_restitution to -1 (smooth), or leave base.rest_speed out");
 }
 
 void check_sample_interval(const RunSpec& run, bool time_ok, Errors& err) {
@@ -513,6 +547,7 @@ std::vector<std::string> validate(const Spec& spec) {
   if (!(std::isfinite(sys.tc) && sys.tc >= 0.0))
     err.push_back("collisions.tc must be zero (off) or positive (got " + num(sys.tc) + ")");
   check_base_and_lid(sys, err);
+  check_rest_speed(sys, err);
   check_run_times(spec.run, sys.particles, err);
   check_vacf(spec.run, err);
   check_profiles(spec.run, err);

@@ -29,15 +29,17 @@ std::string WallStallWatch::check(const Simulation& sim) {
     std::snprintf(text, sizeof text,
                   "%.0f%% of the last %.3g events were wall contacts made elastic by the TC model: particles "
                   "are resting on the plate and the run crawls, some 1/tc = %.3g bounces per such particle per unit "
-                  "time. A plate acceleration A omega^2 below the gravity, or a very inelastic wall, does this; a "
-                  "larger collisions.tc shortens it (docs/model.md)",
+                  "time. With no grain carried by the plate (base.rest_speed = 0, the default without gravity), a "
+                  "very inelastic wall does this; base.rest_speed > 0 lets the moving plate carry them, and a larger "
+                  "collisions.tc shortens it (docs/model.md)",
                   100.0 * static_cast<double>(elastic) / static_cast<double>(events), static_cast<double>(events),
                   1.0 / sim.spec().system.tc);
   } else {
     std::snprintf(text, sizeof text,
                   "%.0f%% of the last %.3g events were velocity-kick contacts that would have sent a particle "
                   "into the plate (reversed instead): particles are resting on the plate and the run crawls. A plate "
-                  "acceleration A omega^2 below the gravity, or a very inelastic wall, does this (docs/model.md)",
+                  "acceleration A omega^2 below the gravity, or a very inelastic wall, does this; the moving plate "
+                  "(base.model = \"moving\") carries such grains (docs/model.md)",
                   100.0 * static_cast<double>(reversals) / static_cast<double>(events), static_cast<double>(events));
   }
   return text;

@@ -379,6 +379,23 @@ std::string plate_restitution_note(const Spec& spec) {
   return note;
 }
 
+// base.rest_speed: written only when the config sets it; left out, the
+// engine derives it (rest_speed_of).
+void read_rest_speed(const ValueReader& in, const toml::node& v, const std::string& p, Spec& spec, std::size_t) {
+  if (auto x = in.number(v, p)) spec.system.base.rest_speed = *x;
+}
+
+void write_rest_speed(const Spec& spec, std::size_t, toml::table& out) {
+  if (spec.system.base.rest_speed) out.insert_or_assign("rest_speed", *spec.system.base.rest_speed);
+}
+
+std::string rest_speed_note(const Spec& spec) {
+  if (spec.system.base.rest_speed) return "";
+  const double v = rest_speed_of(spec.system);
+  if (v == 0.0) return "rest_speed omitted: 0, no grain rides the plate (it needs gravity, the moving plate and smooth spheres)";
+  return "rest_speed omitted: (g + A omega^2) tc = " + toml_text(v);
+}
+
 Key with_note(Key k, std::function<std::string(const Spec&)> note) {
   k.note = std::move(note);
   return k;
@@ -459,6 +476,10 @@ const std::vector<Key>& keys() {
                          in_spec(&S::system, &Sys::base, &PlateSpec::model)),
       custom({"base", "tangential_restitution", "", "plate beta of rough spheres: a number or one per species; -1 smooth"},
              read_plate_tangential, write_plate_tangential),
+      with_note(custom({"base", "rest_speed", "sigma/time",
+                        "a grain slower than this relative to the plate rides it; 0 = none (left out: (g + A omega^2) tc)"},
+                       read_rest_speed, write_rest_speed),
+                rest_speed_note),
 
       with_note(number({"lid", "restitution", "", "restitution of the top wall (1 = elastic)"},
                        in_spec(&S::system, &Sys::lid_restitution)),

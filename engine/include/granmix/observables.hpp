@@ -23,8 +23,10 @@ struct Counters {
   std::uint64_t tc_activations = 0;       // collisions made elastic by the TC model
   std::uint64_t tc_wall_activations = 0;  // the part of them at the plate and the lid
   std::uint64_t kick_reversals = 0;       // velocity-kick contacts that would point into the plate
+  std::uint64_t rides = 0;                // grains that came to rest on the plate and rode it
+  std::uint64_t takeoffs = 0;             // rides ended by the plate pulling away faster than gravity
   std::uint64_t stale_events = 0;         // invalidated events discarded
-  double energy_injected = 0.0;  // work done by the plate (impulse . v_b), net of wall losses below
+  double energy_injected = 0.0;  // work done by the plate (impulse . v_b, and carrying riding grains)
   double energy_dissipated = 0.0;  // lost in inelastic pair and wall collisions
   double pair_energy_dissipated = 0.0;  // the part lost in pair collisions
   // Collision virial sum_c sigma_ij |J_c| over pair collisions (J the impulse);
@@ -56,6 +58,7 @@ struct Sample {
   // mean density in the box.
   double enskog_cooling_rate = 0.0;
   Counters counters;
+  std::uint64_t riding = 0;             // grains riding the plate
   double plate_height = 0.0;
   double plate_velocity = 0.0;
 

@@ -125,6 +125,8 @@ class Simulation {
   double rotational_energy() const;
   // Whether the particles carry angular velocities (rough spheres).
   bool rotating() const;
+  // Grains riding the plate now.
+  std::size_t riding() const;
   // Smallest centre distance minus contact distance over all pairs that share
   // a cell neighbourhood (negative means overlap). For tests.
   double min_gap() const;

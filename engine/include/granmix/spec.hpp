@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct PlateSpec {
   // Tangential restitution of particle-plate contacts per species, in
   // [-1, 1]; empty means -1 (smooth) for every species.
   std::vector<double> tangential_restitution;
+  // Grains carried by the plate: a grain whose speed relative to the plate
+  // after a contact is below rest_speed rides on it until the plate pulls
+  // away faster than gravity (docs/model.md). Unset: rest_speed_of() derives
+  // it; 0: no grain ever rides.
+  std::optional<double> rest_speed;
 };
 
 struct SystemSpec {
@@ -154,6 +160,15 @@ std::vector<std::string> validate_tangential_restitution(const std::vector<doubl
 // give 0.
 std::vector<std::size_t> species_counts(std::size_t particles, const std::vector<double>& fractions);
 std::vector<std::size_t> species_counts(const SystemSpec& sys);
+
+// The rest speed a run uses: base.rest_speed when set, else (g + A omega^2) tc
+// for the moving plate under gravity (a grain leaving the plate slower than
+// that would meet it again within 2 tc, where the TC model makes every
+// contact elastic and the grain would bounce for ever), else 0: without
+// gravity nothing holds a grain on the plate, the velocity-kick plane
+// cannot carry one, and rough spheres do not ride (a carried grain does not
+// spin).
+double rest_speed_of(const SystemSpec& sys);
 
 // The box's edges Lx, Ly, Lz: volume particles / number_density in the
 // proportions of box_aspect (for a system that validate() accepts).
