@@ -65,7 +65,7 @@ TEST(Determinism, TheQuickRunIsPinnedBitForBit) {
 
 TEST(Determinism, AVibratedRunUnderGravityIsPinned) {
   expect_pinned(run_to_end("quick.toml", {"system.particles=2000", "system.gravity=0.5", "run.time=100", "vacf.waiting_times=[10, 50]"}),
-                {612104, 90522, 0xcf98ce0125e6a57eULL});
+                {488709, 95154, 0xbe8d2ecaf5eb8fd6ULL});
 }
 
 TEST(Determinism, AVelocityKickRunIsPinned) {

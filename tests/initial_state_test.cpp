@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "granmix/simulation.hpp"
@@ -80,6 +81,57 @@ TEST(InitialState, UnequalSizesArePlacedLargestFirstWhateverTheSpeciesOrder) {
     spec.system.restitution = {1.0, 1.0, 1.0, 1.0};
     Simulation sim(spec);
     EXPECT_GT(sim.min_gap(), -1e-12) << small_first;
+  }
+}
+
+// Under gravity the start is barometric: each species' heights follow
+// n_a(z) ~ exp(-m_a g z / T0) between the plate and the lid, so that the
+// elastic relaxation finds the gas in equilibrium and does not heat it
+// (with heights spread evenly, the fall from the upper box turned T0 = 1
+// into T_A = 7.9). Here g = 1, T0 = 5, masses 1 and 0.1: scale heights
+// T0 / (m g) of 5 and 50 in a box 37 high. The truncated exponential on
+// [0, L] has mean 1/k - L / (e^(kL) - 1) and variance
+// 1/k^2 - L^2 e^(kL) / (e^(kL) - 1)^2, k = m g / T0. The overlap check
+// rejects more heights near the bottom, where the spheres exclude about 15%
+// of the volume (the hard-sphere gas's own profile is flatter there too):
+// the mean heights are checked to 5% plus 4 standard errors.
+TEST(InitialState, UnderGravityEachSpeciesStartsBarometricAndStaysAtTheAskedTemperature) {
+  const double t0 = 5.0;
+  Spec spec = test::vibrated_binary(2000, 0.9, 21);
+  spec.system.gravity = 1.0;
+  spec.system.number_density = 0.01;
+  spec.system.box_aspect = {2.0, 2.0, 1.0};
+  spec.run.initial_temperature = t0;
+  spec.run.relax_time = 40.0;
+  spec.run.time = 1.0;
+  spec.run.vacf_waiting_times.clear();
+  Simulation sim(spec);
+  const Snapshot start = sim.snapshot();
+  const double bottom = start.plate_height + 0.5, height = start.box[2] - 1.0;  // where centres may go
+  for (std::uint8_t a = 0; a < 2; ++a) {
+    const double k = spec.system.species[a].mass * spec.system.gravity / spec.run.initial_temperature;
+    const double kl = k * height, tail = height / std::expm1(kl);
+    const double mean = 1.0 / k - tail;
+    const double variance = 1.0 / (k * k) - tail * tail * std::exp(kl);
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t i = 0; i < start.species.size(); ++i)
+      if (start.species[i] == a) sum += start.position[3 * i + 2] - bottom, ++count;
+    const double error = std::sqrt(variance / count);
+    std::printf("species %d: mean height %.3f, barometric %.3f +- %.3f\n", a, sum / count, mean, error);
+    EXPECT_NEAR(sum / count, mean, 0.05 * mean + 4.0 * error) << "species " << int(a);
+  }
+  // After the relaxation (the last half of it averaged): both at T0 within
+  // 4 standard errors of one sample's T_a, T0 sqrt(2 / (3 N_a)).
+  sim.advance_to(0.0);
+  for (std::size_t a = 0; a < 2; ++a) {
+    double sum = 0.0;
+    int count = 0;
+    for (const Sample& s : sim.samples())
+      if (s.tau >= -20.0 && s.tau <= 0.0) sum += s.temperature[a], ++count;
+    const double error = t0 * std::sqrt(2.0 / (3.0 * 1000.0));
+    std::printf("species %zu: T after the relaxation %.3f (asked %g +- %.3f)\n", a, sum / count, t0, error);
+    EXPECT_NEAR(sum / count, t0, 4.0 * error) << "species " << a;
   }
 }
 

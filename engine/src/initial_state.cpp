@@ -101,7 +101,36 @@ class InsertionGrid {
   std::vector<int> head_, next_;
 };
 
-bool insert_randomly(const Model& model, Random& rng, InitialState& s) {
+// Heights from a species' barometric distribution between the region's
+// bottom and top, n_a(z) ~ exp(-m_a g z / T0) (the ideal gas in equilibrium
+// under gravity at temperature T0), by inverting its cumulative
+// distribution; one uniform number per height, as a uniform height takes.
+// Without gravity or at T0 = 0 (no height scale) the height is uniform.
+class HeightDraw {
+ public:
+  HeightDraw(const Model& model, const Region& reg, double temperature, bool barometric)
+      : lo_(reg.lo[2]), extent_(reg.hi[2] - reg.lo[2]) {
+    for (double m : model.mass)
+      rate_.push_back(barometric && model.vibrated && model.gravity > 0.0 && temperature > 0.0
+                          ? m * model.gravity / temperature
+                          : 0.0);
+  }
+  bool active() const {
+    return std::any_of(rate_.begin(), rate_.end(), [&](double k) { return k * extent_ > 1e-12; });
+  }
+  double operator()(std::uint8_t species, double u) const {
+    const double k = rate_[species];
+    if (!(k * extent_ > 1e-12)) return lo_ + u * extent_;
+    // z - lo = -ln(1 - u (1 - exp(-k L))) / k, within [0, L]
+    return lo_ + std::min(extent_, -std::log1p(-u * -std::expm1(-k * extent_)) / k);
+  }
+
+ private:
+  double lo_, extent_;
+  std::vector<double> rate_;
+};
+
+bool insert_randomly(const Model& model, Random& rng, InitialState& s, const HeightDraw& height) {
   const Region reg = placement_region(model);
   const std::size_t n = model.particles;
   InsertionGrid grid(model, n);
@@ -120,7 +149,8 @@ bool insert_randomly(const Model& model, Random& rng, InitialState& s) {
     bool placed = false;
     for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
       double r[3];
-      for (int d = 0; d < 3; ++d) r[d] = reg.lo[d] + rng.uniform() * (reg.hi[d] - reg.lo[d]);
+      for (int d = 0; d < 2; ++d) r[d] = reg.lo[d] + rng.uniform() * (reg.hi[d] - reg.lo[d]);
+      r[2] = height(s.species[i], rng.uniform());
       if (grid.fits(r, sigma, s.position, s.species, model)) {
         for (int d = 0; d < 3; ++d) s.position[3 * i + d] = r[d];
         grid.add(static_cast<int>(i), r);
@@ -238,7 +268,17 @@ InitialState make_initial_state(const Model& model, const RunSpec& run) {
   s.species.reserve(n);
   const auto counts = species_counts(model.particles, model.fraction);
   for (std::size_t a = 0; a < counts.size(); ++a) s.species.insert(s.species.end(), counts[a], static_cast<std::uint8_t>(a));
-  if (!insert_randomly(model, rng, s) && !place_on_lattice(model, rng, s)) {
+  // Under gravity the barometric heights first; where the bed is too dense
+  // for them (the hard spheres do not fit at the bottom) uniform heights, and
+  // the lattice when even those do not fit. Without gravity the first try is
+  // the uniform one.
+  const Region reg = placement_region(model);
+  const HeightDraw barometric(model, reg, run.initial_temperature, true);
+  bool placed = insert_randomly(model, rng, s, barometric);
+  if (!placed && barometric.active())
+    placed = insert_randomly(model, rng, s, HeightDraw(model, reg, run.initial_temperature, false));
+  if (!placed) placed = place_on_lattice(model, rng, s);
+  if (!placed) {
     double occupied = 0.0;  // volume of the spheres
     for (std::size_t a = 0; a < counts.size(); ++a)
       occupied += static_cast<double>(counts[a]) * M_PI / 6.0 * std::pow(model.diameter[a], 3);
