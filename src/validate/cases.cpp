@@ -28,6 +28,7 @@
 #include <thread>
 
 #include "granmix/simulation.hpp"
+#include "granmix/rough_theory.hpp"
 #include "granmix/theory.hpp"
 #include "validate/statistics.hpp"
 
@@ -97,13 +98,23 @@ struct Params {
   std::size_t vib_particles;
   double vib_relax, vib_time;
   int vib_blocks;
+  // case 7: rough HCS and the elastic perfectly rough gas
+  std::size_t c7_particles;
+  int c7_replicas;
+  int c7_blocks;
+  // case 8: viscoelastic and constant-e cooling to late times
+  std::size_t c8_particles;
+  int c8_replicas;
+  double c8_time;  // in units of the Haff time 2/zeta(T0)
 };
 
 Params params_for(bool quick) {
   if (quick) return Params{4000, 16, 10.0, 4000, 10, 4000, 12, 8, 0.05, 4000, 8, 40.0,
-                           8000, 3, 3, 2000, 20.0, 1000.0, 5};
+                           8000, 3, 3, 2000, 20.0, 1000.0, 5,
+                           2000, 3, 4, 2000, 3, 100.0};
   return Params{8000, 24, 25.0, 10000, 24, 8000, 24, 10, 0.02, 20000, 8, 60.0,
-                20000, 4, 8, 10000, 100.0, 3000.0, 10};
+                20000, 4, 8, 10000, 100.0, 3000.0, 10,
+                8000, 4, 8, 8000, 4, 300.0};
 }
 
 // ---------------------------------------------------------------------------
@@ -1209,6 +1220,435 @@ std::vector<Row> case6_rows(const VibratedSet& vib, const Params& P) {
   return rows;
 }
 
+// ===========================================================================
+// Case 7: rough spheres: T_rot/T_tr of the HCS, and equipartition
+// ===========================================================================
+//
+// Theory. One species of rough spheres with constant normal restitution e,
+// tangential restitution beta and moment of inertia I = q m (sigma/2)^2
+// (solid spheres, q = 2/5) cools homogeneously with a fixed ratio
+// T_rot/T_tr, the positive root of B r^2 + (C - A) r - B = 0 in the
+// Maxwellian approximation (Huthmann & Zippelius, PRE 56, R6275 (1997);
+// Luding, Huthmann, McNamara & Zippelius, PRE 58, 3416 (1998);
+// theory::rough_hcs_rotation_ratio). The same Maxwellian theory gives the
+// cooling rate of E = (3/2) n (T_tr + T_rot) (theory::energy_cooling_rate),
+// checked here as the energy lost over the window (E at its start minus E at
+// its end) / the prediction integrated over the measured T_tr(t), T_rot(t).
+// Beyond Maxwell: the cooling gas's distribution has non-zero fourth-degree
+// cumulants a20 (of v), a02 (of w) and a11 (v-w correlation), reported here
+// from the last snapshot. Santos, Kremer & dos Santos (Phys. Fluids 23, 030604
+// (2011)) find the Maxwellian T_rot/T_tr close to the Sonine one while the
+// cumulants "cannot be ignored, especially in the homogeneous cooling state
+// for medium and small roughness"; Vega Reyes, Santos & Kremer (PRE 89,
+// 020202(R) (2014)) find that the relaxation to the HCS slows dramatically
+// with decreasing roughness and that the roughness can "produce a huge
+// distortion from the Maxwellian". The simulations here show it: at beta = 0
+// a02 is 0.2 (e = 0.9) to 0.5 (e = 0.7), a11 0.05-0.13, the ratio lies 4-8%
+// below the Maxwellian value, and the energy lost is 10-30% below the
+// Maxwellian rate, the more the longer the run (no macroscopic flow builds
+// up: the coarse-grained flow energy stays at its thermal-noise level);
+// at beta >= 0.5 the cumulants are below ~0.08 and both agree within 2.5%. So T_rot/T_tr and the cooling rate are judged at beta >= 0.5, with
+// an allowance of 3% (the Sonine corrections to the rates go as ~3a/16 with
+// |a| <= 0.08, plus the ~1% v-w correlation Brilliantov, Poeschel, Kranz &
+// Zippelius, PRL 98, 128001 (2007) find beyond them), plus 3 standard errors
+// over seeds; at beta = 0 they are shown beside the Maxwellian value, not
+// judged, with the cumulants that explain the difference (a Sonine-corrected
+// theory is not implemented).
+// Window: ln(T_rot/T_tr) relaxes to its HCS value at the rate lambda of the
+// linearised theory (derived numerically from theory::temperature_rates);
+// skip 8/lambda (e^-8 of the start at T_rot = T_tr remains), then blocks of
+// 3/lambda collisions per particle. The box is small (L well below the
+// shear-mode length of the smooth gas at the same e): it stays homogeneous
+// over the few tens of collisions per particle the window needs; the drift
+// of the ratio between the first and the last block is reported.
+//
+// The elastic perfectly rough gas (e = 1, beta = 1) conserves energy and
+// reaches equipartition T_rot = T_tr (Huthmann & Zippelius 1997: the only
+// stationary state); started without spin, the ratio is measured after
+// 10/lambda. Finite N: the fixed total momentum removes 3 of the 3N
+// translational degrees of freedom, T_rot/T_tr = 1 + 1/N (< 5e-4); allowance
+// 0.1%. Energy drift: round-off only.
+
+constexpr double kSolidSphere = 0.4;  // I = (2/5) m (sigma/2)^2
+
+th::Contacts rough_contacts(double beta) { return th::Contacts{{kSolidSphere}, {beta}, {}}; }
+
+struct RoughWindow {
+  double ratio = 1;    // Maxwellian T_rot/T_tr of the HCS
+  double relax_c = 0;  // 1/lambda in collisions per particle
+  double skip = 0, block_c = 0;
+  double nu0 = 0;      // collisions per particle per time at T_tr = 1
+  double t_end = 0;
+};
+
+RoughWindow rough_window(double n, double g, double e, double beta, int blocks, double skip_relax) {
+  RoughWindow w;
+  const th::Mixture mix = th::single_species(n, 1.0, 1.0, e);
+  const th::Contacts c = rough_contacts(beta);
+  const std::vector<double> gv{g};
+  w.ratio = th::rough_hcs_rotation_ratio(e, beta, kSolidSphere);
+  // d ln(T_rot/T_tr)/dt at T_tr = 1, T_rot = ratio e^u: 0 at u = 0, slope -lambda
+  auto drift = [&](double u) {
+    const double tr = w.ratio * std::exp(u);
+    const th::TemperatureRates k = th::temperature_rates(mix, c, {1.0}, {tr}, gv);
+    return k.rotational[0] / tr - k.translational[0];
+  };
+  const double lambda = -(drift(1e-4) - drift(-1e-4)) / 2e-4;
+  w.nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  w.relax_c = w.nu0 / lambda;
+  w.skip = skip_relax * w.relax_c;
+  w.block_c = 3.0 * w.relax_c;
+  const double c_end = w.skip + blocks * w.block_c;
+  // collisions per particle in Haff's law: (2 nu0/zeta) ln(1 + zeta t/2),
+  // with 10% extra time for the transient; c_end / nu0 when elastic
+  const double zeta = th::energy_cooling_rate(mix, c, {1.0}, {w.ratio});
+  w.t_end = zeta > 1e-12 ? 1.1 * 2.0 / zeta * std::expm1(c_end * zeta / (2.0 * w.nu0)) : 1.1 * c_end / w.nu0;
+  return w;
+}
+
+// The cumulants of the fourth-degree moments (Santos, Kremer & dos Santos,
+// Phys. Fluids 23, 030604 (2011)): a20 = (3/5)<v^4>/<v^2>^2 - 1 (the smooth
+// gas's a2), a02 the same of w, a11 = <v^2 w^2>/(<v^2><w^2>) - 1; all 0 for
+// the Maxwellian. a02 and a11 are 0 without spins.
+struct Cumulants {
+  double a20 = 0, a02 = 0, a11 = 0;
+};
+Cumulants velocity_cumulants(const Snapshot& s) {
+  double v2 = 0, v4 = 0, w2 = 0, w4 = 0, vw = 0;
+  const std::size_t n = s.species.size();
+  const bool spins = !s.angular_velocity.empty();
+  for (std::size_t i = 0; i < n; ++i) {
+    double a = 0, b = 0;
+    for (std::size_t d = 0; d < 3; ++d) {
+      a += s.velocity[3 * i + d] * s.velocity[3 * i + d];
+      if (spins) b += s.angular_velocity[3 * i + d] * s.angular_velocity[3 * i + d];
+    }
+    v2 += a;
+    v4 += a * a;
+    w2 += b;
+    w4 += b * b;
+    vw += a * b;
+  }
+  const double N = static_cast<double>(n);
+  Cumulants c;
+  c.a20 = 0.6 * v4 * N / (v2 * v2) - 1.0;
+  if (spins) {
+    c.a02 = 0.6 * w4 * N / (w2 * w2) - 1.0;
+    c.a11 = vw * N / (v2 * w2) - 1.0;
+  }
+  return c;
+}
+
+struct RoughRun {
+  std::size_t N = 0;
+  double L = 0, Lc = 0;
+  std::vector<double> blocks;  // T_rot/T_tr over each block
+  double loss_ratio = 0;       // energy lost / Maxwellian prediction over the window
+  double drift = 0;            // relative energy change (elastic run)
+  double collisions_end = 0;
+  Cumulants cumulants;  // at the end
+};
+
+// T_rot/T_tr block means and, for an inelastic run, the energy lost over
+// the window against the integral of zeta(T_tr, T_rot) E.
+void measure_rough_run(const std::vector<Sample>& samples, const RoughWindow& w, int B, double n, double e, double beta,
+                       RoughRun& r) {
+  const double N = static_cast<double>(r.N);
+  std::vector<const Sample*> s;
+  for (const Sample& x : samples)
+    if (x.tau >= -1e-12) s.push_back(&x);
+  auto coll = [&](const Sample* x) { return 2.0 * static_cast<double>(x->counters.pair_collisions) / N; };
+  const double c0 = coll(s.front());
+  r.collisions_end = coll(s.back()) - c0;
+  std::vector<double> sum(static_cast<std::size_t>(B), 0.0), cnt(static_cast<std::size_t>(B), 0.0);
+  std::size_t first = s.size(), last = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double c = coll(s[i]) - c0;
+    if (c < w.skip) continue;
+    const int b = static_cast<int>((c - w.skip) / w.block_c);
+    if (b >= B) break;
+    sum[static_cast<std::size_t>(b)] += s[i]->rotation_ratio(0);
+    cnt[static_cast<std::size_t>(b)] += 1.0;
+    first = std::min(first, i);
+    last = i;
+  }
+  for (int b = 0; b < B; ++b)
+    if (cnt[static_cast<std::size_t>(b)] > 0)
+      r.blocks.push_back(sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)]);
+  if (e >= 1.0 || first >= last) return;
+  const th::Mixture mix = th::single_species(n, 1.0, 1.0, e);
+  const th::Contacts c = rough_contacts(beta);
+  double expected = 0.0;
+  auto rate = [&](const Sample* x) {
+    return th::energy_cooling_rate(mix, c, x->temperature, x->rotational_temperature) * x->total_energy_of_motion();
+  };
+  for (std::size_t i = first; i < last; ++i)
+    expected += 0.5 * (rate(s[i]) + rate(s[i + 1])) * (s[i + 1]->tau - s[i]->tau);
+  // the energy lost is E(first) - E(last) (a periodic box, nothing injected):
+  // the difference of the booked dissipation would cancel to nothing once E
+  // has fallen by 16 orders of magnitude, as it does over the long windows at beta = 0
+  r.loss_ratio = (s[first]->total_energy_of_motion() - s[last]->total_energy_of_motion()) / expected;
+}
+
+struct RoughPoint {
+  double e, beta;
+};
+
+void run_rough(Context& ctx, RoughRun& r, RoughPoint pt, std::size_t ip, int rep) {
+  const Params& P = ctx.p;
+  Timer timer;
+  const double n = 0.02, g = th::cs_contact_value(th::packing_fraction(n, 1.0));
+  const bool elastic = pt.e >= 1.0;
+  const RoughWindow w = rough_window(n, g, pt.e, pt.beta, P.c7_blocks, elastic ? 10.0 : 8.0);
+  r.N = P.c7_particles;
+  r.L = std::cbrt(static_cast<double>(r.N) / n);
+  r.Lc = elastic ? 0.0 : th::shear_mode_critical_length(n, 1.0, pt.e, g);
+  Spec spec = periodic_spec(r.N, n, one_species(), pt.e, case_seed(ctx.options.seed, 7, static_cast<int>(ip) * 100 + rep));
+  spec.system.species[0].inertia = kSolidSphere;
+  if (!elastic) spec.system.tangential_restitution = {pt.beta};
+  spec.run.relax_time = elastic ? 0.0 : 10.0 / w.nu0;
+  spec.run.time = w.t_end;
+  spec.run.sample_interval = w.t_end / 2000.0;
+  Simulation sim(spec);
+  if (elastic) sim.set_tangential_restitution({pt.beta});  // from rest: T_rot = 0 at the start
+  const double e0 = sim.kinetic_energy() + sim.rotational_energy();
+  sim.advance_to(1e300);
+  r.drift = std::abs((sim.kinetic_energy() + sim.rotational_energy()) / e0 - 1.0);
+  r.cumulants = velocity_cumulants(sim.snapshot());
+  measure_rough_run(sim.samples(), w, P.c7_blocks, n, pt.e, pt.beta, r);
+  ctx.log("case 7: rough e = " + fmt("%g", pt.e) + ", beta = " + fmt("%g", pt.beta) + " seed " + std::to_string(rep),
+          timer.seconds());
+}
+
+std::vector<Row> rough_rows(const std::vector<RoughRun>& runs, const std::vector<RoughPoint>& points, int R,
+                            const Params& P) {
+  std::vector<Row> rows;
+  const double n = 0.02, g = th::cs_contact_value(th::packing_fraction(n, 1.0));
+  for (std::size_t ip = 0; ip < points.size(); ++ip) {
+    const RoughPoint pt = points[ip];
+    const bool elastic = pt.e >= 1.0;
+    // near the Maxwellian (judged) from beta = 0.5 up; below it the
+    // cumulants grow large (see the case's comment) and the rows are shown
+    const bool judged = pt.beta >= 0.5;
+    const RoughWindow w = rough_window(n, g, pt.e, pt.beta, P.c7_blocks, elastic ? 10.0 : 8.0);
+    std::vector<double> ratio, loss, first_last, colls, a20, a02, a11;
+    double worst_drift = 0.0;
+    for (int rep = 0; rep < R; ++rep) {
+      const RoughRun& r = runs[ip * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
+      double mean = 0.0;
+      for (double b : r.blocks) mean += b / static_cast<double>(r.blocks.size());
+      ratio.push_back(mean);
+      loss.push_back(r.loss_ratio);
+      first_last.push_back(r.blocks.back() - r.blocks.front());
+      colls.push_back(r.collisions_end);
+      a20.push_back(r.cumulants.a20);
+      a02.push_back(r.cumulants.a02);
+      a11.push_back(r.cumulants.a11);
+      worst_drift = std::max(worst_drift, r.drift);
+    }
+    const RoughRun& r0 = runs[ip * static_cast<std::size_t>(R)];
+    const std::string name = elastic ? "7 rough elastic β=1" : "7 rough HCS e=" + fmt("%g", pt.e) + " β=" + fmt("%g", pt.beta);
+    auto add = [&](const std::string& q, const std::vector<double>& v, double theory, Check check) {
+      Row row = measured_row(name, q, stats::mean_and_error(v), seeds_text(v.size()));
+      row.theory = theory;
+      row.check = judged ? check : info();
+      rows.push_back(row);
+      return rows.size() - 1;
+    };
+    const std::size_t i0 = add(elastic ? "T_rot/T_tr, equipartition" : "T_rot/T_tr vs Maxwellian HCS", ratio,
+                               elastic ? 1.0 : w.ratio, band(elastic ? 0.001 : 0.03));
+    rows[i0].note = "N = " + std::to_string(r0.N) + ", n = 0.02, q = 0.4; " + std::to_string(P.c7_blocks) +
+                    " blocks of " + fmt("%.3g", w.block_c) + " collisions per particle after " + fmt("%.3g", w.skip) +
+                    (elastic ? " (started without spin)" : "") + "; " +
+                    fmt("%.0f", stats::mean_and_error(colls).mean) + " collisions per particle in all" +
+                    (judged ? "" : "; not judged: the Maxwellian theory leaves out a02, see the rows below");
+    if (elastic) {
+      rows.push_back(energy_drift_row(name, "energy drift |E_end/E_0 − 1| (with rotation), worst seed", worst_drift));
+      continue;
+    }
+    add("energy lost / ∫ζ_M(T_tr,T_rot) E dt", loss, 1.0, band(0.03));
+    const std::size_t i2 = add("homogeneity: T_rot/T_tr last − first block", first_last, 0.0, band(0.0, 3.0, 0.02));
+    rows[i2].note = "L / L_c(smooth, same e) = " + fmt("%.2f", r0.L / r0.Lc);
+    for (auto [q, v] : {std::pair{"cumulant a02 of ω, end (Maxwellian 0)", &a02},
+                        std::pair{"cumulant a11 of v and ω, end (Maxwellian 0)", &a11},
+                        std::pair{"cumulant a20 of v, end (Maxwellian 0)", &a20}}) {
+      Row c = measured_row(name, q, stats::mean_and_error(*v), seeds_text(v->size()));
+      c.theory = 0.0;
+      c.check = info();
+      c.precision = 2;
+      rows.push_back(c);
+    }
+  }
+  return rows;
+}
+
+Plan case7(Context& ctx) {
+  const std::vector<RoughPoint> points{{0.9, 0.0}, {0.9, 0.5}, {0.9, 1.0}, {0.7, 0.0}, {0.7, 1.0}, {1.0, 1.0}};
+  const int R = ctx.p.c7_replicas;
+  auto runs = std::make_shared<std::vector<RoughRun>>(points.size() * static_cast<std::size_t>(R));
+  Plan plan;
+  for (std::size_t ip = 0; ip < points.size(); ++ip)
+    for (int rep = 0; rep < R; ++rep) {
+      const std::size_t slot = ip * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep);
+      plan.cost.push_back(1.0);
+      plan.tasks.push_back([&ctx, runs, slot, pt = points[ip], ip, rep] { run_rough(ctx, (*runs)[slot], pt, ip, rep); });
+    }
+  plan.finish = [runs, points, R, &P = ctx.p] { return rough_rows(*runs, points, R, P); };
+  return plan;
+}
+
+// ===========================================================================
+// Case 8: viscoelastic cooling, T ~ tau^(-5/3), beside Haff's tau^-2
+// ===========================================================================
+//
+// Theory. With e(g_n) = 1 - C1 delta g_n^(1/5) + ... (engine/src/viscoelastic.hpp)
+// the cooling rate of a dilute gas grows as delta T^(1/10) sqrt(T), so at late
+// times dT/dt ~ -T^(8/5) and T ~ tau^(-5/3) (Schwager & Poeschel, PRE 57, 650
+// (1998); Brilliantov & Poeschel, Kinetic Theory of Granular Gases, OUP 2004,
+// ch. 7), while constant e gives Haff's T ~ tau^-2. The test: the exponent
+// d ln T / d ln tau fitted over the last decade of the run, measured and from
+// the Maxwellian theory integrated over the same samples (dT/dt = -zeta(T) T
+// with theory::energy_cooling_rate, the exact e(g_n) averaged over the
+// collisions, RK4), for a viscoelastic gas (delta = 0.1: e = 0.89 at the
+// start's thermal speed) and a constant-e gas (e = 0.9). The theory's
+// exponent over a finite window lies a little short of the asymptotic -5/3
+// and -2 (both quoted). Allowance 0.02 absolute on the exponent and 3% on
+// T(tau_end): the Maxwellian rate leaves out the Sonine factor 1 + 3 a2/16;
+// a2 is constant for constant e (-0.015 at e = 0.9, van Noije & Ernst 1998)
+// and drops out of the exponent, while for viscoelastic particles it is small
+// and changes slowly with T (Brilliantov & Poeschel, PRE 61, 5573 (2000));
+// the measured a2 at the end is reported beside. Plus 3 standard errors over
+// seeds. The box side stays below 0.2 L_c of the constant-e gas (shear modes
+// decay); the viscoelastic gas becomes ever more elastic.
+
+struct CoolingRun {
+  std::size_t N = 0;
+  double exponent = 0, theory_exponent = 0, T_end_ratio = 0, collisions_end = 0, L_over_Lc = 0;
+  double a2_end = 0;
+};
+
+// The slope of ln T against ln tau over the samples with tau in [t_end/10, t_end].
+double late_exponent(const std::vector<double>& tau, const std::vector<double>& T) {
+  std::vector<double> x, y, w;
+  const double t_end = tau.back();
+  for (std::size_t i = 0; i < tau.size(); ++i)
+    if (tau[i] >= 0.1 * t_end) {
+      x.push_back(std::log(tau[i]));
+      y.push_back(std::log(T[i]));
+      w.push_back(1.0);
+    }
+  return stats::fit_line(x, y, w).slope;
+}
+
+// T(tau) of the Maxwellian theory from T(0) = T0 at the given times (RK4 in
+// ln T, steps of at most 1/200 of the local cooling time).
+std::vector<double> theory_cooling(const th::Mixture& mix, const th::Contacts& c, double T0,
+                                   const std::vector<double>& times) {
+  auto rate = [&](double lnT) { return -th::energy_cooling_rate(mix, c, {std::exp(lnT)}, {}); };
+  std::vector<double> out;
+  double t = 0.0, y = std::log(T0);
+  for (double target : times) {
+    while (t < target) {
+      const double h = std::min(target - t, 0.005 / std::abs(rate(y)));
+      const double k1 = rate(y), k2 = rate(y + 0.5 * h * k1), k3 = rate(y + 0.5 * h * k2), k4 = rate(y + h * k3);
+      y += h * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+      t += h;
+    }
+    out.push_back(std::exp(y));
+  }
+  return out;
+}
+
+void run_cooling(Context& ctx, CoolingRun& r, bool viscoelastic, int rep) {
+  const Params& P = ctx.p;
+  Timer timer;
+  const double n = 0.02, g = th::cs_contact_value(th::packing_fraction(n, 1.0));
+  const double e = 0.9, delta = 0.1;
+  const th::Mixture mix = th::single_species(n, 1.0, 1.0, e);
+  const th::Contacts c = viscoelastic ? th::Contacts{{}, {}, {delta}} : th::Contacts{};
+  const double zeta0 = th::energy_cooling_rate(mix, c, {1.0}, {});
+  r.N = P.c8_particles;
+  r.L_over_Lc = std::cbrt(static_cast<double>(r.N) / n) / th::shear_mode_critical_length(n, 1.0, e, g);
+  Spec spec = periodic_spec(r.N, n, one_species(), e, case_seed(ctx.options.seed, 8, (viscoelastic ? 100 : 0) + rep));
+  if (viscoelastic) {
+    spec.system.restitution_model = RestitutionModel::viscoelastic;
+    spec.system.viscoelastic_delta = delta;
+  }
+  const double nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  spec.run.relax_time = 10.0 / nu0;
+  spec.run.time = P.c8_time * 2.0 / zeta0;
+  spec.run.sample_interval = spec.run.time / 1000.0;
+  Simulation sim(spec);
+  sim.advance_to(1e300);
+  std::vector<double> tau, T;
+  const Sample* start = nullptr;
+  for (const Sample& s : sim.samples()) {
+    if (s.tau < -1e-12) continue;
+    if (!start) start = &s;
+    if (s.tau <= 0.0) continue;
+    tau.push_back(s.tau);
+    T.push_back(s.temperature[0]);
+  }
+  const std::vector<double> T_th = theory_cooling(mix, c, start->temperature[0], tau);
+  r.exponent = late_exponent(tau, T);
+  r.theory_exponent = late_exponent(tau, T_th);
+  r.T_end_ratio = T.back() / T_th.back();
+  r.a2_end = velocity_cumulants(sim.snapshot()).a20;
+  r.collisions_end = 2.0 * static_cast<double>(sim.counters().pair_collisions - start->counters.pair_collisions) /
+                     static_cast<double>(r.N);
+  ctx.log(std::string("case 8: ") + (viscoelastic ? "viscoelastic" : "constant e") + " cooling seed " +
+              std::to_string(rep),
+          timer.seconds());
+}
+
+std::vector<Row> cooling_rows(const std::vector<CoolingRun>& runs, int R) {
+  std::vector<Row> rows;
+  for (int v = 1; v >= 0; --v) {
+    const bool viscoelastic = v == 1;
+    std::vector<double> expo, theory, t_end, colls, a2;
+    for (int rep = 0; rep < R; ++rep) {
+      const CoolingRun& r = runs[static_cast<std::size_t>(v * R + rep)];
+      expo.push_back(r.exponent);
+      theory.push_back(r.theory_exponent);
+      t_end.push_back(r.T_end_ratio);
+      colls.push_back(r.collisions_end);
+      a2.push_back(r.a2_end);
+    }
+    const std::string name = viscoelastic ? "8 viscoelastic δ=0.1" : "8 constant e=0.9";
+    Row a = measured_row(name, "d ln T / d ln τ, last decade", stats::mean_and_error(expo), seeds_text(expo.size()));
+    a.theory = stats::mean_and_error(theory).mean;
+    a.check = band(0.0, 3.0, 0.02);
+    a.note = std::string("asymptote ") + (viscoelastic ? "−5/3 (Schwager & Pöschel 1998)" : "−2 (Haff 1983)") +
+             "; theory: the Maxwellian T(τ) fitted the same way; N = " + std::to_string(runs[0].N) + ", L/L_c = " +
+             fmt("%.2f", runs[0].L_over_Lc) + ", " + fmt("%.0f", stats::mean_and_error(colls).mean) +
+             " collisions per particle";
+    rows.push_back(a);
+    Row b = measured_row(name, "T(τ_end) / T_Maxwell(τ_end)", stats::mean_and_error(t_end), seeds_text(t_end.size()));
+    b.theory = 1.0;
+    b.check = band(0.03);
+    rows.push_back(b);
+    Row c = measured_row(name, "Sonine a2 of v, end (Maxwellian 0)", stats::mean_and_error(a2), seeds_text(a2.size()));
+    c.theory = viscoelastic ? 0.0 : th::sonine_a2(0.9);
+    c.check = info();
+    c.precision = 2;
+    rows.push_back(c);
+  }
+  return rows;
+}
+
+Plan case8(Context& ctx) {
+  const int R = ctx.p.c8_replicas;
+  auto runs = std::make_shared<std::vector<CoolingRun>>(2 * static_cast<std::size_t>(R));
+  Plan plan;
+  for (int v = 0; v < 2; ++v)
+    for (int rep = 0; rep < R; ++rep) {
+      plan.cost.push_back(1.5);
+      plan.tasks.push_back([&ctx, runs, v, rep, R] { run_cooling(ctx, (*runs)[static_cast<std::size_t>(v * R + rep)], v == 1, rep); });
+    }
+  plan.finish = [runs, R] { return cooling_rows(*runs, R); };
+  return plan;
+}
+
 }  // namespace
 
 Table run_validation(const Options& options) {
@@ -1237,6 +1677,9 @@ Table run_validation(const Options& options) {
     }
     plans.push_back(std::move(p5));
   }
+  const std::size_t after_case6 = plans.size();  // the rows of the plans from here follow case 6's
+  if (wanted(7)) plans.push_back(case7(ctx));
+  if (wanted(8)) plans.push_back(case8(ctx));
   // all simulations of all cases in one pool, longest first
   std::vector<std::pair<double, std::function<void()>*>> order;
   for (Plan& p : plans)
@@ -1247,14 +1690,12 @@ Table run_validation(const Options& options) {
   ctx.total = static_cast<int>(tasks.size());
   run_parallel(tasks, options.jobs);
   Table table;
-  for (Plan& p : plans) {
-    const std::vector<Row> rows = p.finish();
-    table.rows.insert(table.rows.end(), rows.begin(), rows.end());
+  auto append = [&table](const std::vector<Row>& rows) { table.rows.insert(table.rows.end(), rows.begin(), rows.end()); };
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    if (k == after_case6 && wanted(6) && vib) append(case6_rows(*vib, ctx.p));
+    append(plans[k].finish());
   }
-  if (wanted(6) && vib) {
-    const std::vector<Row> rows = case6_rows(*vib, ctx.p);
-    table.rows.insert(table.rows.end(), rows.begin(), rows.end());
-  }
+  if (plans.size() == after_case6 && wanted(6) && vib) append(case6_rows(*vib, ctx.p));
   return table;
 }
 

@@ -18,6 +18,12 @@
 //   5  HCS of the binary mixture m_B/m_A = 0.1, e = 0.8 ... 0.95: T_A/T_B vs
 //      Garzo & Dufty (1999); the vibrated system's ratio beside it.
 //   6  the vibrated system: energy balance, fitted T(z) decay.
+//   7  rough spheres: T_rot/T_tr and the cooling rate of the HCS vs the
+//      Maxwellian theory (Huthmann & Zippelius 1997; Luding et al. 1998) at
+//      (e, beta) = (0.9, 0), (0.9, 0.5), (0.9, 1), (0.7, 0), (0.7, 1), with the
+//      velocity cumulants; the elastic perfectly rough gas's equipartition.
+//   8  viscoelastic cooling, T ~ tau^(-5/3) (Schwager & Poeschel 1998), beside
+//      Haff's tau^-2 for constant e: late-time exponent and T(tau_end).
 #pragma once
 
 #include <cstdint>
