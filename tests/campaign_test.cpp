@@ -261,6 +261,32 @@ TEST(CampaignPlan, BadEnsembleSectionsAreClearErrors) {
   EXPECT_THAT(message_of(""), HasSubstr("no [ensemble] section"));
 }
 
+// The keys of rough spheres and viscoelastic restitution sweep like any
+// other; a value their checks refuse is an error naming the key.
+TEST(CampaignPlan, SweepsTheRoughSpheresAndViscoelasticKeys) {
+  const fs::path d = work_dir("plan_rough");
+  const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + R"([ensemble]
+sweep = { "collisions.tangential_restitution" = [-1.0, 0.0, 1.0], "collisions.viscoelastic_delta" = [0.0, 0.1], "species[1].inertia" = [0.25] }
+)");
+  const Plan plan = make_plan(cfg, {"collisions.restitution_model=\"viscoelastic\""}, d / "out");
+  ASSERT_EQ(plan.points.size(), 6u);
+  EXPECT_EQ(plan.points[0].label, "tangential_restitution=-1.0,viscoelastic_delta=0.0,inertia=0.25");
+  EXPECT_EQ(plan.points[5].label, "tangential_restitution=1.0,viscoelastic_delta=0.1,inertia=0.25");
+  const SystemSpec& last = plan.points[5].config.spec.system;
+  EXPECT_EQ(tangential_matrix(last), std::vector<double>(4, 1.0));
+  EXPECT_EQ(last.viscoelastic_delta, 0.1);
+  EXPECT_EQ(last.restitution_model, RestitutionModel::viscoelastic);
+  EXPECT_EQ(last.species[1].inertia, 0.25);
+  EXPECT_FALSE(is_rough(plan.points[1].config.spec.system));  // beta = -1: smooth
+  EXPECT_TRUE(is_rough(plan.points[2].config.spec.system));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"collisions.tangential_restitution\" = [0.5, 1.5] }\n"),
+              AllOf(HasSubstr("= 1.5"), HasSubstr("collisions.tangential_restitution must be in [-1, 1]")));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"collisions.viscoelastic_delta\" = [0.1, -0.1] }\n"),
+              AllOf(HasSubstr("= -0.1"), HasSubstr("collisions.viscoelastic_delta must be zero or positive")));
+  EXPECT_THAT(message_of("[ensemble]\nsweep = { \"species[0].inertia\" = [0.4, 0.7] }\n"),
+              AllOf(HasSubstr("= 0.7"), HasSubstr("species[0].inertia must be in (0, 2/3")));
+}
+
 TEST(CampaignCommand, BadInputExitsWithStatus2AndWritesNothing) {
   const fs::path d = work_dir("cmd_bad");
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + "[ensemble]\nreplicas = 0\n");
@@ -373,6 +399,25 @@ TEST_F(CampaignRun, AggregateEqualsTheMeanComputedByHandFromTheRunFiles) {
     EXPECT_DOUBLE_EQ(ep.mean.fit_lambda, mean);
     EXPECT_NEAR(ep.mean.fit_lambda_stderr, err, 1e-12 * std::max(1.0, std::abs(err)));
   }
+}
+
+// A swept tangential restitution: the rough point's ensemble carries the
+// rotational temperatures, the mean of its runs'; the smooth point has none.
+TEST_F(CampaignRun, ARoughSweepAggregatesTheRotationalTemperatures) {
+  const fs::path d = work_dir("aggregate_rough");
+  const fs::path cfg = write_file(
+      d / "c.toml",
+      std::string(kTiny) + "[ensemble]\nreplicas = 2\nsweep = { \"collisions.tangential_restitution\" = [-1.0, 0.5] }\n");
+  ASSERT_EQ(campaign(cfg, d / "out"), 0);
+  const fs::path ens = d / "out" / "ensemble.h5";
+  const std::string rough = "tangential_restitution=0.5", smooth = "tangential_restitution=-1.0";
+  const io::EnsembleSeries t = io::read_ensemble_series(ens, rough, "rotational_temperature");
+  const io::Series a = io::read_series(d / "out" / "runs" / rough / "replica-0.h5", "rotational_temperature");
+  const io::Series b = io::read_series(d / "out" / "runs" / rough / "replica-1.h5", "rotational_temperature");
+  ASSERT_EQ(t.value.size(), a.value.size());
+  ASSERT_FALSE(a.value.empty());
+  for (std::size_t k = 0; k < a.value.size(); ++k) EXPECT_DOUBLE_EQ(t.value[k], 0.5 * (a.value[k] + b.value[k]));
+  EXPECT_THROW(io::read_ensemble_series(ens, smooth, "rotational_temperature"), std::exception);
 }
 
 TEST_F(CampaignRun, OneReplicaHasNaNErrors) {
