@@ -49,6 +49,20 @@ vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
 // binary). Throws io::OutputError naming the file.
 void write_polydata(vtkPolyData* pd, const io::AtomicFile& file);
 
+// A point array of N 3-vectors stored [i * 3 + d].
+vtkSmartPointer<vtkDoubleArray> vector_array(const char* name, const std::vector<double>& values) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  const auto n = static_cast<vtkIdType>(values.size() / 3);
+  a->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const std::size_t k = 3 * static_cast<std::size_t>(i);
+    a->SetTuple3(i, values[k], values[k + 1], values[k + 2]);
+  }
+  return a;
+}
+
 // One snapshot as PolyData: points with a vertex each (so that ParaView's
 // Surface and Points representations show them; Point Gaussian with the
 // `radius` array draws them as spheres). Written to the file's temporary
@@ -99,6 +113,7 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
   pd->GetPointData()->AddArray(diameter);
   pd->GetPointData()->AddArray(radius);
   pd->GetPointData()->AddArray(velocity);
+  if (!s.angular_velocity.empty()) pd->GetPointData()->AddArray(vector_array("angular_velocity", s.angular_velocity));
   pd->GetPointData()->SetActiveScalars("species");
   pd->GetPointData()->SetActiveVectors("velocity");
   // ParaView reads TimeValue as the time of the data set.
@@ -197,14 +212,14 @@ std::string xml_escape(const std::string& s) {
 }
 
 // The comment line of an extended-XYZ frame (OVITO, ASE): the cell, its
-// periodicity, the columns, and the frame's time and, in a vibrated box
-// (walled along z), the plate.
+// periodicity, the columns (with rough spheres' angular velocities last),
+// and the frame's time and, in a vibrated box (walled along z), the plate.
 std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
   char buf[512];
   int n = std::snprintf(buf, sizeof buf,
                         "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"0 0 0\" "
-                        "Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1 Time=%.17g pbc=\"%c %c %c\"",
-                        s.box[0], s.box[1], s.box[2], s.tau, periodic[0] ? 'T' : 'F', periodic[1] ? 'T' : 'F',
+                        "Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1%s Time=%.17g pbc=\"%c %c %c\"",
+                        s.box[0], s.box[1], s.box[2], s.angular_velocity.empty() ? "" : ":angular_velocity:R:3", s.tau, periodic[0] ? 'T' : 'F', periodic[1] ? 'T' : 'F',
                         periodic[2] ? 'T' : 'F');
   if (!periodic[2] && n > 0 && static_cast<std::size_t>(n) < sizeof buf)
     std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), " plate_height=%.17g plate_velocity=%.17g",
@@ -313,9 +328,13 @@ void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::str
       std::fprintf(f, "%zu\n%s\n", s.species.size(), xyz_header(s, file.periodic()).c_str());
       for (std::size_t i = 0; i < s.species.size(); ++i) {
         const SpeciesSpec& a = sp[s.species[i]];  // SnapshotFile::read checked the index
-        std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", tokens[s.species[i]].c_str(),
+        std::fprintf(f, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g", tokens[s.species[i]].c_str(),
                      s.position[3 * i], s.position[3 * i + 1], s.position[3 * i + 2], s.velocity[3 * i],
                      s.velocity[3 * i + 1], s.velocity[3 * i + 2], a.mass, 0.5 * a.diameter);
+        if (!s.angular_velocity.empty())
+          std::fprintf(f, " %.10g %.10g %.10g", s.angular_velocity[3 * i], s.angular_velocity[3 * i + 1],
+                       s.angular_velocity[3 * i + 2]);
+        std::fputc('\n', f);
       }
       ++frames;
     }

@@ -63,6 +63,7 @@ void SnapshotFile::open_contents(long long file) {
                                                 std::to_string(particles_) + " particles");
     species_per_frame_ = false;
   }
+  rough_ = h5::exists(file, root + "/angular_velocity");
   periodic_ = spec_.system.boundary == Boundary::vibrated ? std::array<bool, 3>{true, true, false}
                                                           : std::array<bool, 3>{true, true, true};
 }
@@ -114,6 +115,10 @@ Snapshot SnapshotFile::read(std::size_t k) const {
       s.species = species_;
     read_row("plate_height", H5T_NATIVE_DOUBLE, &s.plate_height, -1);
     read_row("plate_velocity", H5T_NATIVE_DOUBLE, &s.plate_velocity, -1);
+    if (rough_) {
+      s.angular_velocity.resize(3 * N);
+      read_row("angular_velocity", H5T_NATIVE_DOUBLE, s.angular_velocity.data(), 3);
+    }
   } catch (const io::OutputError& e) {
     throw BadSnapshot(e.what());
   }
@@ -142,7 +147,8 @@ void SnapshotFile::check_contents(const Snapshot& s, std::size_t k) const {
       throw BadSnapshot(msg.str());
     }
     for (int d = 0; d < 3; ++d) {
-      if (!std::isfinite(s.position[3 * i + d]) || !std::isfinite(s.velocity[3 * i + d]))
+      if (!std::isfinite(s.position[3 * i + d]) || !std::isfinite(s.velocity[3 * i + d]) ||
+          (!s.angular_velocity.empty() && !std::isfinite(s.angular_velocity[3 * i + d])))
         throw BadSnapshot(where + "particle " + std::to_string(i) +
                           " has a position or velocity that is not a finite number: the file is damaged");
       if (!inside_box(s.position[3 * i + d], d))

@@ -42,8 +42,10 @@ class SnapshotFile {
   // "periodic" or "none" per axis (the H5MD box boundary attribute).
   const std::array<bool, 3>& periodic() const { return periodic_; }
   const Spec& spec() const { return spec_; }
+  // Whether the frames carry angular velocities (rough spheres).
+  bool rough() const { return rough_; }
 
-  // Frame k (0 <= k < frames()). Throws BadSnapshot when its datasets are
+  // Frame k (0 <= k < frames()), with angular velocities when rough(). Throws BadSnapshot when its datasets are
   // missing or misshapen or its contents impossible (a species beyond the
   // run's, a number that is not finite, a particle outside the box).
   Snapshot read(std::size_t k) const;
@@ -55,6 +57,7 @@ class SnapshotFile {
   std::filesystem::path path_;
   long long file_ = -1;  // hid_t
   std::vector<double> times_;
+  bool rough_ = false;
   std::size_t particles_ = 0;
   std::array<double, 3> box_{};
   std::array<bool, 3> periodic_{true, true, false};

@@ -845,6 +845,7 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     EXPECT_EQ(pd->GetNumberOfVerts(), 600);
     vtkPointData* pt = pd->GetPointData();
     for (const char* a : {"species", "mass", "diameter", "radius", "velocity"}) ASSERT_NE(pt->GetArray(a), nullptr) << a;
+    EXPECT_EQ(pt->GetArray("angular_velocity"), nullptr);  // smooth spheres do not spin
     EXPECT_EQ(pt->GetArray("velocity")->GetNumberOfComponents(), 3);
     const Snapshot& s = out.snapshots[k];
     double p[3];
@@ -923,6 +924,44 @@ TEST(ExportCommand, ExtendedXyzForOvito) {
   ASSERT_EQ(std::sscanf(lines[2].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf", name, &x, &y, &z, &vx, &vy, &vz, &m, &rad), 9);
   EXPECT_EQ(rad, 0.5);
   EXPECT_TRUE((std::string(name) == "A" && m == 1.0) || (std::string(name) == "B" && m == 0.1));
+}
+
+// Rough spheres: the VTP files carry `angular_velocity` and the XYZ lines
+// three more columns, the run file's spins.
+TEST(ExportCommand, AngularVelocitiesOfRoughSpheres) {
+  std::string cfg = tiny_config(0.9, 3);
+  cfg.replace(cfg.find("[collisions]\n"), 13, "[collisions]\ntangential_restitution = 0.5\n");
+  const fs::path toml = work() / "rough.toml", run = work() / "rough.h5";
+  std::ofstream(toml) << cfg;
+  Result r = granmix("run '" + toml.string() + "' -o '" + run.string() + "' --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Snapshot s = io::read_run(run).snapshots[4];
+  ASSERT_EQ(s.angular_velocity.size(), 3u * 600u);
+  r = granmix("export '" + run.string() + "' --format vtp --out rough_vtp --every 4");
+  ASSERT_EQ(r.status, 0) << r.output;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((work() / "rough_vtp" / "rough_00004.vtp").c_str());
+  reader->Update();
+  vtkDataArray* w = reader->GetOutput()->GetPointData()->GetArray("angular_velocity");
+  ASSERT_NE(w, nullptr);
+  ASSERT_EQ(w->GetNumberOfComponents(), 3);
+  for (int d = 0; d < 3; ++d) EXPECT_DOUBLE_EQ(w->GetComponent(17, d), s.angular_velocity[3 * 17 + static_cast<std::size_t>(d)]);
+  r = granmix("export '" + run.string() + "' --format xyz --out rough_xyz --every 4");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(work() / "rough_xyz" / "rough.xyz");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), 602u + 2u + 17u);
+  EXPECT_NE(lines[603].find("Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1:angular_velocity:R:3 "),
+            std::string::npos)
+      << lines[603];
+  double v[11];
+  char name[8];
+  ASSERT_EQ(std::sscanf(lines[604 + 17].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", name, &v[0], &v[1],
+                        &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]),
+            12);
+  for (std::size_t d = 0; d < 3; ++d)
+    EXPECT_NEAR(v[8 + d], s.angular_velocity[3 * 17 + d], 1e-9 * std::abs(s.angular_velocity[3 * 17 + d]));
 }
 
 // The plate's height and velocity belong to a vibrated box's frames; a
