@@ -119,6 +119,23 @@ void print_rotation(const Spec& spec, const std::vector<Sample>& samples) {
   std::printf("\n");
 }
 
+// A vibrated box: each species' mean height above the plate and its spread
+// at the end, and the ratio of the first two over the second half.
+void print_heights(const Spec& spec, const std::vector<Sample>& samples) {
+  const Sample& last = samples.back();
+  if (last.mean_height.size() != spec.system.species.size()) return;
+  std::printf("  heights     <z - z_b> (spread) at the end:");
+  for (std::size_t a = 0; a < spec.system.species.size(); ++a)
+    std::printf(" %s %.4g (%.3g)%s", spec.system.species[a].name.c_str(), last.mean_height[a], last.height_spread[a],
+                a + 1 < spec.system.species.size() ? "," : "");
+  if (spec.system.species.size() >= 2) {
+    const double mean = mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.height_ratio; });
+    std::printf("; %s/%s %.4f at the end, %.4f averaged over the second half", spec.system.species[0].name.c_str(),
+                spec.system.species[1].name.c_str(), last.height_ratio, mean);
+  }
+  std::printf("\n");
+}
+
 void print_profile(const HeightProfiles& p, int bins) {
   if (p.samples > 0 && !std::isfinite(p.fit_lambda)) {
     std::printf("  profile     no fit of T(z) (it needs 3 or more height bins with particles; profiles.bins = %d)\n",
@@ -184,6 +201,7 @@ void print_summary(const Simulation& sim, const io::RunOutput& out, const std::s
   print_rotation(spec, samples);
   std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
               last.enskog_cooling_rate);
+  print_heights(spec, samples);
   print_profile(out.profiles, spec.run.profile_bins);
   print_vacf(out.vacf, spec.run.sample_interval);
   std::printf("  output      %s\n", path.c_str());

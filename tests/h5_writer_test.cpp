@@ -83,6 +83,9 @@ RunOutput synthetic_run() {
     s.potential_energy = 0.125 * i;
     s.plate_height = std::sin(i);
     s.plate_velocity = std::cos(i);
+    s.mean_height = {1.0 + i, 2.0 + 0.5 * i};
+    s.height_spread = {0.5, 0.25 * i};
+    s.height_ratio = s.mean_height[0] / s.mean_height[1];
     r.samples.push_back(s);
   }
   VacfResult& v = r.vacf;
@@ -193,7 +196,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   EXPECT_FALSE(string_attr(f, "/h5md/author", "name").empty());
 
   using D = std::vector<hsize_t>;
-  for (const char* name : {"kinetic_energy", "temperature", "mean_square_velocity"}) {
+  for (const char* name : {"kinetic_energy", "temperature", "mean_square_velocity", "mean_height", "height_spread"}) {
     const std::string g = std::string("/observables/") + name;
     EXPECT_EQ(dims_of(f, (g + "/value").c_str()), (D{5, 2})) << name;
     EXPECT_EQ(dims_of(f, (g + "/step").c_str()), (D{5})) << name;
@@ -203,7 +206,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
        {"kinetic_energy_total", "temperature_ratio", "cooling_rate", "enskog_cooling_rate", "collisions",
         "plate_contacts", "lid_contacts", "tc_activations", "tc_wall_activations", "kick_reversals", "cell_crossings", "events",
         "energy_injected", "energy_dissipated", "pair_energy_dissipated", "virial", "potential_energy",
-        "plate_height", "plate_velocity"})
+        "plate_height", "plate_velocity", "height_ratio"})
     EXPECT_EQ(dims_of(f, (std::string("/observables/") + name + "/value").c_str()), (D{5})) << name;
   EXPECT_EQ(dims_of(f, "/observables/momentum/value"), (D{5, 3}));
   EXPECT_EQ(dims_of(f, "/observables/collisions_by_pair/value"), (D{5, 2, 2}));
@@ -297,6 +300,9 @@ TEST_F(H5WriterTest, RoundTrip) {
     EXPECT_EQ(y.potential_energy, x.potential_energy);
     EXPECT_EQ(y.plate_height, x.plate_height);
     EXPECT_EQ(y.plate_velocity, x.plate_velocity);
+    EXPECT_EQ(y.mean_height, x.mean_height);
+    EXPECT_EQ(y.height_spread, x.height_spread);
+    EXPECT_EQ(y.height_ratio, x.height_ratio);
   }
   EXPECT_EQ(b.vacf.waiting_times, a.vacf.waiting_times);
   EXPECT_EQ(b.vacf.lag, a.vacf.lag);

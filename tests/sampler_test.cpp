@@ -70,6 +70,40 @@ TEST(Observables, AHeightProfileOfTwoBinsHasNoFit) {
   EXPECT_TRUE(std::isnan(p.fit_t0));
 }
 
+// Segregation: each species' mean height above the plate's surface and its
+// spread, and the ratio of the first two, as the snapshot at the sample's
+// time gives them (the plate moving, grains riding it); none in a periodic
+// box.
+TEST(Observables, EachSpeciesHeightAboveThePlateIsThatOfTheSnapshot) {
+  Spec spec = test::vibrated_binary(500, 0.9, 12);
+  spec.system.gravity = 1.0;
+  spec.system.species[1].diameter = 2.0;
+  spec.system.number_density = 0.05;
+  Simulation sim(spec);
+  sim.advance_to(7.3);
+  sim.advance_to(8.0);  // the sample at tau = 8, the plate at phase 0
+  const Sample& s = sim.samples().back();
+  ASSERT_EQ(s.tau, 8.0);
+  const Snapshot snap = sim.snapshot();
+  double sum[2] = {0, 0}, sum2[2] = {0, 0}, count[2] = {0, 0};
+  for (std::size_t i = 0; i < snap.species.size(); ++i) {
+    const int a = snap.species[i];
+    const double h = snap.position[3 * i + 2] - snap.plate_height;
+    sum[a] += h, sum2[a] += h * h, count[a] += 1;
+  }
+  ASSERT_EQ(s.mean_height.size(), 2u);
+  for (int a = 0; a < 2; ++a) {
+    const double mean = sum[a] / count[a];
+    EXPECT_NEAR(s.mean_height[a], mean, 1e-12 * mean) << a;
+    EXPECT_NEAR(s.height_spread[a], std::sqrt(sum2[a] / count[a] - mean * mean), 1e-9) << a;
+    EXPECT_GT(s.height_spread[a], 0.1) << a;
+  }
+  EXPECT_NEAR(s.height_ratio, s.mean_height[0] / s.mean_height[1], 1e-15);
+  const Sample& periodic = Simulation(periodic_gas(100, 0.1, 0.9, 3)).samples().front();
+  EXPECT_TRUE(periodic.mean_height.empty());
+  EXPECT_TRUE(std::isnan(periodic.height_ratio));
+}
+
 TEST(Vacf, StartsAtOneAndItsRawValueIsTheMeanSquareVelocity) {
   Spec spec = test::vibrated_binary(3000, 0.9, 12);
   spec.run.time = 30.0;

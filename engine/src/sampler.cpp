@@ -63,6 +63,33 @@ void Sampler::sample(const Engine& engine, double tau) {
   if (model_.vibrated && tau >= 0.5 * run_.time) accumulate_profiles(engine, tau);
 }
 
+// Each species' mean height above the plate's surface and its spread, and
+// the ratio of the first two species' mean heights.
+void Sampler::measure_heights(const Engine& engine, Sample& out) const {
+  const std::size_t s = model_.species;
+  const double t = engine.now(), surface = engine.plate().surface(t);
+  std::vector<double> sum(s, 0.0), sum2(s, 0.0);
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    double r[3], v[3];
+    engine.state_at(i, t, r, v);
+    const std::uint8_t a = engine.species(i);
+    const double h = r[2] - surface;
+    sum[a] += h;
+    sum2[a] += h * h;
+  }
+  out.mean_height.assign(s, kNaN);
+  out.height_spread.assign(s, kNaN);
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    if (count == 0) continue;
+    const double mean = sum[a] / count;
+    out.mean_height[a] = mean;
+    out.height_spread[a] = std::sqrt(std::max(0.0, sum2[a] / count - mean * mean));
+  }
+  const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.mean_height[1] > 0.0;
+  out.height_ratio = defined ? out.mean_height[0] / out.mean_height[1] : kNaN;
+}
+
 Sample Sampler::measure(const Engine& engine, double tau) const {
   const std::size_t s = model_.species;
   Sample out;
@@ -93,6 +120,7 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
   if (engine.rotating()) measure_rotation(engine, out);
+  if (model_.vibrated) measure_heights(engine, out);
   out.counters = engine.counters();
   out.counters.energy_injected += engine.unbooked_ride_work();
   out.riding = engine.riders();
@@ -368,6 +396,9 @@ void transfer(Archive& a, Sample& s) {
   a.field(s.temperature_ratio);
   a.field(s.cooling_rate);
   a.field(s.enskog_cooling_rate);
+  a.field(s.mean_height);
+  a.field(s.height_spread);
+  a.field(s.height_ratio);
   transfer(a, s.counters);
   a.field(s.riding);
   a.field(s.plate_height);

@@ -37,6 +37,7 @@ class Sampler {
   void transfer_state(Archive& a);
   Sample measure(const Engine& engine, double tau) const;
   void measure_rotation(const Engine& engine, Sample& out) const;
+  void measure_heights(const Engine& engine, Sample& out) const;
   void update_vacf(const Engine& engine, double tau);
   void accumulate_profiles(const Engine& engine, double tau);
 

@@ -46,6 +46,18 @@ constexpr SpeciesSeries kSpeciesSeries[] = {
     {"mean_square_velocity", &Sample::mean_square_velocity,
      {u::kVelocitySquared, "per species: <v^2>_a / 3, the paper's mass-free temperature"}},
 };
+// Segregation series of a vibrated box, read back where present.
+constexpr SpeciesSeries kHeightSeries[] = {
+    {"mean_height", &Sample::mean_height,
+     {u::kLength, "vibrated box: per species, <z - z_b>_a, the mean height of its centres above the plate's "
+                  "surface (its centre-of-mass height); NaN for a species without particles"}},
+    {"height_spread", &Sample::height_spread,
+     {u::kLength, "vibrated box: per species, the standard deviation of z - z_b over its particles"}},
+};
+constexpr Quantity kHeightRatio{u::kNumber,
+                                "vibrated box: <z - z_b>_0 / <z - z_b>_1, the first two species' centre-of-mass "
+                                "heights' ratio; NaN with one species or a species without particles"};
+
 // Rough spheres' series that read_run reads back (the writer also writes
 // rotational_energy_total and rotational_temperature_ratio, derived from these).
 constexpr SpeciesSeries kRotationSeries[] = {
@@ -299,6 +311,16 @@ class RunWriter {
     for (const CounterSum& x : kCounterSums)
       scalar(x.name, x.what, [&](const Sample& s) { return s.counters.*x.member; });
     if (rotating()) write_rotation(obs, clock);
+    if (has_heights()) {
+      for (const SpeciesSeries& x : kHeightSeries) per_species(x);
+      scalar("height_ratio", kHeightRatio, [](const Sample& s) { return s.height_ratio; });
+    }
+  }
+
+  // A vibrated box's samples carry the species' heights.
+  bool has_heights() const {
+    return !r_.samples.empty() && std::all_of(r_.samples.begin(), r_.samples.end(),
+                                              [&](const Sample& s) { return s.mean_height.size() == S_; });
   }
 
   // Rough spheres: the rotational energy and temperature per species and
@@ -606,6 +628,9 @@ SeriesQuantity observable_quantity(std::string_view name) {
     if (name == x.name) return found(x.what);
   for (const SpeciesSeries& x : kRotationSeries)
     if (name == x.name) return found(x.what, true);
+  for (const SpeciesSeries& x : kHeightSeries)
+    if (name == x.name) return found(x.what, true);
+  if (name == "height_ratio") return found(kHeightRatio);
   if (name == "rotational_energy_total") return found(kRotationalEnergyTotal);
   if (name == "rotational_temperature_ratio") return found(kRotationalTemperatureRatio, true);
   if (name == "momentum") return found(kMomentum);
@@ -756,6 +781,14 @@ std::vector<Sample> read_samples(hid_t f, std::size_t S) {
     for (std::size_t i = 0; i < n; ++i) set(samples[i], s.value[i]);
   };
   for (const SampleValue& x : kSampleValues) scalar(x.name, [&](Sample& s, double v) { s.*x.member = v; });
+  if (exists(f, "/observables/height_ratio")) {  // a vibrated box's
+    for (const SpeciesSeries& x : kHeightSeries) {
+      const Series s = series(x.name);
+      check_rows(x.name, s.time.size(), s.width(), S);
+      for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
+    }
+    scalar("height_ratio", [&](Sample& s, double v) { s.height_ratio = v; });
+  }
   for (const CounterSum& x : kCounterSums) scalar(x.name, [&](Sample& s, double v) { s.counters.*x.member = v; });
   const Series m = series("momentum");
   check_rows("momentum", m.time.size(), m.width(), 3);

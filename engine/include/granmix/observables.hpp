@@ -57,6 +57,16 @@ struct Sample {
   // Boublik contact values), of the species that have particles, each at its
   // mean density in the box.
   double enskog_cooling_rate = 0.0;
+  // Segregation, vibrated box only (empty otherwise): per species, the mean
+  // height of the centres above the plate's surface, <z - z_b>_a (the
+  // species' centre-of-mass height), and its spread, the standard deviation
+  // of z - z_b over the species' particles (NaN for an empty species).
+  std::vector<double> mean_height;
+  std::vector<double> height_spread;
+  // <z - z_b>_0 / <z - z_b>_1, the ratio of the first two species'
+  // centre-of-mass heights (> 1: the first sits higher; Brazil-nut
+  // segregation when the first is the larger); NaN as temperature_ratio is.
+  double height_ratio = std::numeric_limits<double>::quiet_NaN();
   Counters counters;
   std::uint64_t riding = 0;             // grains riding the plate
   double plate_height = 0.0;
