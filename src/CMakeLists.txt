@@ -58,7 +58,17 @@ add_library(granmix_io
 )
 granmix_layer(granmix_io io)
 target_include_directories(granmix_io PUBLIC ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(granmix_io PUBLIC ${HDF5_DEFINITIONS} PRIVATE GRANMIX_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(granmix_io PUBLIC ${HDF5_DEFINITIONS})
+# io/version.hpp's text, from git at every build (cmake/version.cmake; a tree
+# without .git gets the project's version and "commit unknown").
+set(version_source ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(granmix_version_text
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${version_source}
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${version_source}
+  COMMENT "granmix version from git")
+target_sources(granmix_io PRIVATE ${version_source})
+add_dependencies(granmix_io granmix_version_text)
 target_link_libraries(granmix_io
   PUBLIC granmix_engine granmix_toml ${HDF5_C_LIBRARIES}
   PRIVATE granmix_warnings)
@@ -114,6 +124,8 @@ add_executable(granmix
   cmd_bench.cpp
   cmd_validate.cpp
   cmd_campaign.cpp
+  cmd_info.cpp
+  run_summary.cpp
 )
 target_link_libraries(granmix PRIVATE
   granmix_campaign granmix_validate granmix_cli granmix_io granmix_engine CLI11::CLI11 granmix_warnings)

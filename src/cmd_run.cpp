@@ -1,5 +1,5 @@
 // `granmix run`: load and check the config, simulate with a progress display,
-// write the HDF5 file atomically, print a one-screen summary.
+// write the HDF5 file atomically, print a one-screen summary (run_summary.cpp).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -19,6 +19,7 @@
 #include "io/config.hpp"
 #include "io/h5_writer.hpp"
 #include "render_common.hpp"
+#include "run_summary.hpp"
 
 namespace granmix::cli {
 namespace {
@@ -50,166 +51,6 @@ bool simulate(Simulation& sim, bool quiet, campaign::CheckpointWriter& checkpoin
   return done;
 }
 
-template <class Get>
-double mean_over_last_half(const std::vector<Sample>& samples, double time, Get get) {
-  double sum = 0.0;
-  int n = 0;
-  for (const Sample& s : samples) {
-    if (s.tau >= 0.5 * time) {
-      sum += get(s);
-      ++n;
-    }
-  }
-  return n ? sum / n : NAN;
-}
-
-// The energy line: E(tau_end)/E(0), what the plate put in and the
-// collisions took out, and the balance's residual (E translational plus,
-// for rough spheres, rotational, in the balance).
-void print_energy(const std::vector<Sample>& samples) {
-  const Sample& first = samples.front();
-  const Sample& last = samples.back();
-  const Sample* at_zero = &first;
-  for (const Sample& s : samples)
-    if (s.tau <= 0.0) at_zero = &s;
-  const double e0 = at_zero->total_kinetic_energy();
-  const double balance = (last.total_energy_of_motion() + last.potential_energy) -
-                         (first.total_energy_of_motion() + first.potential_energy) -
-                         (last.counters.energy_injected - first.counters.energy_injected) +
-                         (last.counters.energy_dissipated - first.counters.energy_dissipated);
-  if (e0 > 0.0) {
-    std::printf("  energy      E(tau_end)/E(0) = %.4f; injected %.4g, dissipated %.4g, balance residual %.2e\n",
-                last.total_kinetic_energy() / e0, last.counters.energy_injected, last.counters.energy_dissipated,
-                balance / e0);
-  } else {  // e.g. initial_temperature = 0
-    std::printf("  energy      E(0) = 0 (no motion at tau = 0); E(tau_end) = %.4g, injected %.4g, dissipated %.4g\n",
-                last.total_kinetic_energy(), last.counters.energy_injected, last.counters.energy_dissipated);
-  }
-}
-
-// Each species at the end, and T_A/T_B at the end and over the second half.
-void print_species(const Spec& spec, const std::vector<Sample>& samples) {
-  const Sample& last = samples.back();
-  const std::vector<std::size_t> counts = species_counts(spec.system);
-  for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
-    std::printf("  species %-3s m = %-5g N = %-8zu T(tau_end) = %.4g  <v^2>/3 = %.4g\n",
-                spec.system.species[a].name.c_str(), spec.system.species[a].mass, counts[a], last.temperature[a],
-                last.mean_square_velocity[a]);
-  }
-  if (spec.system.species.size() < 2) return;
-  const double mean = mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.temperature_ratio; });
-  if (std::isfinite(last.temperature_ratio) && std::isfinite(mean))
-    std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio, mean);
-  else
-    std::printf("  T_A/T_B     undefined (a species without particles, or at rest)\n");
-}
-
-// Rough spheres: E_rot/E_tr, and each species' T_rot / T at the end and over
-// the second half.
-void print_rotation(const Spec& spec, const std::vector<Sample>& samples) {
-  const Sample& last = samples.back();
-  if (last.rotational_temperature.empty()) return;
-  std::printf("  rotation    E_rot/E_tr = %.4g;", last.total_rotational_energy() / last.total_kinetic_energy());
-  for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
-    const double mean = mean_over_last_half(samples, spec.run.time, [a](const Sample& s) { return s.rotation_ratio(a); });
-    std::printf(" T_rot/T %s %.4f (end), %.4f (second half)", spec.system.species[a].name.c_str(), last.rotation_ratio(a),
-                mean);
-    if (a + 1 < spec.system.species.size()) std::printf(",");
-  }
-  std::printf("\n");
-}
-
-// A vibrated box: each species' mean height above the plate and its spread
-// at the end, and the ratio of the first two over the second half.
-void print_heights(const Spec& spec, const std::vector<Sample>& samples) {
-  const Sample& last = samples.back();
-  if (last.mean_height.size() != spec.system.species.size()) return;
-  std::printf("  heights     <z - z_b> (spread) at the end:");
-  for (std::size_t a = 0; a < spec.system.species.size(); ++a)
-    std::printf(" %s %.4g (%.3g)%s", spec.system.species[a].name.c_str(), last.mean_height[a], last.height_spread[a],
-                a + 1 < spec.system.species.size() ? "," : "");
-  if (spec.system.species.size() >= 2) {
-    const double mean = mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.height_ratio; });
-    std::printf("; %s/%s %.4f at the end, %.4f averaged over the second half", spec.system.species[0].name.c_str(),
-                spec.system.species[1].name.c_str(), last.height_ratio, mean);
-  }
-  std::printf("\n");
-}
-
-void print_profile(const HeightProfiles& p, int bins) {
-  if (p.samples > 0 && !std::isfinite(p.fit_lambda)) {
-    std::printf("  profile     no fit of T(z) (it needs 3 or more height bins with particles; profiles.bins = %d)\n",
-                bins);
-  } else if (p.samples > 0) {
-    const double lambda = p.fit_lambda;  // negative when T grows with height
-    std::printf("  profile     T(z) = %.4g exp(%c%.4g z), lambda = %.4g +- %.2g (%llu samples; error from %zu time blocks)\n",
-                p.fit_t0, lambda < 0.0 ? '+' : '-', std::abs(lambda), lambda, p.fit_lambda_stderr,
-                (unsigned long long)p.samples, p.fit_lambda_blocks);
-  }
-}
-
-// A(tau_w, tau_w + lag) per species at the sampled lags nearest to 1, 5 and
-// 20 (never 0, where A = 1), each labelled with its own value: with
-// sample_interval = 3 they are 3 and 6.
-void print_vacf(const VacfResult& v, double sample_interval) {
-  for (std::size_t w = 0; w < v.waiting_times.size(); ++w) {
-    std::printf("  VACF tw=%-5g", v.waiting_times[w]);
-    int shown = 0;
-    std::size_t previous = 0;
-    for (double lag : {1.0, 5.0, 20.0}) {
-      const auto k = static_cast<std::size_t>(std::max(1L, std::lround(lag / sample_interval)));
-      if (k >= v.lag.size() || k == previous) continue;
-      previous = k;
-      bool inside = false;  // NaN for every species: tau_w + lag lies beyond the run
-      for (std::size_t a = 0; a < v.species; ++a) inside = inside || std::isfinite(v.at(v.normalized, w, k, a));
-      if (!inside) continue;
-      std::printf("  A(+%g) =", v.lag[k]);
-      for (std::size_t a = 0; a < v.species; ++a) std::printf(" %.3f", v.at(v.normalized, w, k, a));
-      ++shown;
-    }
-    if (shown == 0) std::printf("  (no lag near 1, 5 or 20 left before the end of the run)");
-    std::printf("\n");
-  }
-}
-
-void print_summary(const Simulation& sim, const io::RunOutput& out, const std::string& path) {
-  const Spec& spec = sim.spec();
-  const Counters& c = out.counters;
-  const auto& samples = out.samples;
-  std::printf("granmix run: %zu particles, %zu species, %s box %.2f x %.2f x %.2f, n = %g\n", spec.system.particles,
-              spec.system.species.size(), spec.system.boundary == Boundary::vibrated ? "vibrated" : "periodic",
-              out.box[0], out.box[1], out.box[2], spec.system.number_density);
-  std::printf("  time        relaxation %g + inelastic %g, wall %.1f s, %.3g collisions/s\n", spec.run.relax_time,
-              spec.run.time, out.wall_seconds, out.collisions_per_second);
-  std::printf("  events      %llu (collisions %llu, cell crossings %llu, plate %llu, lid %llu, stale %llu)\n",
-              (unsigned long long)c.events, (unsigned long long)c.pair_collisions,
-              (unsigned long long)c.cell_crossings, (unsigned long long)c.plate_contacts,
-              (unsigned long long)c.lid_contacts, (unsigned long long)c.stale_events);
-  std::printf("  TC model    %llu collisions made elastic, %llu of them at the walls (tc = %g)\n",
-              (unsigned long long)c.tc_activations, (unsigned long long)c.tc_wall_activations, spec.system.tc);
-  if (samples.empty()) return;
-  // run.time need not be a multiple of sample_interval: then the last sample,
-  // which the lines below quote as tau_end, comes before the run's end (the
-  // counts on the events line are the end's).
-  const Sample& last = samples.back();
-  if (std::abs(last.tau - spec.run.time) > 1e-9 * std::max(1.0, spec.run.time))
-    std::printf("  samples     the last at tau = %g, before the end (run.time = %g, sample_interval = %g): it is the "
-                "tau_end below\n",
-                last.tau, spec.run.time, spec.run.sample_interval);
-  print_energy(samples);
-  print_species(spec, samples);
-  print_rotation(spec, samples);
-  std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
-              last.enskog_cooling_rate);
-  print_heights(spec, samples);
-  print_profile(out.profiles, spec.run.profile_bins);
-  print_vacf(out.vacf, spec.run.sample_interval);
-  std::printf("  output      %s\n", path.c_str());
-}
-
-}  // namespace
-
-namespace {
 // A fraction too small for N rounds to no particle: allowed (a single
 // particle of a binary config is the bouncing-ball problem), but said.
 void note_empty_species(const SystemSpec& sys) {
@@ -272,7 +113,7 @@ int run(const RunOptions& options) {
     io::write_run(options.output, out);
     std::error_code ec;
     if (std::filesystem::is_regular_file(checkpoint, ec)) std::filesystem::remove(checkpoint, ec);
-    print_summary(sim, out, options.output);
+    print_run_summary(out, options.output);
   } catch (const SpecError& e) {
     print_error(e.what());
     return kExitBadInput;

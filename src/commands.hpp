@@ -34,6 +34,13 @@ struct BenchOptions {
 };
 int bench(const BenchOptions& options);
 
+// `granmix info RUN.h5`: whether the file is complete, the run's summary, its config.
+struct InfoOptions {
+  std::string input;
+  bool no_config = false;
+};
+int info(const InfoOptions& options);
+
 // `granmix render`, `figures`, `export` (viewer/, only with GRANMIX_WITH_VIEWER).
 struct RenderOptions {
   std::string input;  // RUN.h5 or CONFIG.toml
@@ -79,6 +86,7 @@ void add_run_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
 void add_validate_command(CLI::App& app, int& exit_status);
 void add_campaign_command(CLI::App& app, int& exit_status);
+void add_info_command(CLI::App& app, int& exit_status);
 void add_render_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEWER
 void add_figures_command(CLI::App& app, int& exit_status);  // GRANMIX_WITH_VIEWER
 void add_export_command(CLI::App& app, int& exit_status);   // GRANMIX_WITH_VIEWER

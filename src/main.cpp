@@ -7,6 +7,14 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/version.hpp"
+
+// The programs granmix builds, for `granmix --help`.
+constexpr const char* kPrograms = R"(Programs:
+  granmix          this program: the commands above; `granmix COMMAND --help` for each
+  granmix-viewer   the live viewer: watch and steer a run while it simulates
+                   (`granmix-viewer [CONFIG.toml]`; built with GRANMIX_WITH_VIEWER)
+The files they write: docs/file-format.md. Every config key: README.md.)";
 
 int main(int argc, char** argv) {
   // Every file is closed by its writer or reader. A file whose write failed
@@ -15,11 +23,15 @@ int main(int argc, char** argv) {
   H5dont_atexit();
   CLI::App app{"granmix: event-driven MD of vibrated granular mixtures"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("granmix ") + granmix::io::version_text(),
+                       "Print granmix's version (and the git commit it was built from) and exit");
+  app.footer(kPrograms);
   int exit_status = granmix::cli::kExitOk;
   granmix::cli::add_run_command(app, exit_status);
   granmix::cli::add_bench_command(app, exit_status);
   granmix::cli::add_validate_command(app, exit_status);
   granmix::cli::add_campaign_command(app, exit_status);
+  granmix::cli::add_info_command(app, exit_status);
 #ifdef GRANMIX_WITH_VIEWER
   granmix::cli::add_render_command(app, exit_status);
   granmix::cli::add_figures_command(app, exit_status);

@@ -85,6 +85,12 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 
+# `granmix --version` (from git, or the fallback without .git) and `--help`.
+add_test(NAME cli_version_and_help COMMAND ${CMAKE_COMMAND}
+  -DGRANMIX=$<TARGET_FILE:granmix> -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/version_work
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.cmake)
+set_tests_properties(cli_version_and_help PROPERTIES LABELS fast)
+
 # `granmix bench --repeat`: the windows start from the same state.
 add_test(NAME cli_bench_repeats_the_same_work COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench.cmake)
@@ -109,7 +115,7 @@ target_compile_definitions(campaign_tests PRIVATE
 # fast: the plan, seeds, lock, writer and memory check; slow: whatever runs
 # campaigns or the granmix program
 granmix_discover_tests(campaign_tests PROPERTIES TIMEOUT 600 SLOW
-  Aggregate.* CampaignCheckpoint.* CampaignCommand.* CampaignResume.* CampaignRun.* RunCommand.*)
+  Aggregate.* CampaignCheckpoint.* CampaignCommand.* CampaignResume.* CampaignRun.* RunCommand.* InfoCommand.*)
 # The same campaign over 2 MPI ranks and over threads: the same ensemble.h5.
 find_program(GRANMIX_H5DIFF h5diff)
 if(GRANMIX_WITH_MPI AND MPIEXEC_EXECUTABLE AND GRANMIX_H5DIFF)

@@ -1191,5 +1191,64 @@ TEST(CampaignCheckpoint, KilledRunResumesFromItsCheckpoint) {
   expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
 }
 
+// ---- granmix info ----------------------------------------------------------------
+
+// The lines of `text` from the one starting with `first` to the one starting
+// with `last`, both included.
+std::string lines_between(const std::string& text, const std::string& first, const std::string& last) {
+  const std::size_t a = text.find(first);
+  if (a == std::string::npos) return "";
+  const std::size_t b = text.find(last, a);
+  if (b == std::string::npos) return "";
+  return text.substr(a, text.find('\n', b) - a);
+}
+
+// `granmix info` of a finished run prints the summary `granmix run` printed,
+// line for line, says the file is complete and gives the config it ran.
+TEST(InfoCommand, ReprintsTheRunsSummaryAndConfigAndSaysItIsComplete) {
+  const fs::path d = work_dir("info_complete");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
+  const std::string summary = lines_between(log, "granmix run:", "  output ");
+  ASSERT_FALSE(summary.empty()) << log;
+  ASSERT_EQ(wait_for(spawn({"info", (d / "out.h5").string()}, d / "info.log")), 0) << read_text(d / "info.log");
+  const std::string info = read_text(d / "info.log");
+  EXPECT_THAT(info, HasSubstr("  file        complete: the run finished"));
+  EXPECT_THAT(info, HasSubstr("file layout 2"));
+  EXPECT_EQ(lines_between(info, "granmix run:", "  output "), summary);
+  EXPECT_THAT(info, HasSubstr(io::read_config_text(d / "out.h5")));
+  ASSERT_EQ(wait_for(spawn({"info", (d / "out.h5").string(), "--no-config"}, d / "short.log")), 0);
+  EXPECT_THAT(read_text(d / "short.log"), Not(HasSubstr("[system]")));
+}
+
+// A file saved part way (the viewer's Write HDF5) is said to be incomplete,
+// with how far it got.
+TEST(InfoCommand, AFileSavedPartWayIsSaidToBeIncomplete) {
+  const fs::path d = work_dir("info_partial");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
+  io::RunOutput r = io::read_run(d / "out.h5");
+  r.completed = false;
+  r.samples.resize(r.samples.size() / 2);
+  io::write_run(d / "partial.h5", r);
+  ASSERT_EQ(wait_for(spawn({"info", (d / "partial.h5").string()}, d / "info.log")), 0) << read_text(d / "info.log");
+  EXPECT_THAT(read_text(d / "info.log"),
+              HasSubstr("incomplete: saved part way, at tau = " + shortest_text(r.samples.back().tau) +
+                        " of run.time = 20"));
+}
+
+// Not a run's file: exit status 2 and a message naming the file and why.
+TEST(InfoCommand, WhatIsNotARunsFileIsRefusedByName) {
+  const fs::path d = work_dir("info_bad");
+  EXPECT_EQ(wait_for(spawn({"info", (d / "missing.h5").string()}, d / "missing.log")), 2);
+  EXPECT_THAT(read_text(d / "missing.log"), HasSubstr("cannot read '" + (d / "missing.h5").string() + "': no such file"));
+  const fs::path toml = write_file(d / "c.toml", kTiny);
+  EXPECT_EQ(wait_for(spawn({"info", toml.string()}, d / "toml.log")), 2);
+  EXPECT_THAT(read_text(d / "toml.log"), HasSubstr("granmix: error: cannot read '" + toml.string() + "'"));
+  const fs::path ensemble = fs::path(GRANMIX_TEST_DATA_DIR) / "layout1" / "campaign" / "ensemble.h5";
+  EXPECT_EQ(wait_for(spawn({"info", ensemble.string()}, d / "ensemble.log")), 2);
+  EXPECT_THAT(read_text(d / "ensemble.log"), HasSubstr("it is a campaign's ensemble, not a run's file"));
+}
+
 }  // namespace
 }  // namespace granmix::campaign

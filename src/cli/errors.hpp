@@ -32,7 +32,7 @@ int check_input(const std::function<void()>& check);
 
 // Parses the command line, which runs the chosen subcommand's callback if the
 // app has subcommands. Returns the exit status when the program ends here:
-// help was asked for (0), an option is bad (printed with "run '<program>
+// help or the version was asked for (0), an option is bad (printed with "run '<program>
 // --help' for usage", kExitBadInput), or a failure no command foresaw
 // ("out of memory", "unexpected failure: ...", kExitFailure). nullopt: go on.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);

@@ -3,6 +3,7 @@
 #include "io/ensemble_writer.hpp"
 
 #include "io/h5_support.hpp"
+#include "io/version.hpp"
 #include "io/h5_writer.hpp"
 #include "io/quantities.hpp"
 #include "io/units.hpp"
@@ -275,7 +276,7 @@ void write_ensemble(const fs::path& out, const EnsembleOutput& e) {
     }
     Handle g = group_create(file, "/granmix");
     write_attr_string(g, "kind", "ensemble");
-    write_attr_string(g, "version", GRANMIX_VERSION);
+    write_attr_string(g, "version", io::version_text());
     write_attr<std::uint64_t>(g, "replicas", e.replicas);
     write_attr<std::uint64_t>(g, "points", P);
     write_attr<std::int32_t>(g, "completed", 1);

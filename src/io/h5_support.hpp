@@ -20,11 +20,8 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/version.hpp"
 
-// Normally set by the build (src/CMakeLists.txt).
-#ifndef GRANMIX_VERSION
-#define GRANMIX_VERSION "0.1.0"
-#endif
 
 namespace granmix::io::h5 {
 
@@ -384,7 +381,7 @@ inline void write_h5md(hid_t file, const std::vector<std::pair<std::string, std:
   write_attr_array<std::int32_t>(h5md, "version", {1, 1});
   Handle creator = group_create(h5md, "creator");
   write_attr_string(creator, "name", "granmix");
-  write_attr_string(creator, "version", GRANMIX_VERSION);
+  write_attr_string(creator, "version", version_text());
   Handle author = group_create(h5md, "author");
   const char* user = std::getenv("USER");
   write_attr_string(author, "name", user && *user ? user : "unknown");

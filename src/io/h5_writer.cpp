@@ -16,6 +16,7 @@
 #include "granmix/parameters.hpp"
 #include "io/config.hpp"
 #include "io/h5_support.hpp"
+#include "io/version.hpp"
 #include "io/quantities.hpp"
 #include "io/units.hpp"
 
@@ -531,7 +532,7 @@ class RunWriter {
   void write_granmix() {
     const SystemSpec& sys = r_.spec.system;
     Handle g = group_create(file_, "/granmix");
-    write_attr_string(g, "version", GRANMIX_VERSION);
+    write_attr_string(g, "version", io::version_text());
     write_attr<std::int32_t>(g, "layout", kRunFileLayout);
     write_attr_string(g, "boundary", sys.boundary == Boundary::vibrated ? "vibrated" : "periodic");
     write_attr_array<double>(g, "box", {r_.box[0], r_.box[1], r_.box[2]});
@@ -899,7 +900,19 @@ Spec spec_of_run_config(const std::string& config_text, const fs::path& file) {
 
 Spec read_run_spec(const fs::path& file) { return spec_of_run_config(read_config_text(file), file); }
 
-RunOutput read_run(const fs::path& file) {
+FileOrigin read_file_origin(const fs::path& file) {
+  Scope scope("cannot read '" + file.string() + "': ");
+  Handle f = open_for_reading(file);
+  if (exists(f, "/ensemble") && exists(f, "/points"))
+    fail("it is a campaign's ensemble, not a run's file (granmix figures draws it; its replicas' run files are "
+         "in the campaign's runs/ folder)");
+  if (!exists(f, "/granmix") || !exists(f, "/observables"))
+    fail("it is not a granmix run's file (no /granmix or /observables)");
+  Handle g = group_open(f, "/granmix");
+  return {read_attr_string(g, "version"), file_layout(f)};
+}
+
+RunOutput read_run(const fs::path& file, Snapshots snapshots) {
   RunOutput r;
   r.config_text = read_config_text(file);
   r.spec = spec_of_run_config(r.config_text, file);
@@ -910,7 +923,7 @@ RunOutput read_run(const fs::path& file) {
   r.samples = read_samples(f, r.spec.system.species.size());
   read_run_attributes(f, r);
   r.parameter_log = read_parameter_log(f);
-  r.snapshots = read_snapshots(f);
+  if (snapshots == Snapshots::read) r.snapshots = read_snapshots(f);
   return r;
 }
 

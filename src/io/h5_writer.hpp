@@ -113,6 +113,18 @@ bool is_complete(const std::filesystem::path& file);
 Spec read_run_spec(const std::filesystem::path& file);
 Spec spec_of_run_config(const std::string& config_text, const std::filesystem::path& file);
 // Everything write_run wrote; the spec is re-read from the config text.
-RunOutput read_run(const std::filesystem::path& file);
+// Whether read_run reads the particle snapshots too (every frame: the
+// largest part of a file).
+enum class Snapshots { read, skip };
+RunOutput read_run(const std::filesystem::path& file, Snapshots snapshots = Snapshots::read);
+
+// What wrote a run's file: /granmix attributes version and layout (1 for a
+// file written before the attribute). Throws OutputError for another file
+// (an ensemble, any other HDF5 file), naming what it is.
+struct FileOrigin {
+  std::string version;
+  int layout = 1;
+};
+FileOrigin read_file_origin(const std::filesystem::path& file);
 
 }  // namespace granmix::io
