@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cli_checks.hpp"
@@ -264,7 +265,7 @@ void throw_if_interrupted() {
 void export_vtp(const SnapshotFile& file, const ExportOptions& o, const std::string& stem) {
   const Spec& spec = file.spec();
   const fs::path dir = o.out_dir, walls_dir = dir / "walls";
-  io::make_output_dir(walls_dir);
+  const io::OutputDir walls_folder(walls_dir);  // removed again if nothing is written
   const std::string head =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       "  <Collection>\n";
@@ -369,9 +370,10 @@ int check_export_options(const ExportOptions& o) {
 int export_snapshots(const ExportOptions& o) {
   if (const int status = check_export_options(o); status != kExitOk) return status;
   std::unique_ptr<SnapshotFile> file;
+  std::optional<io::OutputDir> out_dir;  // removed again if the export fails before writing
   const auto open_input = [&] {
     file = std::make_unique<SnapshotFile>(o.input);
-    io::make_output_dir(o.out_dir);
+    out_dir.emplace(o.out_dir);
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
   stop_on_interrupt();

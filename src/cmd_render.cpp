@@ -289,6 +289,7 @@ int render(const RenderOptions& o) {
   Spec spec;
   std::vector<double> frame_times;  // the tau of every frame drawn
   std::vector<std::size_t> file_frames;
+  std::optional<io::OutputDir> out_dir;  // removed again if the render fails before its first frame
   const auto open_input = [&] {
     if (from_config) {
       // The VACF is not drawn: no waiting times (so that a shortened
@@ -319,8 +320,8 @@ int render(const RenderOptions& o) {
         frame_times.push_back(file->times()[k]);
       }
     }
-    io::make_output_dir(o.out_dir);
     if (!o.mp4.empty()) io::check_output_writable(o.mp4);  // before the frames, not after
+    out_dir.emplace(o.out_dir);
   };
   if (const int status = check_input(open_input); status != kExitOk) return status;
 

@@ -212,6 +212,15 @@ run_case(NAME density_infinite EXPECT "system.number_density must be a finite po
 run_case(NAME unwritable_output EXPECT "nonexistent_dir"
          ARGS "${ASSETS}/paper.toml" -o "nonexistent_dir/x.h5")
 
+# An empty config (0 bytes, or blank space only) is refused, not run as the
+# built-in defaults without a word.
+bad_config(empty_config "" "is empty (0 bytes)" "a line [system] alone to run the built-in defaults")
+bad_config(blank_config "  \n\n" "is empty (blank space only)")
+
+# An output in the kernel's /proc: named as such, not "No such file or directory".
+run_case(NAME output_in_proc EXPECT "directory '/proc' is in the kernel's proc file system"
+         ARGS "${ASSETS}/quick.toml" -o /proc/o.h5)
+
 # The output named as the config itself: refused, the config left as it was.
 file(WRITE "${WORK}/self.toml" "[system]\nparticles = 100\n")
 run_case(NAME output_is_the_config EXPECT "it is the config file itself"

@@ -262,6 +262,34 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   H5Fclose(f);
 }
 
+// A file that cannot be read says why: empty, an HDF5 file cut short (with
+// HDF5's own account), or not HDF5 at all.
+TEST_F(H5WriterTest, AnUnreadableFileIsNamedEmptyTruncatedOrNotHdf5) {
+  const fs::path whole = dir_ / "whole.h5";
+  write_run(whole, synthetic_run());
+  auto message = [](const fs::path& file) {
+    try {
+      read_run(file);
+    } catch (const OutputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read without error");
+  };
+  const fs::path cut = dir_ / "cut.h5", empty = dir_ / "empty.h5", text = dir_ / "text.h5";
+  {
+    std::ifstream in(whole, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 4000u);
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    std::ofstream(empty, std::ios::binary) << "";
+    std::ofstream(text, std::ios::binary) << "[system]\nparticles = 10\n";
+  }
+  EXPECT_THAT(message(cut), HasSubstr("'" + cut.string() + "': an HDF5 file that is truncated or damaged ("));
+  EXPECT_THAT(message(cut), HasSubstr("HDF5 says: truncated file"));
+  EXPECT_THAT(message(empty), HasSubstr("'" + empty.string() + "': it is empty (0 bytes)"));
+  EXPECT_THAT(message(text), HasSubstr("'" + text.string() + "': not an HDF5 file (it does not start with HDF5's signature)"));
+}
+
 TEST_F(H5WriterTest, RoundTrip) {
   const fs::path out = dir_ / "run.h5";
   const RunOutput a = synthetic_run();

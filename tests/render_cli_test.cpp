@@ -311,7 +311,7 @@ TEST(RenderCommand, BadInputIsExitStatus2) {
   r = granmix("render '" + tiny_run(0.9).string() + "' --out mp4_dir_missing --mp4 /nonexistent/m.mp4");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("/nonexistent"), std::string::npos) << r.output;
-  EXPECT_EQ(count_files(work() / "mp4_dir_missing", ".png"), 0u) << "refused before drawing";
+  EXPECT_FALSE(fs::exists(work() / "mp4_dir_missing")) << "refused before drawing, and no folder made";
   r = granmix("render '" + tiny_run(0.9).string() + "' --out x --every -1");  // once wrapped to 2^64 - 1
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
@@ -1045,6 +1045,37 @@ TEST(OlderLayout, RenderExportAndFiguresReadItsFiles) {
   r = granmix("figures '" + (data / "campaign" / "ensemble.h5").string() + "' --out layout1_ensemble --format png --dpi 60");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(work() / "layout1_ensemble" / "fig5_temperature_ratio.png"));
+}
+
+// A render whose --mp4 cannot be written, and an export of a file missing a
+// dataset, fail by name and leave no output folder behind (not even nested
+// ones they created); a folder that was there before is kept.
+TEST(RenderCommand, FailedRenderAndExportLeaveNoFolderTheyCreated) {
+  const std::string run = tiny_run(0.9).string();
+  Result r = granmix("render '" + run + "' --out no_mp4/frames --size 64x64 --mp4 /nonexistent/x.mp4 -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot write output '/nonexistent/x.mp4': directory '/nonexistent' does not exist"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(work() / "no_mp4")) << "the render left its folder";
+
+  const fs::path no_velocity = work() / "no_velocity_export.h5";
+  fs::copy_file(run, no_velocity, fs::copy_options::overwrite_existing);
+  {
+    const hid_t file = H5Fopen(no_velocity.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    EXPECT_GE(H5Ldelete(file, "/particles/all/velocity/value", H5P_DEFAULT), 0);
+    H5Fclose(file);
+  }
+  for (const char* format : {"xyz", "vtp"}) {
+    r = granmix("export '" + no_velocity.string() + "' --format " + format + " --out no_export/" + format + " -q");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("no dataset /particles/all/velocity/value"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(work() / "no_export")) << format << ": the export left its folder";
+  }
+  fs::create_directories(work() / "kept");
+  r = granmix("export '" + no_velocity.string() + "' --out kept -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(fs::is_directory(work() / "kept")) << "a folder that was there before is not removed";
 }
 
 TEST(ExportCommand, BadInput) {

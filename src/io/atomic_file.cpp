@@ -2,6 +2,8 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <linux/magic.h>
+#include <sys/vfs.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -70,6 +72,21 @@ void check_output_path(const fs::path& out) {
     throw OutputError(head + "it exists and is not a regular file");
 }
 
+namespace {
+// Why directory `dir` refused a new file (errno `err`). The kernel's virtual
+// file systems answer ENOENT although the directory exists, which strerror
+// alone would tell as "No such file or directory".
+std::string refusal(const fs::path& dir, int err) {
+  struct statfs info {};
+  if (::statfs(dir.c_str(), &info) == 0) {
+    if (info.f_type == PROC_SUPER_MAGIC) return "is in the kernel's proc file system, which holds no ordinary files";
+    if (info.f_type == SYSFS_MAGIC) return "is in the kernel's sysfs file system, which holds no ordinary files";
+  }
+  if (err == ENOENT) return "exists but does not accept new files (No such file or directory)";
+  return std::string("is not writable (") + std::strerror(err) + ")";
+}
+}  // namespace
+
 void check_output_writable(const fs::path& out) {
   check_output_path(out);
   const std::string head = "cannot write output " + quoted(out) + ": ";
@@ -81,9 +98,7 @@ void check_output_writable(const fs::path& out) {
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) {
     const int err = errno;
-    if (err != EEXIST)
-      throw OutputError(head + "directory " + quoted(dir) + " is not writable (" +
-                        std::strerror(err) + ")");
+    if (err != EEXIST) throw OutputError(head + "directory " + quoted(dir) + " " + refusal(dir, err));
   } else {
     ::close(fd);
     ::unlink(probe.c_str());
@@ -95,6 +110,23 @@ void make_output_dir(const fs::path& dir) {
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw OutputError("cannot create the output directory " + quoted(dir) + (ec ? ": " + ec.message() : std::string()));
+}
+
+OutputDir::OutputDir(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "out/" names out
+  for (; !ec && !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  make_output_dir(dir);
+}
+
+OutputDir::~OutputDir() {
+  std::error_code ec;
+  for (const fs::path& p : created_)
+    if (!fs::is_empty(p, ec) || ec || !fs::remove(p, ec)) break;  // kept: something was written there
 }
 
 AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {

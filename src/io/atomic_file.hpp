@@ -34,6 +34,21 @@ void check_output_path(const std::filesystem::path& out);
 // Creates `dir` (and parents). Throws OutputError naming it.
 void make_output_dir(const std::filesystem::path& dir);
 
+// An output directory made for one command (render's frames, export's
+// files): created with its parents like make_output_dir; when it goes out of
+// scope, the directories it created are removed again if they are still
+// empty, so a command that fails before writing leaves no folder behind.
+class OutputDir {
+ public:
+  explicit OutputDir(const std::filesystem::path& dir);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+ private:
+  std::vector<std::filesystem::path> created_;  // the deepest first
+};
+
 // A whole file (a config, an index, a checkpoint's bytes), written through an
 // AtomicFile after check_output_writable(out). Throws OutputError naming `out`
 // when it cannot be written in full.

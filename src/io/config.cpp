@@ -546,6 +546,12 @@ Config load_config(const std::filesystem::path& file, const std::vector<std::str
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxConfigBytes)
     throw ConfigError({"cannot read config '" + name + "': larger than 1 MB, so not a config file"});
+  // An empty file is more often a failed write or a wrong name than a wish
+  // for the built-in defaults, which a line `[system]` alone still asks for.
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ConfigError({"config '" + name + "' is empty (" + (text.empty() ? "0 bytes" : "blank space only") +
+                       "): give the keys to change (assets/quick.toml is an example), or a line [system] alone "
+                       "to run the built-in defaults"});
   return load_config_string(text, overrides, name);
 }
 

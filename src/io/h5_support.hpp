@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <string>
 #include <string_view>
@@ -395,6 +396,33 @@ inline void write_h5md(hid_t file, const std::vector<std::pair<std::string, std:
 // ---------------------------------------------------------------------------
 // Reading.
 
+// Whether `file` holds HDF5's signature where the format puts it: at byte 0,
+// or at 512, 1024, 2048, ... after a user block.
+inline bool has_hdf5_signature(const std::filesystem::path& file, std::uintmax_t size) {
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::ifstream in(file, std::ios::binary);
+  for (std::uintmax_t at = 0; in && at + 8 <= size; at = at ? 2 * at : 512) {
+    char head[8] = {};
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(head, 8)) return false;
+    if (std::equal(head, head + 8, kSignature)) return true;
+  }
+  return false;
+}
+
+// Why HDF5 could not open `file` (`hdf5`: its innermost message): empty, an
+// HDF5 file cut short or damaged (a copy that stopped part way), or not HDF5.
+inline std::string why_not_hdf5(const std::filesystem::path& file, const std::string& hdf5) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return "cannot open it (" + ec.message() + ")";
+  if (size == 0) return "it is empty (0 bytes)";
+  if (has_hdf5_signature(file, size))
+    return "an HDF5 file that is truncated or damaged (" + std::to_string(size) +
+           " bytes; a copy cut short?): HDF5 says: " + hdf5;
+  return "not an HDF5 file (it does not start with HDF5's signature)";
+}
+
 inline Handle open_for_reading(const std::filesystem::path& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) {
@@ -408,8 +436,10 @@ inline Handle open_for_reading(const std::filesystem::path& file) {
     throw OutputError("cannot read '" + file.string() + "': no such file");
   const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) {
-    h5_error_text();
-    throw OutputError("cannot read '" + file.string() + "': not an HDF5 file");
+    std::string deepest;  // e.g. "truncated file: eof = ..., stored_eof = ..."
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &deepest);
+    H5Eclear2(H5E_DEFAULT);
+    throw OutputError("cannot read '" + file.string() + "': " + why_not_hdf5(file, deepest));
   }
   return {id, H5Fclose};
 }
