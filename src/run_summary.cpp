@@ -49,21 +49,42 @@ void print_energy(const std::vector<Sample>& samples) {
   }
 }
 
-// Each species at the end, and T_A/T_B at the end and over the second half.
+// The label of the summary's ratio of the first two species' temperatures,
+// in their own names: "T_big/T_small".
+std::string temperature_ratio_label(const Spec& spec) {
+  const auto& sp = spec.system.species;
+  return "T_" + sp[0].name + "/T_" + sp[1].name;
+}
+
+// The summary's label column: 12 characters, or the label and a space when
+// it is longer (a ratio of long species names).
+std::string label(const std::string& text) {
+  return text.size() < 12 ? text + std::string(12 - text.size(), ' ') : text + " ";
+}
+
+// Each species at the end, in columns as wide as the longest name, and the
+// temperature ratio of the first two at the end and over the second half.
 void print_species(const Spec& spec, const std::vector<Sample>& samples) {
   const Sample& last = samples.back();
+  const auto& sp = spec.system.species;
   const std::vector<std::size_t> counts = species_counts(spec.system);
-  for (std::size_t a = 0; a < spec.system.species.size(); ++a) {
-    std::printf("  species %-3s m = %-5g N = %-8zu T(tau_end) = %.4g  <v^2>/3 = %.4g\n",
-                spec.system.species[a].name.c_str(), spec.system.species[a].mass, counts[a], last.temperature[a],
-                last.mean_square_velocity[a]);
+  std::size_t name_width = 3, mass_width = 5;
+  for (const SpeciesSpec& s : sp) {
+    name_width = std::max(name_width, s.name.size());
+    mass_width = std::max(mass_width, num(s.mass, "%g").size());
   }
-  if (spec.system.species.size() < 2) return;
+  const int nw = static_cast<int>(name_width), mw = static_cast<int>(mass_width);
+  for (std::size_t a = 0; a < sp.size(); ++a) {
+    std::printf("  species %-*s m = %-*s N = %-8zu T(tau_end) = %-10.4g <v^2>/3 = %.4g\n", nw, sp[a].name.c_str(), mw,
+                num(sp[a].mass, "%g").c_str(), counts[a], last.temperature[a], last.mean_square_velocity[a]);
+  }
+  if (sp.size() < 2) return;
+  const std::string ratio = "  " + label(temperature_ratio_label(spec));
   const double mean = mean_over_last_half(samples, spec.run.time, [](const Sample& s) { return s.temperature_ratio; });
   if (std::isfinite(last.temperature_ratio) && std::isfinite(mean))
-    std::printf("  T_A/T_B     %.4f at the end, %.4f averaged over the second half\n", last.temperature_ratio, mean);
+    std::printf("%s%.4f at the end, %.4f averaged over the second half\n", ratio.c_str(), last.temperature_ratio, mean);
   else
-    std::printf("  T_A/T_B     undefined (a species without particles, or at rest)\n");
+    std::printf("%sundefined (a species without particles, or at rest)\n", ratio.c_str());
 }
 
 // Rough spheres: E_rot/E_tr, and each species' T_rot / T at the end and over
@@ -96,6 +117,49 @@ void print_heights(const Spec& spec, const std::vector<Sample>& samples) {
                 spec.system.species[1].name.c_str(), last.height_ratio, mean);
   }
   std::printf("\n");
+}
+
+// Why the Enskog cooling rate, that of a homogeneous gas at the box's mean
+// density, does not describe this run; "" when it does. The criterion
+// (docs/model.md): the density varies by more than about 20 % over the box, either
+// by the barometric law, m_a g L_z / T_a > 0.2 for some species at the last
+// sample, or, measured, the densest height bin of the profiles holding more
+// than 1.2 times the box's mean density.
+std::string enskog_caveat(const io::RunOutput& out, const Sample& last) {
+  const Spec& spec = out.spec;
+  if (spec.system.boundary != Boundary::vibrated) return "";
+  const double g = spec.system.gravity, height = out.box[2];
+  for (std::size_t a = 0; a < spec.system.species.size() && g > 0.0; ++a) {
+    const double T = last.temperature[a], m = spec.system.species[a].mass;
+    if (T > 0.0 && m * g * height / T > 0.2)
+      return "under gravity the density falls with height (m g L_z / T = " + num(m * g * height / T, "%.3g") +
+             " for species " + spec.system.species[a].name + ", over 0.2)";
+  }
+  const HeightProfiles& p = out.profiles;
+  const std::size_t S = spec.system.species.size(), B = p.z.size();
+  if (p.samples == 0 || B == 0 || S == 0 || p.density.size() != B * S) return "";
+  double densest = 0.0;
+  for (std::size_t b = 0; b < B; ++b) {
+    double n = 0.0;
+    for (std::size_t a = 0; a < S; ++a) n += p.density[b * S + a];
+    densest = std::max(densest, n);
+  }
+  const double mean = spec.system.number_density;
+  if (mean > 0.0 && densest > 1.2 * mean)
+    return "the height profile's densest bin holds " + num(densest / mean, "%.3g") +
+           " times the mean density (over 1.2)";
+  return "";
+}
+
+// The measured cooling rate beside Enskog's, with the reason when Enskog's
+// does not apply to the run.
+void print_cooling(const io::RunOutput& out, const Sample& last) {
+  std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
+              last.enskog_cooling_rate);
+  const std::string caveat = enskog_caveat(out, last);
+  if (!caveat.empty())
+    std::printf("              Enskog's zeta is that of a homogeneous gas at the mean density and does not apply: "
+                "%s\n", caveat.c_str());
 }
 
 void print_profile(const HeightProfiles& p, int bins) {
@@ -163,13 +227,11 @@ void print_run_summary(const io::RunOutput& out, const std::string& path) {
   print_energy(samples);
   print_species(spec, samples);
   print_rotation(spec, samples);
-  std::printf("  cooling     measured zeta = %.4g, Enskog zeta = %.4g (last sample)\n", last.cooling_rate,
-              last.enskog_cooling_rate);
+  print_cooling(out, last);
   print_heights(spec, samples);
   print_profile(out.profiles, spec.run.profile_bins);
   print_vacf(out.vacf, spec.run.sample_interval);
   std::printf("  output      %s\n", path.c_str());
 }
-
 
 }  // namespace granmix::cli

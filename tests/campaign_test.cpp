@@ -1191,6 +1191,42 @@ TEST(CampaignCheckpoint, KilledRunResumesFromItsCheckpoint) {
   expect_same_ensemble(d / "reference" / "ensemble.h5", d / "resumed" / "ensemble.h5");
 }
 
+// The summary names species by their own names, in columns as wide as the
+// longest, and labels the temperature ratio with them.
+TEST(RunCommand, TheSummaryAlignsLongSpeciesNamesAndLabelsTheRatioWithThem) {
+  const fs::path d = work_dir("run_long_names");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "species[0].name=\"big_grain_of_sand\"", "--set", "species[1].name=\"s\""},
+                     log),
+            0)
+      << log;
+  const std::size_t big = log.find("  species big_grain_of_sand m = "), small = log.find("  species s ");
+  ASSERT_NE(big, std::string::npos) << log;
+  ASSERT_NE(small, std::string::npos) << log;
+  auto column = [&](std::size_t line, const std::string& field) { return log.find(field, line) - line; };
+  EXPECT_EQ(column(big, " m = "), column(small, " m = ")) << log;
+  EXPECT_EQ(column(big, " N = "), column(small, " N = ")) << log;
+  EXPECT_EQ(column(big, " T(tau_end) = "), column(small, " T(tau_end) = ")) << log;
+  EXPECT_EQ(column(big, " <v^2>/3 = "), column(small, " <v^2>/3 = ")) << log;
+  EXPECT_THAT(log, HasSubstr("  T_big_grain_of_sand/T_s "));
+  EXPECT_THAT(log, Not(HasSubstr("T_A/T_B")));
+}
+
+// Under gravity strong enough to stratify the gas (m g L_z / T well above
+// 0.2), the summary says the Enskog cooling rate does not apply and why; a
+// homogeneous periodic gas gets no such caveat.
+TEST(RunCommand, UnderGravityTheSummarySaysTheEnskogRateDoesNotApply) {
+  const fs::path d = work_dir("run_gravity_caveat");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "system.gravity=0.5"}, log), 0) << log;
+  EXPECT_THAT(log, HasSubstr("Enskog's zeta is that of a homogeneous gas at the mean density and does not apply: "
+                             "under gravity the density falls with height (m g L_z / T = "));
+  ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "system.boundary=\"periodic\"", "--set", "vacf.waiting_times=[2]"}, log), 0)
+      << log;
+  EXPECT_THAT(log, HasSubstr("  cooling     measured zeta = "));
+  EXPECT_THAT(log, Not(HasSubstr("does not apply")));
+}
+
 // ---- granmix info ----------------------------------------------------------------
 
 // The lines of `text` from the one starting with `first` to the one starting
