@@ -1,6 +1,7 @@
 // `granmix export`: a run's particle snapshots for ParaView (VTK XML
 // PolyData, one .vtp per snapshot, and a .pvd time series) or for OVITO
-// (extended XYZ, every frame in one .xyz file).
+// (extended XYZ, every frame in one .xyz file), or as a LAMMPS dump (every
+// frame in one .lammpstrj file).
 #include <CLI/CLI.hpp>
 
 #include <vtkCellArray.h>
@@ -19,6 +20,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdio>
 #include <fstream>
@@ -310,11 +312,11 @@ void export_vtp(const SnapshotFile& file, const ExportOptions& o, const std::str
   note_leftovers("export", walls_dir, leftover_files(walls_dir, stem + "_", 5, {".vtp"}, names));
 }
 
-// One extended-XYZ file of every frame, DIR/RUN.xyz, for OVITO.
-void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::string& stem) {
-  const fs::path out = fs::path(o.out_dir) / (stem + ".xyz");
-  const auto& sp = file.spec().system.species;
-  const std::vector<std::string> tokens = xyz_tokens(sp);
+// One text file of the frames (every o.every-th), written through an
+// AtomicFile: `write_frame(f, k, s)` prints frame k. Returns the frames written.
+template <class WriteFrame>
+std::size_t write_frames_text(const SnapshotFile& file, const ExportOptions& o, const fs::path& out,
+                              WriteFrame write_frame) {
   std::size_t frames = 0;
   io::AtomicFile af(out);
   {
@@ -325,7 +327,21 @@ void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::str
     std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
     for (std::size_t k = 0; k < file.frames(); k += o.every) {
       throw_if_interrupted();
-      const Snapshot s = file.read(k);
+      write_frame(f, k, file.read(k));
+      ++frames;
+    }
+    if (std::fflush(f) != 0 || std::ferror(f)) throw io::OutputError("cannot write '" + out.string() + "'");
+  }
+  af.commit();
+  return frames;
+}
+
+// One extended-XYZ file of every frame, DIR/RUN.xyz, for OVITO.
+void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::string& stem) {
+  const fs::path out = fs::path(o.out_dir) / (stem + ".xyz");
+  const auto& sp = file.spec().system.species;
+  const std::vector<std::string> tokens = xyz_tokens(sp);
+  const std::size_t frames = write_frames_text(file, o, out, [&](std::FILE* f, std::size_t, const Snapshot& s) {
       std::fprintf(f, "%zu\n%s\n", s.species.size(), xyz_header(s, file.periodic()).c_str());
       for (std::size_t i = 0; i < s.species.size(); ++i) {
         const SpeciesSpec& a = sp[s.species[i]];  // SnapshotFile::read checked the index
@@ -337,11 +353,7 @@ void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::str
                        s.angular_velocity[3 * i + 2]);
         std::fputc('\n', f);
       }
-      ++frames;
-    }
-    if (std::fflush(f) != 0 || std::ferror(f)) throw io::OutputError("cannot write '" + out.string() + "'");
-  }
-  af.commit();
+  });
   if (o.quiet) return;
   std::printf("granmix export: %zu frames of %s particles to %s (extended XYZ, for OVITO)\n", frames,
               grouped(file.particles()).c_str(), out.string().c_str());
@@ -352,10 +364,48 @@ void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::str
                    sp[a].name.c_str(), tokens[a].c_str());
 }
 
+// One LAMMPS text dump of every frame, DIR/RUN.lammpstrj, in the layout of
+// LAMMPS's `dump custom` with `dump_modify time yes` (docs.lammps.org/dump.html),
+// which OVITO and many scripts read: per frame the lines ITEM: TIME (tau),
+// ITEM: TIMESTEP (the file's step: events run so far), ITEM: NUMBER OF
+// ATOMS, ITEM: BOX BOUNDS with a two-letter flag per axis (pp periodic, ff
+// fixed walls) and its lo and hi, then ITEM: ATOMS naming the columns, one
+// line per particle (with omegax omegay omegaz for rough spheres). LAMMPS
+// counts ids and types from 1: id = index + 1, type = species + 1.
+void export_lammps(const SnapshotFile& file, const ExportOptions& o, const std::string& stem) {
+  const fs::path out = fs::path(o.out_dir) / (stem + ".lammpstrj");
+  const auto& sp = file.spec().system.species;
+  const std::array<bool, 3> periodic = file.periodic();
+  const std::size_t frames = write_frames_text(file, o, out, [&](std::FILE* f, std::size_t k, const Snapshot& s) {
+      // along a walled z the plate may sit below 0, and the particles on it
+      const double zlo = periodic[2] ? 0.0 : std::min(0.0, s.plate_height);
+      std::fprintf(f, "ITEM: TIME\n%.17g\nITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\n", s.tau,
+                   static_cast<long long>(file.steps()[k]), s.species.size());
+      std::fprintf(f, "ITEM: BOX BOUNDS %s %s %s\n0 %.17g\n0 %.17g\n%.17g %.17g\n", periodic[0] ? "pp" : "ff",
+                   periodic[1] ? "pp" : "ff", periodic[2] ? "pp" : "ff", s.box[0], s.box[1], zlo, s.box[2]);
+      const bool spinning = !s.angular_velocity.empty();  // rough spheres
+      std::fprintf(f, "ITEM: ATOMS id type mass diameter x y z vx vy vz%s\n", spinning ? " omegax omegay omegaz" : "");
+      for (std::size_t i = 0; i < s.species.size(); ++i) {
+        const SpeciesSpec& a = sp[s.species[i]];  // SnapshotFile::read checked the index
+        std::fprintf(f, "%zu %d %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g", i + 1, s.species[i] + 1, a.mass,
+                     a.diameter, s.position[3 * i], s.position[3 * i + 1], s.position[3 * i + 2], s.velocity[3 * i],
+                     s.velocity[3 * i + 1], s.velocity[3 * i + 2]);
+        if (spinning)
+          std::fprintf(f, " %.10g %.10g %.10g", s.angular_velocity[3 * i], s.angular_velocity[3 * i + 1],
+                       s.angular_velocity[3 * i + 2]);
+        std::fputc('\n', f);
+      }
+  });
+  if (o.quiet) return;
+  std::printf("granmix export: %zu frames of %s particles to %s (LAMMPS dump)\n", frames,
+              grouped(file.particles()).c_str(), out.string().c_str());
+  for (std::size_t a = 0; a < sp.size(); ++a) std::printf("  type %zu = species %s\n", a + 1, sp[a].name.c_str());
+}
+
 // kExitOk, or the status of a bad option (printed).
 int check_export_options(const ExportOptions& o) {
-  if (o.format != "vtp" && o.format != "xyz") {
-    print_error("--format must be vtp (ParaView) or xyz (OVITO), got '" + o.format + "'");
+  if (o.format != "vtp" && o.format != "xyz" && o.format != "lammps") {
+    print_error("--format must be vtp (ParaView), xyz (OVITO) or lammps (a LAMMPS dump), got '" + o.format + "'");
     return kExitBadInput;
   }
   if (o.every < 1) {
@@ -381,6 +431,8 @@ int export_snapshots(const ExportOptions& o) {
   try {
     if (o.format == "vtp")
       export_vtp(*file, o, stem);
+    else if (o.format == "lammps")
+      export_lammps(*file, o, stem);
     else
       export_xyz(*file, o, stem);
   } catch (const BadSnapshot& e) {
@@ -398,10 +450,11 @@ int export_snapshots(const ExportOptions& o) {
 
 void add_export_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<ExportOptions>();
-  auto* cmd = app.add_subcommand("export", "Write a run's particle snapshots for ParaView (.vtp + .pvd) or OVITO (.xyz)");
+  auto* cmd = app.add_subcommand("export", "Write a run's particle snapshots for ParaView (.vtp + .pvd), OVITO (.xyz) or LAMMPS tools (.lammpstrj)");
   cmd->add_option("input", o->input, "RUN.h5 with particle snapshots")->required();
   cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();
-  cmd->add_option("--format", o->format, "vtp (VTK XML PolyData + .pvd, ParaView) or xyz (extended XYZ, OVITO); default vtp");
+  cmd->add_option("--format", o->format, "vtp (VTK XML PolyData + .pvd, ParaView), xyz (extended XYZ, OVITO) or lammps (a LAMMPS dump, RUN.lammpstrj); "
+                  "default vtp");
   cmd->add_option("--every", o->every, "Export every K-th snapshot (default 1)")->check(positive_number());
   cmd->add_flag("-q,--quiet", o->quiet, "No summary");
   cmd->callback([o, &exit_status] { exit_status = export_snapshots(*o); });

@@ -41,6 +41,8 @@ void SnapshotFile::open_contents(long long file) {
       throw io::OutputError("cannot read '" + path_.string() + "': frame " + std::to_string(k) + " is not later than frame " +
                         std::to_string(k - 1) + " (tau " + shortest_text(times_[k]) + " after " +
                         shortest_text(times_[k - 1]) + "): the file is damaged");
+  steps_ = h5::read_dataset<std::int64_t>(file, root + "/position/step");
+  if (steps_.size() != times_.size()) h5::fail(root + "/position/step and time differ in length");
   const auto edges = h5::read_dataset<double>(file, root + "/box/edges");
   if (edges.size() != 3) h5::fail(root + "/box/edges is not 3 numbers");
   box_ = {edges[0], edges[1], edges[2]};

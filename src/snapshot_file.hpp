@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
@@ -38,6 +39,8 @@ class SnapshotFile {
   std::size_t frames() const { return times_.size(); }
   std::size_t particles() const { return particles_; }
   const std::vector<double>& times() const { return times_; }
+  // Each frame's H5MD step: the events run before it (layout 1: the frame's index).
+  const std::vector<std::int64_t>& steps() const { return steps_; }
   const std::array<double, 3>& box() const { return box_; }
   // "periodic" or "none" per axis (the H5MD box boundary attribute).
   const std::array<bool, 3>& periodic() const { return periodic_; }
@@ -57,6 +60,7 @@ class SnapshotFile {
   std::filesystem::path path_;
   long long file_ = -1;  // hid_t
   std::vector<double> times_;
+  std::vector<std::int64_t> steps_;
   bool rough_ = false;
   std::size_t particles_ = 0;
   std::array<double, 3> box_{};

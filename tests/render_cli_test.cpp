@@ -1047,6 +1047,59 @@ TEST(OlderLayout, RenderExportAndFiguresReadItsFiles) {
   EXPECT_TRUE(fs::exists(work() / "layout1_ensemble" / "fig5_temperature_ratio.png"));
 }
 
+// A LAMMPS text dump, as LAMMPS's `dump custom` with `dump_modify time yes`
+// writes it (docs.lammps.org/dump.html): per frame ITEM: TIME, TIMESTEP (the
+// file's step), NUMBER OF ATOMS, BOX BOUNDS with its flags and bounds, and
+// ATOMS naming the columns; ids and types from 1; the values of the file.
+TEST(ExportCommand, LammpsDumpInTheLayoutOfDumpCustom) {
+  const fs::path run = tiny_run(0.9);
+  const Result r = granmix("export '" + run.string() + "' --format lammps --out lammps --every 8");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("type 1 = species A"), std::string::npos) << r.output;
+  const io::RunOutput file = io::read_run(run);
+  std::ifstream in(work() / "lammps" / (run.stem().string() + ".lammpstrj"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  const std::size_t N = 600, per_frame = 11 + N;
+  ASSERT_EQ(lines.size(), 5 * per_frame);
+  for (std::size_t f = 0; f < 5; ++f) {
+    const std::string* l = &lines[f * per_frame];
+    const Snapshot& s = file.snapshots[8 * f];
+    EXPECT_EQ(l[0], "ITEM: TIME");
+    EXPECT_DOUBLE_EQ(std::stod(l[1]), s.tau);
+    EXPECT_EQ(l[2], "ITEM: TIMESTEP");
+    EXPECT_EQ(l[3], std::to_string(s.events));
+    EXPECT_GT(s.events, 0u);
+    EXPECT_EQ(l[4], "ITEM: NUMBER OF ATOMS");
+    EXPECT_EQ(l[5], "600");
+    EXPECT_EQ(l[6], "ITEM: BOX BOUNDS pp pp ff");
+    double lo = 1, hi = 0;
+    ASSERT_EQ(std::sscanf(l[7].c_str(), "%lf %lf", &lo, &hi), 2) << l[7];
+    EXPECT_EQ(lo, 0.0);
+    EXPECT_DOUBLE_EQ(hi, file.box[0]);
+    ASSERT_EQ(std::sscanf(l[9].c_str(), "%lf %lf", &lo, &hi), 2) << l[9];
+    EXPECT_EQ(lo, std::min(0.0, s.plate_height));
+    EXPECT_DOUBLE_EQ(hi, file.box[2]);
+    EXPECT_EQ(l[10], "ITEM: ATOMS id type mass diameter x y z vx vy vz");
+    for (std::size_t i = 0; i < N; i += 97) {
+      unsigned long id = 0;
+      int type = 0;
+      double m, d, x, y, z, vx, vy, vz;
+      ASSERT_EQ(std::sscanf(l[11 + i].c_str(), "%lu %d %lf %lf %lf %lf %lf %lf %lf %lf", &id, &type, &m, &d, &x, &y,
+                            &z, &vx, &vy, &vz),
+                10)
+          << l[11 + i];
+      EXPECT_EQ(id, i + 1);
+      EXPECT_EQ(type, s.species[i] + 1);
+      EXPECT_EQ(m, file.spec.system.species[s.species[i]].mass);
+      EXPECT_EQ(d, file.spec.system.species[s.species[i]].diameter);
+      EXPECT_NEAR(x, s.position[3 * i], 1e-8 * file.box[0]);
+      EXPECT_NEAR(z, s.position[3 * i + 2], 1e-8 * file.box[2]);
+      EXPECT_NEAR(vy, s.velocity[3 * i + 1], 1e-8 * (1 + std::abs(s.velocity[3 * i + 1])));
+    }
+  }
+}
+
 // A render whose --mp4 cannot be written, and an export of a file missing a
 // dataset, fail by name and leave no output folder behind (not even nested
 // ones they created); a folder that was there before is kept.
