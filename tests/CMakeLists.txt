@@ -85,6 +85,12 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 
+# docs/examples/plot_run.py (h5py and matplotlib from Debian) on a small run.
+add_test(NAME example_plot_run COMMAND ${CMAKE_COMMAND}
+  -DGRANMIX=$<TARGET_FILE:granmix> -DPYTHON=/usr/bin/python3 -DSOURCE=${PROJECT_SOURCE_DIR}
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_work -P ${CMAKE_CURRENT_SOURCE_DIR}/example_plot_run.cmake)
+set_tests_properties(example_plot_run PROPERTIES LABELS slow)
+
 # `granmix --version` (from git, or the fallback without .git) and `--help`.
 add_test(NAME cli_version_and_help COMMAND ${CMAKE_COMMAND}
   -DGRANMIX=$<TARGET_FILE:granmix> -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/version_work
