@@ -31,6 +31,7 @@
 #include <vtkXMLDataParser.h>
 #include <qpdf/Buffer.hh>
 #include <qpdf/QPDF.hh>
+#include <qpdf/QPDFObjectHandle.hh>
 
 #include <algorithm>
 #include <array>
@@ -40,6 +41,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,62 @@ PdfStreams pdf_streams(const std::string& pdf) {
   }
   std::sort(out.decoded.begin(), out.decoded.end());
   return out;
+}
+
+// What a reader reports as errors in a PDF's graphics states: each state a
+// page selects (`/GSn gs`) that its resources do not define ("ExtGState
+// 'GS70' is unknown"), and each opacity written as a bare `ca` or `CA`
+// operator ("Unknown operator 'ca'"). A journal's preflight rejects both.
+std::vector<std::string> graphics_state_errors(const std::string& pdf) {
+  std::vector<std::string> errors;
+  QPDF reader;
+  reader.setSuppressWarnings(true);
+  reader.processMemoryFile("test.pdf", pdf.data(), pdf.size());
+  const std::regex selected(R"(/(\w+)\s+gs\b)");
+  const std::regex opacity(R"((^|\s)[0-9]*\.?[0-9]+\s+(ca|CA)(?=\s))");
+  for (QPDFObjectHandle page : reader.getAllPages()) {
+    QPDFObjectHandle states = page.getKey("/Resources").getKey("/ExtGState");
+    std::string content;
+    for (QPDFObjectHandle& stream : page.getPageContents()) {
+      const std::shared_ptr<Buffer> data = stream.getStreamData(qpdf_dl_all);
+      content.append(reinterpret_cast<const char*>(data->getBuffer()), data->getSize());
+    }
+    for (std::sregex_iterator m(content.begin(), content.end(), selected), end; m != end; ++m) {
+      std::string name("/");
+      name += (*m)[1].str();
+      if (!states.isDictionary() || !states.hasKey(name)) errors.push_back(name + " undefined");
+    }
+    for (std::sregex_iterator m(content.begin(), content.end(), opacity), end; m != end; ++m)
+      errors.push_back((*m)[2].str() + " operator");
+  }
+  return errors;
+}
+
+// A one-page PDF whose content stream is `content`, its cross-reference
+// table at the right offsets (so qpdf reads it without repairing it).
+std::string one_page_pdf(const std::string& content, const std::string& states) {
+  std::vector<std::string> objects = {
+      "<< /Type /Catalog /Pages 2 0 R >>",
+      "<< /Type /Pages /Kids [3 0 R] /Count 1 >>",
+      "<< /Type /Page /Parent 2 0 R /MediaBox [0 0 100 100] /Contents 4 0 R /Resources << /ExtGState << " +
+          states + " >> >> >>",
+      "<< /Length " + std::to_string(content.size()) + " >>\nstream\n" + content + "\nendstream",
+      "<< /ca 0.5 >>"};
+  std::string pdf = "%PDF-1.4\n";
+  std::vector<std::size_t> offsets;
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    offsets.push_back(pdf.size());
+    pdf += std::to_string(k + 1) + " 0 obj\n" + objects[k] + "\nendobj\n";
+  }
+  const std::size_t xref = pdf.size();
+  pdf += "xref\n0 " + std::to_string(objects.size() + 1) + "\n0000000000 65535 f \n";
+  for (std::size_t at : offsets) {
+    std::string n = std::to_string(at);
+    pdf += std::string(10 - n.size(), '0') + n + " 00000 n \n";
+  }
+  pdf += "trailer\n<< /Size " + std::to_string(objects.size() + 1) + " /Root 1 0 R >>\nstartxref\n" +
+         std::to_string(xref) + "\n%%EOF\n";
+  return pdf;
 }
 
 // Collects everything VTK reports (errors, warnings, text) instead of
@@ -660,6 +718,25 @@ TEST(Plot, MultiPanelFigureHasOneChartPerPanel) {
             100u);
 }
 
+// GL2PS's graphics states made valid: a state it selects but never wrote is
+// defined (empty: the group is opaque), an opacity it wrote as a bare `ca`
+// operator becomes a state holding it, a state it did write is kept.
+TEST(Plot, FinishingAPdfMakesItsGraphicsStatesValid) {
+  const std::string raw = one_page_pdf("/GS0 gs\n0 0 1 rg 0 0 50 50 re f\n/GS7 gs\n0.25 ca\n0 0 10 10 re f\n",
+                                       "/GS0 5 0 R");
+  ASSERT_EQ(graphics_state_errors(raw), (std::vector<std::string>{"/GS7 undefined", "ca operator"}));
+  const std::string finished = finish_gl2ps_pdf(raw);
+  ASSERT_NE(finished, raw);
+  EXPECT_EQ(graphics_state_errors(finished), std::vector<std::string>{});
+  QPDF reader;
+  reader.processMemoryFile("finished.pdf", finished.data(), finished.size());
+  QPDFObjectHandle page = reader.getAllPages().at(0);
+  QPDFObjectHandle states = page.getKey("/Resources").getKey("/ExtGState");
+  EXPECT_DOUBLE_EQ(states.getKey("/GS0").getKey("/ca").getNumericValue(), 0.5);
+  EXPECT_DOUBLE_EQ(states.getKey("/GSca_0").getKey("/ca").getNumericValue(), 0.25);
+  EXPECT_EQ(states.getKey("/GS7").getKey("/ca").isNull(), true);
+}
+
 TEST(Plot, VectorFilesParse) {
   const fs::path dir = work_dir("vector");
   OffscreenWindow window(400, 300);
@@ -674,6 +751,7 @@ TEST(Plot, VectorFilesParse) {
   const PdfStreams streams = pdf_streams(pdf);  // every xref entry points at its object, every stream inflates
   EXPECT_FALSE(streams.decoded.empty());
   EXPECT_EQ(streams.unfiltered, 0u);
+  EXPECT_EQ(graphics_state_errors(pdf), std::vector<std::string>{});
   vtkNew<vtkXMLDataParser> parser;
   parser->SetFileName((dir / "f.svg").c_str());
   ASSERT_EQ(parser->Parse(), 1);
@@ -740,7 +818,7 @@ TEST(Plot, PdfStreamsAreDeflatedWithoutChangingTheDrawing) {
   // GL2PS's own output, raw.
   ASSERT_TRUE(write_gl2ps_page(window.window(), dir / "raw.pdf", VectorFormat::pdf, "raw"));
   const std::string raw = test::read_text(dir / "raw.pdf");
-  const std::string packed = deflate_pdf_streams(raw);
+  const std::string packed = finish_gl2ps_pdf(raw);
   EXPECT_LT(packed.size() * 4, raw.size());
   const PdfStreams a = pdf_streams(raw), b = pdf_streams(packed);
   EXPECT_GE(a.decoded.size(), 2u);  // the page's content and what else GL2PS writes as streams
@@ -753,7 +831,7 @@ TEST(Plot, PdfStreamsAreDeflatedWithoutChangingTheDrawing) {
   }
   EXPECT_TRUE(test::looks_like_pdf(dir / "packed.pdf"));
   // Not a PDF it understands: returned as it was.
-  EXPECT_EQ(deflate_pdf_streams("%PDF-1.4\nnonsense"), "%PDF-1.4\nnonsense");
+  EXPECT_EQ(finish_gl2ps_pdf("%PDF-1.4\nnonsense"), "%PDF-1.4\nnonsense");
   EXPECT_TRUE(pdf_streams("nonsense").decoded.empty());
 }
 

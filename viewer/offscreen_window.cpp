@@ -145,7 +145,7 @@ void OffscreenWindow::write_vector(const fs::path& file) {
     throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed or the disk is full)");
   if (ext == ".pdf") {
     // Debian's GL2PS writes raw streams; deflate them (about ten times smaller).
-    const std::string packed = deflate_pdf_streams(text);
+    const std::string packed = finish_gl2ps_pdf(text);
     if (packed.size() < text.size()) {
       std::ofstream out(temp, std::ios::binary | std::ios::trunc);
       out.write(packed.data(), static_cast<std::streamsize>(packed.size()));

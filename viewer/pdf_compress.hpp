@@ -1,17 +1,18 @@
-// Deflate the streams of a PDF written by GL2PS. Debian's GL2PS is built
-// without zlib, so VTK's vector export writes every stream raw: the white
-// page raster that VTK's OpenGL2 exporter always embeds (1 MB for a 2 x 2
-// figure) and the outlines of the text. qpdf (libqpdf) rewrites such a file
-// with every stream /FlateDecode-compressed; the drawing is unchanged, the
-// file some fifty times smaller.
+// Finish a PDF written by GL2PS. Debian's GL2PS is built without zlib, so
+// VTK's vector export writes every stream raw (the outlines of the text
+// alone are hundreds of kB), and GL2PS writes graphics states a reader
+// rejects (states it never defines, opacity as a bare `ca` operator). qpdf
+// (libqpdf) rewrites such a file with every stream /FlateDecode-compressed
+// and valid graphics states; the file is some fifty times smaller and free
+// of reader errors, and groups meant to be translucent are drawn so.
 #pragma once
 
 #include <string>
 
 namespace granmix::viewer {
 
-// Returns the compressed PDF, or `pdf` itself unchanged when qpdf cannot
+// Returns the finished PDF, or `pdf` itself unchanged when qpdf cannot
 // read it without complaint (then nothing is rewritten from a guess).
-std::string deflate_pdf_streams(const std::string& pdf);
+std::string finish_gl2ps_pdf(const std::string& pdf);
 
 }  // namespace granmix::viewer
