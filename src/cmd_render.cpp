@@ -245,81 +245,193 @@ class FrameProgress {
   std::size_t total_;
 };
 
-}  // namespace
-
-int render(const RenderOptions& o) {
+// What the options ask for, checked.
+struct RenderSettings {
   int width = 0, height = 0;
-  viewer::SceneOptions scene_options;
+  viewer::SceneOptions scene;
   ColorRange color_range;
   viewer::CameraPreset preset = viewer::CameraPreset::front;
   bool orbit = false;
-  const auto parse_options = [&] {
-    std::tie(width, height) = parse_size(o.size);
-    scene_options.color = parse_color(o.color);
-    color_range = parse_color_range(o.color_range, scene_options.color);
-    if (color_range.kind == ColorRange::Kind::fixed) {
-      scene_options.color_min = color_range.min;
-      scene_options.color_max = color_range.max;
-    }
-    const Slab slab = parse_slab(o.slab);
-    scene_options.slab = slab.on;
-    scene_options.slab_axis = slab.axis;
-    scene_options.slab_center = slab.center;
-    scene_options.slab_width = slab.width;
-    if (o.camera == "front") preset = viewer::CameraPreset::front;
-    else if (o.camera == "side") preset = viewer::CameraPreset::side;
-    else if (o.camera == "top") preset = viewer::CameraPreset::top;
-    else if (o.camera == "perspective") preset = viewer::CameraPreset::reset;
-    else if (o.camera == "orbit") {
-      preset = viewer::CameraPreset::reset;
-      orbit = true;
-    } else {
-      throw BadInput("--camera must be front, side, top, perspective or orbit (got '" + o.camera + "')");
-    }
-    if (o.every < 1) throw BadInput("--every must be at least 1");
-    if (!(o.fps > 0.0 && o.fps <= 240.0)) throw BadInput("--fps must be in (0, 240]");
-    if (!o.mp4.empty() && !o.mp4.ends_with(".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
-    if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
-    if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
-  };
-  if (const int status = check_input(parse_options); status != kExitOk) return status;
+};
 
-  const bool from_config = o.input.ends_with(".toml");
+RenderSettings parse_render_options(const RenderOptions& o) {
+  RenderSettings s;
+  std::tie(s.width, s.height) = parse_size(o.size);
+  s.scene.color = parse_color(o.color);
+  s.color_range = parse_color_range(o.color_range, s.scene.color);
+  if (s.color_range.kind == ColorRange::Kind::fixed) {
+    s.scene.color_min = s.color_range.min;
+    s.scene.color_max = s.color_range.max;
+  }
+  const Slab slab = parse_slab(o.slab);
+  s.scene.slab = slab.on;
+  s.scene.slab_axis = slab.axis;
+  s.scene.slab_center = slab.center;
+  s.scene.slab_width = slab.width;
+  if (o.camera == "front") s.preset = viewer::CameraPreset::front;
+  else if (o.camera == "side") s.preset = viewer::CameraPreset::side;
+  else if (o.camera == "top") s.preset = viewer::CameraPreset::top;
+  else if (o.camera == "perspective") s.preset = viewer::CameraPreset::reset;
+  else if (o.camera == "orbit") {
+    s.preset = viewer::CameraPreset::reset;
+    s.orbit = true;
+  } else {
+    throw BadInput("--camera must be front, side, top, perspective or orbit (got '" + o.camera + "')");
+  }
+  if (o.every < 1) throw BadInput("--every must be at least 1");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw BadInput("--fps must be in (0, 240]");
+  if (!o.mp4.empty() && !o.mp4.ends_with(".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
+  if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
+  if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
+  return s;
+}
+
+// What is drawn: the spec, the tau of every frame, and where each frame
+// comes from (simulated from a config, or read from a run's file).
+struct RenderInput {
+  bool from_config = false;
   std::unique_ptr<SnapshotFile> file;
   Spec spec;
-  std::vector<double> frame_times;  // the tau of every frame drawn
+  std::vector<double> frame_times;
   std::vector<std::size_t> file_frames;
+};
+
+RenderInput frames_of_a_config(const RenderOptions& o) {
+  RenderInput in;
+  in.from_config = true;
+  // The VACF is not drawn: no waiting times (so that a shortened
+  // --set run.time needs no matching vacf.waiting_times); --set wins.
+  std::vector<std::string> overrides{"vacf.waiting_times=[]"};
+  overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+  in.spec = io::load_config(o.input, overrides).spec;
+  const double dt = o.interval > 0.0 ? o.interval : in.spec.run.snapshot_interval;
+  if (!(dt > 0.0))
+    throw BadInput("rendering " + o.input + " needs a frame interval: set run.snapshot_interval in the config "
+                   "(or --set run.snapshot_interval=0.5) or give --interval");
+  constexpr double kMaxFrames = 1e6;
+  if (in.spec.run.time / dt > kMaxFrames)
+    throw BadInput("a frame every " + num(dt, "%g") + " over run.time = " + num(in.spec.run.time, "%g") +
+                   " is more than 10^6 frames: choose a larger --interval (or run.snapshot_interval)");
+  const auto K = static_cast<std::size_t>(std::floor(in.spec.run.time / dt + 1e-9));
+  for (std::size_t k = 0; k <= K; k += o.every) in.frame_times.push_back(static_cast<double>(k) * dt);
+  in.spec.run.snapshot_interval = 0.0;  // the engine stores nothing; frames are drawn as they come
+  return in;
+}
+
+RenderInput frames_of_a_run_file(const RenderOptions& o) {
+  if (!o.overrides.empty()) throw BadInput("--set applies to a config (.toml), not to a run's file");
+  if (o.interval > 0.0)
+    throw BadInput("--interval applies to a config (.toml); a run's file is drawn at its stored snapshots "
+                   "(use --every to skip some)");
+  RenderInput in;
+  in.file = std::make_unique<SnapshotFile>(o.input);
+  in.spec = in.file->spec();
+  for (std::size_t k = 0; k < in.file->frames(); k += o.every) {
+    in.file_frames.push_back(k);
+    in.frame_times.push_back(in.file->times()[k]);
+  }
+  return in;
+}
+
+// Seconds spent, summed over the frames: getting the snapshot (reading or
+// simulating), filling the scene, drawing and reading the pixels back,
+// writing the PNG; and the colour range of the first frame.
+struct FrameCosts {
+  double input_s = 0.0, update_s = 0.0, draw_s = 0.0, png_s = 0.0;
+  std::array<double, 2> first_range{0.0, 0.0};
+};
+
+// Draws every frame into DIR/frame_NNNNN.png, until the last or an
+// interrupt; `written` counts the frames on disk.
+FrameCosts draw_frames(const RenderOptions& o, RenderSettings& s, RenderInput& in,
+                       viewer::OffscreenWindow& window, std::size_t& written) {
+  FrameCosts costs;
+  viewer::Scene scene;
+  window.window()->AddRenderer(scene.renderer());
+  scene.set_camera(s.preset);
+  const viewer::SceneInfo info = scene_info(in.spec);
+  std::optional<Simulation> sim;
+  if (in.from_config) sim.emplace(in.spec);
+  FrameProgress progress(o.quiet, in.frame_times.size());
+  const std::size_t frames = in.frame_times.size();
+  const double orbit_step = s.orbit && frames > 1 ? 360.0 / static_cast<double>(frames) : 0.0;
+  const bool by_value = s.scene.color != viewer::ColorMode::species;
+  for (std::size_t f = 0; f < frames; ++f) {
+    if (interrupted()) break;
+    using Clock = std::chrono::steady_clock;
+    auto lap = [t = Clock::now()](double& into) mutable {
+      const auto now = Clock::now();
+      into += std::chrono::duration<double>(now - t).count();
+      t = now;
+    };
+    Snapshot snap;
+    if (sim) {
+      sim->advance_to(in.frame_times[f]);
+      snap = sim->snapshot();
+    } else {
+      snap = in.file->read(in.file_frames[f]);
+    }
+    if (by_value && ((f == 0 && s.color_range.kind == ColorRange::Kind::first) ||
+                     s.color_range.kind == ColorRange::Kind::per_frame)) {
+      // first: one colour scale for the whole sequence, from its first
+      // frame; auto: each frame's own.
+      const auto r = viewer::auto_color_range(snap, info, s.scene.color);
+      s.scene.color_min = r[0];
+      s.scene.color_max = r[1];
+    }
+    if (by_value && f == 0) costs.first_range = {s.scene.color_min, s.scene.color_max};
+    lap(costs.input_s);
+    scene.update(snap, info, s.scene);
+    scene.set_caption(caption(snap, in.spec, s.scene));
+    if (f > 0 && orbit_step != 0.0) scene.orbit(orbit_step);
+    lap(costs.update_s);
+    const viewer::Image image = window.capture();
+    lap(costs.draw_s);
+    viewer_io::write_png(image, fs::path(o.out_dir) / frame_name(f));
+    lap(costs.png_s);
+    ++written;
+    progress.update(written, snap.tau);
+  }
+  progress.finish();
+  return costs;
+}
+
+void print_render_summary(const RenderOptions& o, const RenderSettings& s, const RenderInput& in,
+                          const FrameCosts& costs, std::size_t written, double wall, const std::string& gl_info) {
+  std::vector<std::string> names;
+  for (std::size_t f = 0; f < written; ++f) names.push_back(frame_name(f));
+  note_leftovers("render", o.out_dir, leftover_files(o.out_dir, "frame_", 5, {".png"}, names));
+  std::printf("granmix render: %zu frames of %d x %d from %s into %s\n", written, s.width, s.height, o.input.c_str(),
+              o.out_dir.c_str());
+  std::printf("  particles   %s (%s), colour by %s, camera %s\n",
+              grouped(in.frame_times.empty() ? 0 : (in.file ? in.file->particles() : in.spec.system.particles)).c_str(),
+              viewer::rich::plain(restitution_label(in.spec)).c_str(), o.color.c_str(), o.camera.c_str());
+  const double n = written ? static_cast<double>(written) : 1.0;
+  std::printf("  per frame   %.3f s: %s %.3f, scene %.3f, draw %.3f, PNG %.3f (%.1f s in all)\n",
+              (costs.input_s + costs.update_s + costs.draw_s + costs.png_s) / n, in.from_config ? "simulate" : "read",
+              costs.input_s / n, costs.update_s / n, costs.draw_s / n, costs.png_s / n, wall);
+  if (s.scene.color != viewer::ColorMode::species) {
+    const std::string range = num(costs.first_range[0], "%.4g") + " to " + num(costs.first_range[1], "%.4g");
+    if (s.color_range.kind == ColorRange::Kind::per_frame)
+      std::printf("  colours     %s, each frame its own range (auto; the first %s)\n", o.color.c_str(), range.c_str());
+    else
+      std::printf("  colours     %s %s in every frame (%s)\n", o.color.c_str(), range.c_str(),
+                  s.color_range.kind == ColorRange::Kind::fixed ? "--color-range" : "the first frame's range");
+  }
+  std::printf("  OpenGL      %s, %d x multisampling\n", gl_info.c_str(), o.msaa);
+  if (const std::string note = aliasing_note(in.frame_times, in.spec); !note.empty())
+    std::printf("  note        %s\n", note.c_str());
+}
+
+}  // namespace
+
+int render(const RenderOptions& o) {
+  RenderSettings settings;
+  if (const int status = check_input([&] { settings = parse_render_options(o); }); status != kExitOk) return status;
+  RenderInput input;
   std::optional<io::OutputDir> out_dir;  // removed again if the render fails before its first frame
   const auto open_input = [&] {
-    if (from_config) {
-      // The VACF is not drawn: no waiting times (so that a shortened
-      // --set run.time needs no matching vacf.waiting_times); --set wins.
-      std::vector<std::string> overrides{"vacf.waiting_times=[]"};
-      overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
-      spec = io::load_config(o.input, overrides).spec;
-      const double dt = o.interval > 0.0 ? o.interval : spec.run.snapshot_interval;
-      if (!(dt > 0.0))
-        throw BadInput("rendering " + o.input + " needs a frame interval: set run.snapshot_interval in the config "
-                       "(or --set run.snapshot_interval=0.5) or give --interval");
-      constexpr double kMaxFrames = 1e6;
-      if (spec.run.time / dt > kMaxFrames)
-        throw BadInput("a frame every " + num(dt, "%g") + " over run.time = " + num(spec.run.time, "%g") +
-                       " is more than 10^6 frames: choose a larger --interval (or run.snapshot_interval)");
-      const auto K = static_cast<std::size_t>(std::floor(spec.run.time / dt + 1e-9));
-      for (std::size_t k = 0; k <= K; k += o.every) frame_times.push_back(static_cast<double>(k) * dt);
-      spec.run.snapshot_interval = 0.0;  // the engine stores nothing; frames are drawn as they come
-    } else {
-      if (!o.overrides.empty()) throw BadInput("--set applies to a config (.toml), not to a run's file");
-      if (o.interval > 0.0)
-        throw BadInput("--interval applies to a config (.toml); a run's file is drawn at its stored snapshots "
-                       "(use --every to skip some)");
-      file = std::make_unique<SnapshotFile>(o.input);
-      spec = file->spec();
-      for (std::size_t k = 0; k < file->frames(); k += o.every) {
-        file_frames.push_back(k);
-        frame_times.push_back(file->times()[k]);
-      }
-    }
+    input = o.input.ends_with(".toml") ? frames_of_a_config(o) : frames_of_a_run_file(o);
     if (!o.mp4.empty()) io::check_output_writable(o.mp4);  // before the frames, not after
     out_dir.emplace(o.out_dir);
   };
@@ -327,87 +439,13 @@ int render(const RenderOptions& o) {
 
   stop_on_interrupt();
   const auto started = std::chrono::steady_clock::now();
-  // Seconds spent, summed over the frames: getting the snapshot (reading or
-  // simulating), filling the scene, drawing and reading the pixels back,
-  // writing the PNG.
-  double input_s = 0.0, update_s = 0.0, draw_s = 0.0, png_s = 0.0;
-  std::array<double, 2> first_range{0.0, 0.0};  // the colour range of the first frame
   std::size_t written = 0;
   try {
-    viewer::OffscreenWindow window(width, height);
+    viewer::OffscreenWindow window(settings.width, settings.height);
     window.set_multisamples(o.msaa);
-    viewer::Scene scene;
-    window.window()->AddRenderer(scene.renderer());
-    scene.set_camera(preset);
-    const viewer::SceneInfo info = scene_info(spec);
-    std::optional<Simulation> sim;
-    if (from_config) sim.emplace(spec);
-    FrameProgress progress(o.quiet, frame_times.size());
-    const double orbit_step = orbit && frame_times.size() > 1 ? 360.0 / static_cast<double>(frame_times.size()) : 0.0;
-    for (std::size_t f = 0; f < frame_times.size(); ++f) {
-      if (interrupted()) break;
-      using Clock = std::chrono::steady_clock;
-      auto lap = [t = Clock::now()](double& into) mutable {
-        const auto now = Clock::now();
-        into += std::chrono::duration<double>(now - t).count();
-        t = now;
-      };
-      Snapshot snap;
-      if (sim) {
-        sim->advance_to(frame_times[f]);
-        snap = sim->snapshot();
-      } else {
-        snap = file->read(file_frames[f]);
-      }
-      const bool by_value = scene_options.color != viewer::ColorMode::species;
-      if (by_value && ((f == 0 && color_range.kind == ColorRange::Kind::first) ||
-                       color_range.kind == ColorRange::Kind::per_frame)) {
-        // first: one colour scale for the whole sequence, from its first
-        // frame; auto: each frame's own.
-        const auto r = viewer::auto_color_range(snap, info, scene_options.color);
-        scene_options.color_min = r[0];
-        scene_options.color_max = r[1];
-      }
-      if (by_value && f == 0) first_range = {scene_options.color_min, scene_options.color_max};
-      lap(input_s);
-      scene.update(snap, info, scene_options);
-      scene.set_caption(caption(snap, spec, scene_options));
-      if (f > 0 && orbit_step != 0.0) scene.orbit(orbit_step);
-      lap(update_s);
-      const viewer::Image image = window.capture();
-      lap(draw_s);
-      viewer_io::write_png(image, fs::path(o.out_dir) / frame_name(f));
-      lap(png_s);
-      ++written;
-      progress.update(written, snap.tau);
-    }
-    progress.finish();
-    if (!o.quiet) {
-      std::vector<std::string> names;
-      for (std::size_t f = 0; f < written; ++f) names.push_back(frame_name(f));
-      note_leftovers("render", o.out_dir, leftover_files(o.out_dir, "frame_", 5, {".png"}, names));
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      std::printf("granmix render: %zu frames of %d x %d from %s into %s\n", written, width, height, o.input.c_str(),
-                  o.out_dir.c_str());
-      std::printf("  particles   %s (%s), colour by %s, camera %s\n",
-                  grouped(frame_times.empty() ? 0 : (file ? file->particles() : spec.system.particles)).c_str(),
-                  viewer::rich::plain(restitution_label(spec)).c_str(), o.color.c_str(), o.camera.c_str());
-      const double n = written ? static_cast<double>(written) : 1.0;
-      std::printf("  per frame   %.3f s: %s %.3f, scene %.3f, draw %.3f, PNG %.3f (%.1f s in all)\n",
-                  (input_s + update_s + draw_s + png_s) / n, from_config ? "simulate" : "read", input_s / n,
-                  update_s / n, draw_s / n, png_s / n, wall);
-      if (scene_options.color != viewer::ColorMode::species) {
-        const std::string range = num(first_range[0], "%.4g") + " to " + num(first_range[1], "%.4g");
-        if (color_range.kind == ColorRange::Kind::per_frame)
-          std::printf("  colours     %s, each frame its own range (auto; the first %s)\n", o.color.c_str(), range.c_str());
-        else
-          std::printf("  colours     %s %s in every frame (%s)\n", o.color.c_str(), range.c_str(),
-                      color_range.kind == ColorRange::Kind::fixed ? "--color-range" : "the first frame's range");
-      }
-      std::printf("  OpenGL      %s, %d x multisampling\n", window.gl_info().c_str(), o.msaa);
-      if (const std::string note = aliasing_note(frame_times, spec); !note.empty())
-        std::printf("  note        %s\n", note.c_str());
-    }
+    const FrameCosts costs = draw_frames(o, settings, input, window, written);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!o.quiet) print_render_summary(o, settings, input, costs, written, wall, window.gl_info());
   } catch (const SpecError& e) {
     print_error(e.what());
     return kExitBadInput;
