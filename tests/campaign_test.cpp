@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -757,6 +758,24 @@ TEST(CampaignResume, ASignalDeliveredTwiceAtOnceIsOneCleanStop) {
   EXPECT_THAT(stopped, HasSubstr(std::string(kStoppedRun) + " stopped at tau"));
   EXPECT_THAT(stopped, HasSubstr("its checkpoint keeps the progress"));
   EXPECT_TRUE(fs::exists(checkpoint));
+}
+
+// The threads a campaign starts take no stop signal, so both deliveries of
+// a double SIGTERM run the handler on the main thread, back to back.
+TEST(StopRequest, ThreadsStartedWhileStopSignalsAreBlockedNeverTakeThem) {
+  const auto blocked_here = [] {
+    sigset_t mask;
+    pthread_sigmask(SIG_BLOCK, nullptr, &mask);
+    return sigismember(&mask, SIGTERM) == 1 && sigismember(&mask, SIGINT) == 1;
+  };
+  ASSERT_FALSE(blocked_here());
+  bool worker_blocked = false;
+  {
+    const cli::StopSignalsBlocked blocked;
+    std::thread([&] { worker_blocked = blocked_here(); }).join();
+  }
+  EXPECT_TRUE(worker_blocked);
+  EXPECT_FALSE(blocked_here());  // the caller's mask is back
 }
 
 // The rule that makes those two signals one request, without a clock: less

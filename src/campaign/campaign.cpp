@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -150,8 +151,12 @@ bool run_on_threads(const Plan& plan, Dispatcher& dispatcher, std::size_t thread
   job.stop = &cli::interrupt_flag();
   bool stopped = false;
   {
-    WorkerPool pool(plan, dispatcher, threads, job);
-    while (pool.running()) {
+    std::optional<WorkerPool> pool;
+    {
+      const cli::StopSignalsBlocked only_this_thread_takes_stop_signals;
+      pool.emplace(plan, dispatcher, threads, job);
+    }
+    while (pool->running()) {
       if (cli::interrupted() && !stopped) {
         dispatcher.stop();
         stopped = true;

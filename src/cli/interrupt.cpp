@@ -1,6 +1,7 @@
 // SIGINT and SIGTERM handling. See interrupt.hpp.
 #include "cli/interrupt.hpp"
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -52,6 +53,16 @@ void stop_on_interrupt(const char* second_note) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 }
+
+StopSignalsBlocked::StopSignalsBlocked() {
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, &previous_);
+}
+
+StopSignalsBlocked::~StopSignalsBlocked() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
 
 bool interrupted() { return g_stop.load(); }
 

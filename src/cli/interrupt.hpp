@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <csignal>
 
 namespace granmix::cli {
 
@@ -17,6 +18,23 @@ void stop_on_interrupt(const char* second_note = nullptr);
 // Whether a stop signal at `now_ns` repeats the request of the first one, at
 // `first_ns` (CLOCK_MONOTONIC nanoseconds): less than 50 ms later.
 bool same_stop_request(long long first_ns, long long now_ns);
+
+// While one exists, SIGINT and SIGTERM are blocked in the calling thread, so
+// the threads it starts inherit a mask without them and every stop signal
+// goes to the thread that made it: the two deliveries of a double signal
+// then run its handler one after the other, never one on a worker thread
+// while the other waits to be scheduled (which under load could put them
+// more than 50 ms apart). The destructor restores the caller's mask.
+class StopSignalsBlocked {
+ public:
+  StopSignalsBlocked();
+  ~StopSignalsBlocked();
+  StopSignalsBlocked(const StopSignalsBlocked&) = delete;
+  StopSignalsBlocked& operator=(const StopSignalsBlocked&) = delete;
+
+ private:
+  sigset_t previous_;
+};
 
 // Whether a stop was requested.
 bool interrupted();
