@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "plot.hpp"
@@ -311,60 +312,43 @@ void draw_sample(vtkContext2D* painter, const Curve& c, const Cleaned& d, const 
   pen->SetLineType(vtkPen::SOLID_LINE);
 }
 
-}  // namespace
-
-bool PanelChart::Paint(vtkContext2D* painter) {
-  State& st = *state_;
+// Where the legend goes: inside the plot area where it covers no data,
+// else above it, across the whole width of the chart in rows (an entry
+// wider than that gets a smaller font, to 6 pt). Sets st.legend and
+// st.legend_inside, and returns the plot area that leaves room for it.
+Box place_legend(PanelChart::State& st, Texts& t, const LegendGeometry& lg, double W, double H, int dpi, Flow& above) {
   const PanelStyle& s = st.style;
-  vtkContextScene* scene = GetScene();
-  const double W = scene ? scene->GetSceneWidth() : Geometry[0];
-  const double H = scene ? scene->GetSceneHeight() : Geometry[1];
-  int dpi = 72;
-  if (scene && scene->GetRenderer() && scene->GetRenderer()->GetRenderWindow())
-    dpi = scene->GetRenderer()->GetRenderWindow()->GetDPI();
-  Texts t = lay_out(st, dpi);
-  const LegendGeometry lg = legend_geometry(s, t);
   const double pad = s.pad * s.pt;
-
-  // The legend inside the plot area where it covers no data, else above it.
   Box plot = plot_area(s, t, W, H, 0.0);
   st.legend = {};
   st.legend_inside = true;
-  Flow above;
-  if (!t.entries.empty()) {
-    const Mapping m{plot, st.x_range, st.y_range, st.panel.log_x, st.panel.log_y};
-    st.legend = free_place(data_coverage(st, m), plot, lg.width, lg.height, pad, st.panel.legend, 2 * s.pt);
-    if (st.legend.empty()) {
-      st.legend_inside = false;
-      // Across the whole width of the chart, in rows; an entry wider than
-      // that gets a smaller font (to 6 pt).
-      double widest = 0;
-      for (const rich::Layout& e : t.entries) widest = std::max(widest, lg.sample + lg.gap + e.width);
-      if (widest > W - 2 * pad) {
-        const int px = std::max(s.px(6.0), static_cast<int>(s.px(s.legend_font) * (W - 2 * pad) / widest));
-        for (std::size_t e = 0; e < t.entries.size(); ++e)
-          t.entries[e] = rich::layout(st.panel.curves[t.entry_curve[e]].label, px, dpi);
-      }
-      above = flow(t, lg, W - 2 * pad);
-      plot = plot_area(s, t, W, H, flow_height(above, lg));
-      st.legend = Box{pad, plot.y1 + pad, W - pad, plot.y1 + pad + flow_height(above, lg)};
-    }
+  if (t.entries.empty()) return plot;
+  const Mapping m{plot, st.x_range, st.y_range, st.panel.log_x, st.panel.log_y};
+  st.legend = free_place(data_coverage(st, m), plot, lg.width, lg.height, pad, st.panel.legend, 2 * s.pt);
+  if (!st.legend.empty()) return plot;
+  st.legend_inside = false;
+  double widest = 0;
+  for (const rich::Layout& e : t.entries) widest = std::max(widest, lg.sample + lg.gap + e.width);
+  if (widest > W - 2 * pad) {
+    const int px = std::max(s.px(6.0), static_cast<int>(s.px(s.legend_font) * (W - 2 * pad) / widest));
+    for (std::size_t e = 0; e < t.entries.size(); ++e)
+      t.entries[e] = rich::layout(st.panel.curves[t.entry_curve[e]].label, px, dpi);
   }
-  st.plot = plot;
-  SetLayoutStrategy(vtkChart::AXES_TO_RECT);
-  SetSize(vtkRectf(static_cast<float>(plot.x0), static_cast<float>(plot.y0), static_cast<float>(plot.x1 - plot.x0),
-                   static_cast<float>(plot.y1 - plot.y0)));
-  const bool data = st.layers == Layers::all || st.layers == Layers::data;
-  const bool legend = st.layers == Layers::all || st.layers == Layers::legend;
-  for (vtkPlot* p : st.data_plots) p->SetVisible(data);
-  const bool painted = vtkChartXY::Paint(painter);
-  std::array<double, 2> origin{0.0, 0.0};
-  if (st.viewport) origin = {static_cast<double>(st.viewport->GetOrigin()[0]), static_cast<double>(st.viewport->GetOrigin()[1])};
-  const auto text = [&](const rich::Layout& l, const rich::Placement& where) {
-    return to_box(rich::draw(painter, l, where, style::kText, origin));
-  };
+  above = flow(t, lg, W - 2 * pad);
+  plot = plot_area(s, t, W, H, flow_height(above, lg));
+  st.legend = Box{pad, plot.y1 + pad, W - pad, plot.y1 + pad + flow_height(above, lg)};
+  return plot;
+}
 
-  // The texts.
+// Draws a text and returns its box (TextDrawer: rich::draw at the chart's
+// origin in the window).
+using TextDrawer = std::function<Box(const rich::Layout&, const rich::Placement&)>;
+
+// The tick labels (an x label that would touch the one before it is left
+// out), the axis titles, the title and the note; their boxes in st.texts.
+void draw_texts(PanelChart::State& st, const Texts& t, const Box& plot, double H, const TextDrawer& text) {
+  const PanelStyle& s = st.style;
+  const double pad = s.pad * s.pt;
   st.texts.clear();
   const Mapping m{plot, st.x_range, st.y_range, false, false};  // ticks are in axis units already
   const double tick_gap = (s.tick_length + 1.5) * s.pt;
@@ -395,33 +379,66 @@ bool PanelChart::Paint(vtkContext2D* painter) {
   }
   if (!t.note.runs.empty())
     st.texts.push_back(text(t.note, {mid_x, top, rich::HAlign::center, rich::VAlign::top}));
+}
 
-  // The legend.
-  if (legend && !t.entries.empty()) {
-    const Box& b = st.legend;
-    if (st.legend_inside) {
-      painter->GetBrush()->SetColor(255, 255, 255, 235);
-      painter->GetPen()->SetColor(190, 190, 190, 255);
-      painter->GetPen()->SetWidth(static_cast<float>(std::max(1.0, 0.5 * s.pt)));
-      painter->GetPen()->SetLineType(vtkPen::SOLID_LINE);
-      painter->DrawRect(static_cast<float>(b.x0), static_cast<float>(b.y0), static_cast<float>(b.x1 - b.x0),
-                        static_cast<float>(b.y1 - b.y0));
-    }
-    for (std::size_t e = 0; e < t.entries.size(); ++e) {
-      double x = 0, y_top = 0;
-      if (st.legend_inside) {
-        x = b.x0 + lg.pad;
-        y_top = b.y1 - lg.pad - static_cast<double>(e) * (lg.row + lg.row_gap);
-      } else {
-        x = b.x0 + above.x[e];
-        y_top = b.y1 - above.row[e] * (lg.row + lg.row_gap);
-      }
-      const double y_mid = y_top - 0.5 * lg.row;
-      const std::size_t c = t.entry_curve[e];
-      draw_sample(painter, st.panel.curves[c], st.cleaned[c], s, x, x + lg.sample, y_mid);
-      text(t.entries[e], {x + lg.sample + lg.gap, y_mid, rich::HAlign::left, rich::VAlign::middle});
-    }
+// The legend's frame (inside the plot area only) and its entries.
+void draw_legend(vtkContext2D* painter, const PanelChart::State& st, const Texts& t, const LegendGeometry& lg,
+                 const Flow& above, const TextDrawer& text) {
+  const PanelStyle& s = st.style;
+  const Box& b = st.legend;
+  if (st.legend_inside) {
+    painter->GetBrush()->SetColor(255, 255, 255, 235);
+    painter->GetPen()->SetColor(190, 190, 190, 255);
+    painter->GetPen()->SetWidth(static_cast<float>(std::max(1.0, 0.5 * s.pt)));
+    painter->GetPen()->SetLineType(vtkPen::SOLID_LINE);
+    painter->DrawRect(static_cast<float>(b.x0), static_cast<float>(b.y0), static_cast<float>(b.x1 - b.x0),
+                      static_cast<float>(b.y1 - b.y0));
   }
+  for (std::size_t e = 0; e < t.entries.size(); ++e) {
+    double x = 0, y_top = 0;
+    if (st.legend_inside) {
+      x = b.x0 + lg.pad;
+      y_top = b.y1 - lg.pad - static_cast<double>(e) * (lg.row + lg.row_gap);
+    } else {
+      x = b.x0 + above.x[e];
+      y_top = b.y1 - above.row[e] * (lg.row + lg.row_gap);
+    }
+    const double y_mid = y_top - 0.5 * lg.row;
+    const std::size_t c = t.entry_curve[e];
+    draw_sample(painter, st.panel.curves[c], st.cleaned[c], s, x, x + lg.sample, y_mid);
+    text(t.entries[e], {x + lg.sample + lg.gap, y_mid, rich::HAlign::left, rich::VAlign::middle});
+  }
+}
+
+}  // namespace
+
+bool PanelChart::Paint(vtkContext2D* painter) {
+  State& st = *state_;
+  vtkContextScene* scene = GetScene();
+  const double W = scene ? scene->GetSceneWidth() : Geometry[0];
+  const double H = scene ? scene->GetSceneHeight() : Geometry[1];
+  int dpi = 72;
+  if (scene && scene->GetRenderer() && scene->GetRenderer()->GetRenderWindow())
+    dpi = scene->GetRenderer()->GetRenderWindow()->GetDPI();
+  Texts t = lay_out(st, dpi);
+  const LegendGeometry lg = legend_geometry(st.style, t);
+  Flow above;
+  const Box plot = place_legend(st, t, lg, W, H, dpi, above);
+  st.plot = plot;
+  SetLayoutStrategy(vtkChart::AXES_TO_RECT);
+  SetSize(vtkRectf(static_cast<float>(plot.x0), static_cast<float>(plot.y0), static_cast<float>(plot.x1 - plot.x0),
+                   static_cast<float>(plot.y1 - plot.y0)));
+  const bool data = st.layers == Layers::all || st.layers == Layers::data;
+  const bool legend = st.layers == Layers::all || st.layers == Layers::legend;
+  for (vtkPlot* p : st.data_plots) p->SetVisible(data);
+  const bool painted = vtkChartXY::Paint(painter);
+  std::array<double, 2> origin{0.0, 0.0};
+  if (st.viewport) origin = {static_cast<double>(st.viewport->GetOrigin()[0]), static_cast<double>(st.viewport->GetOrigin()[1])};
+  const TextDrawer text = [&](const rich::Layout& l, const rich::Placement& where) {
+    return to_box(rich::draw(painter, l, where, style::kText, origin));
+  };
+  draw_texts(st, t, plot, H, text);
+  if (legend && !t.entries.empty()) draw_legend(painter, st, t, lg, above, text);
   return painted;
 }
 
