@@ -76,8 +76,11 @@ fs::path write_file(const fs::path& p, const std::string& text) {
   return p;
 }
 
+// The message make_plan refuses `ensemble` with. Each test has its own
+// folder: ctest runs tests in parallel, and two sharing one would remove
+// each other's config.
 std::string message_of(const std::string& ensemble, const std::vector<std::string>& overrides = {}) {
-  const fs::path d = work_dir("errors");
+  const fs::path d = work_dir(std::string("errors_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const fs::path cfg = write_file(d / "c.toml", std::string(kTiny) + ensemble);
   try {
     make_plan(cfg, overrides, d / "out");
