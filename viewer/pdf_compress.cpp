@@ -14,23 +14,28 @@
 namespace granmix::viewer {
 namespace {
 
+QPDFObjectHandle new_graphics_state() {
+  QPDFObjectHandle state = QPDFObjectHandle::newDictionary();
+  state.replaceKey("/Type", QPDFObjectHandle::newName("/ExtGState"));
+  return state;
+}
+
 // GL2PS writes a group's opacity as the operators `a ca` and `a CA`, which
 // are keys of a graphics state dictionary, not operators (PDF 1.7, 8.4.5):
 // readers skip them with an error and draw the group opaque. Each becomes
-// `/GSca_k gs` (or `/GSCA_k`) selecting a state that holds the opacity.
-std::string states_for_opacity_operators(const std::string& content, QPDF& pdf, QPDFObjectHandle states) {
+// `/GSca_k gs` (or `/GSCA_k`) selecting a state that holds the opacity;
+// `k` counts on over all of a page's content streams, so no name repeats.
+std::string states_for_opacity_operators(const std::string& content, QPDF& pdf, QPDFObjectHandle states, int& k) {
   const std::regex opacity(R"((^|[\s])([0-9]*\.?[0-9]+)\s+(ca|CA)(?=\s))");
   std::string out;
   std::size_t from = 0;
-  int k = 0;
   for (std::sregex_iterator m(content.begin(), content.end(), opacity), end; m != end; ++m, ++k) {
     const std::string key = (*m)[3].str();  // ca (fill) or CA (stroke)
     std::string name("/GS");
     name += key;
     name += '_';
     name += std::to_string(k);
-    QPDFObjectHandle state = QPDFObjectHandle::newDictionary();
-    state.replaceKey("/Type", QPDFObjectHandle::newName("/ExtGState"));
+    QPDFObjectHandle state = new_graphics_state();
     std::string slash_key("/");
     slash_key += key;
     state.replaceKey(slash_key, QPDFObjectHandle::newReal((*m)[2].str()));
@@ -57,10 +62,7 @@ void define_missing_states(const std::string& content, QPDF& pdf, QPDFObjectHand
   for (std::sregex_iterator m(content.begin(), content.end(), selected), end; m != end; ++m) {
     std::string name("/");
     name += (*m)[1].str();
-    if (states.hasKey(name)) continue;
-    QPDFObjectHandle state = QPDFObjectHandle::newDictionary();
-    state.replaceKey("/Type", QPDFObjectHandle::newName("/ExtGState"));
-    states.replaceKey(name, pdf.makeIndirectObject(state));
+    if (!states.hasKey(name)) states.replaceKey(name, pdf.makeIndirectObject(new_graphics_state()));
   }
 }
 
@@ -73,10 +75,11 @@ void repair_graphics_states(QPDF& pdf) {
     if (!resources.getKey("/ExtGState").isDictionary())
       resources.replaceKey("/ExtGState", QPDFObjectHandle::newDictionary());
     QPDFObjectHandle states = resources.getKey("/ExtGState");
+    int opacity_states = 0;
     for (QPDFObjectHandle& stream : page.getPageContents()) {
       const std::shared_ptr<Buffer> data = stream.getStreamData(qpdf_dl_all);
       const std::string content(reinterpret_cast<const char*>(data->getBuffer()), data->getSize());
-      const std::string repaired = states_for_opacity_operators(content, pdf, states);
+      const std::string repaired = states_for_opacity_operators(content, pdf, states, opacity_states);
       define_missing_states(repaired, pdf, states);
       if (repaired != content)
         stream.replaceStreamData(repaired, QPDFObjectHandle::newNull(), QPDFObjectHandle::newNull());
