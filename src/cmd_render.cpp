@@ -333,18 +333,18 @@ RenderInput frames_of_a_run_file(const RenderOptions& o) {
   return in;
 }
 
-// Seconds spent, summed over the frames: getting the snapshot (reading or
-// simulating), filling the scene, drawing and reading the pixels back,
-// writing the PNG; and the colour range of the first frame.
+// The frames on disk, the seconds spent, summed over them (getting the
+// snapshot by reading or simulating, filling the scene, drawing and reading
+// the pixels back, writing the PNG), and the colour range of the first.
 struct FrameCosts {
+  std::size_t written = 0;
   double input_s = 0.0, update_s = 0.0, draw_s = 0.0, png_s = 0.0;
   std::array<double, 2> first_range{0.0, 0.0};
 };
 
-// Draws every frame into DIR/frame_NNNNN.png, until the last or an
-// interrupt; `written` counts the frames on disk.
+// Draws every frame into DIR/frame_NNNNN.png, until the last or an interrupt.
 FrameCosts draw_frames(const RenderOptions& o, RenderSettings& s, RenderInput& in,
-                       viewer::OffscreenWindow& window, std::size_t& written) {
+                       viewer::OffscreenWindow& window) {
   FrameCosts costs;
   viewer::Scene scene;
   window.window()->AddRenderer(scene.renderer());
@@ -389,15 +389,16 @@ FrameCosts draw_frames(const RenderOptions& o, RenderSettings& s, RenderInput& i
     lap(costs.draw_s);
     viewer_io::write_png(image, fs::path(o.out_dir) / frame_name(f));
     lap(costs.png_s);
-    ++written;
-    progress.update(written, snap.tau);
+    ++costs.written;
+    progress.update(costs.written, snap.tau);
   }
   progress.finish();
   return costs;
 }
 
 void print_render_summary(const RenderOptions& o, const RenderSettings& s, const RenderInput& in,
-                          const FrameCosts& costs, std::size_t written, double wall, const std::string& gl_info) {
+                          const FrameCosts& costs, double wall, const std::string& gl_info) {
+  const std::size_t written = costs.written;
   std::vector<std::string> names;
   for (std::size_t f = 0; f < written; ++f) names.push_back(frame_name(f));
   note_leftovers("render", o.out_dir, leftover_files(o.out_dir, "frame_", 5, {".png"}, names));
@@ -443,9 +444,10 @@ int render(const RenderOptions& o) {
   try {
     viewer::OffscreenWindow window(settings.width, settings.height);
     window.set_multisamples(o.msaa);
-    const FrameCosts costs = draw_frames(o, settings, input, window, written);
+    const FrameCosts costs = draw_frames(o, settings, input, window);
+    written = costs.written;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (!o.quiet) print_render_summary(o, settings, input, costs, written, wall, window.gl_info());
+    if (!o.quiet) print_render_summary(o, settings, input, costs, wall, window.gl_info());
   } catch (const SpecError& e) {
     print_error(e.what());
     return kExitBadInput;
