@@ -16,6 +16,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkErrorCode.h>
 #include <vtkXMLPolyDataWriter.h>
 
@@ -79,6 +80,9 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
   vtkNew<vtkUnsignedCharArray> species;
   species->SetName("species");
   species->SetNumberOfValues(N);
+  vtkNew<vtkTypeInt64Array> id;  // /particles/all/id: the particle's index, the same in every frame
+  id->SetName("id");
+  id->SetNumberOfValues(N);
   vtkNew<vtkDoubleArray> mass, diameter, radius, velocity;
   mass->SetName("mass");
   diameter->SetName("diameter");
@@ -95,6 +99,7 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
     points->SetPoint(i, s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]);
     velocity->SetTuple3(i, s.velocity[3 * k], s.velocity[3 * k + 1], s.velocity[3 * k + 2]);
     species->SetValue(i, s.species[k]);
+    id->SetValue(i, i);
     const SpeciesSpec& a = sp[s.species[k]];  // SnapshotFile::read checked the index
     mass->SetValue(i, a.mass);
     diameter->SetValue(i, a.diameter);
@@ -111,6 +116,7 @@ void write_vtp(const Snapshot& s, const Spec& spec, const io::AtomicFile& file) 
   vtkNew<vtkPolyData> pd;
   pd->SetPoints(points);
   pd->SetVerts(verts);
+  pd->GetPointData()->AddArray(id);
   pd->GetPointData()->AddArray(species);
   pd->GetPointData()->AddArray(mass);
   pd->GetPointData()->AddArray(diameter);
@@ -215,13 +221,14 @@ std::string xml_escape(const std::string& s) {
 }
 
 // The comment line of an extended-XYZ frame (OVITO, ASE): the cell, its
-// periodicity, the columns (with rough spheres' angular velocities last),
-// and the frame's time and, in a vibrated box (walled along z), the plate.
+// periodicity, the columns (with rough spheres' angular velocities, then the
+// particle's id, /particles/all/id, last: OVITO reads a column `id` as the
+// Particle Identifier), and the frame's time and, in a vibrated box (walled along z), the plate.
 std::string xyz_header(const Snapshot& s, const std::array<bool, 3>& periodic) {
   char buf[512];
   int n = std::snprintf(buf, sizeof buf,
                         "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"0 0 0\" "
-                        "Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1%s Time=%.17g pbc=\"%c %c %c\"",
+                        "Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1%s:id:I:1 Time=%.17g pbc=\"%c %c %c\"",
                         s.box[0], s.box[1], s.box[2], s.angular_velocity.empty() ? "" : ":angular_velocity:R:3", s.tau, periodic[0] ? 'T' : 'F', periodic[1] ? 'T' : 'F',
                         periodic[2] ? 'T' : 'F');
   if (!periodic[2] && n > 0 && static_cast<std::size_t>(n) < sizeof buf)
@@ -351,7 +358,7 @@ void export_xyz(const SnapshotFile& file, const ExportOptions& o, const std::str
         if (!s.angular_velocity.empty())
           std::fprintf(f, " %.10g %.10g %.10g", s.angular_velocity[3 * i], s.angular_velocity[3 * i + 1],
                        s.angular_velocity[3 * i + 2]);
-        std::fputc('\n', f);
+        std::fprintf(f, " %zu\n", i);
       }
   });
   if (o.quiet) return;

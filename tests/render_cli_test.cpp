@@ -844,7 +844,7 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     ASSERT_EQ(pd->GetNumberOfPoints(), 600);
     EXPECT_EQ(pd->GetNumberOfVerts(), 600);
     vtkPointData* pt = pd->GetPointData();
-    for (const char* a : {"species", "mass", "diameter", "radius", "velocity"}) ASSERT_NE(pt->GetArray(a), nullptr) << a;
+    for (const char* a : {"id", "species", "mass", "diameter", "radius", "velocity"}) ASSERT_NE(pt->GetArray(a), nullptr) << a;
     EXPECT_EQ(pt->GetArray("angular_velocity"), nullptr);  // smooth spheres do not spin
     EXPECT_EQ(pt->GetArray("velocity")->GetNumberOfComponents(), 3);
     const Snapshot& s = out.snapshots[k];
@@ -855,6 +855,10 @@ TEST(ExportCommand, VtpFilesAndTimeSeriesForParaView) {
     EXPECT_DOUBLE_EQ(pt->GetArray("velocity")->GetComponent(17, 1), s.velocity[3 * 17 + 1]);
     EXPECT_EQ(pt->GetArray("species")->GetTuple1(17), s.species[17]);
     EXPECT_EQ(pt->GetArray("mass")->GetTuple1(17), s.species[17] == 0 ? 1.0 : 0.1);
+    EXPECT_EQ(pt->GetArray("diameter")->GetTuple1(17), 1.0);
+    // Each point's id is its particle's /particles/all/id (the index), the same in every frame.
+    ASSERT_EQ(pt->GetArray("id")->GetDataType(), VTK_TYPE_INT64);
+    for (vtkIdType i : {0, 17, 599}) EXPECT_EQ(pt->GetArray("id")->GetTuple1(i), static_cast<double>(i));
     ASSERT_NE(pd->GetFieldData()->GetArray("TimeValue"), nullptr);
     EXPECT_DOUBLE_EQ(pd->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), s.tau);
     // The names of the species indices.
@@ -908,17 +912,20 @@ TEST(ExportCommand, ExtendedXyzForOvito) {
   const double L = std::cbrt(600 / 0.02);
   const std::regex header(
       R"re(^Lattice="([0-9.e+]+) 0 0 0 ([0-9.e+]+) 0 0 0 ([0-9.e+]+)" Origin="0 0 0" )re"
-      R"re(Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1 Time=([-0-9.e+]+) pbc="T T F" .*$)re");
-  const std::regex particle(R"(^[AB]( \S+){8}$)");
+      R"re(Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1:id:I:1 Time=([-0-9.e+]+) pbc="T T F" .*$)re");
+  const std::regex particle(R"(^[AB]( \S+){8} (\d+)$)");
   for (std::size_t f = 0; f < 5; ++f) {
     EXPECT_EQ(lines[f * 602], "600");
     std::smatch m;
     ASSERT_TRUE(std::regex_match(lines[f * 602 + 1], m, header)) << lines[f * 602 + 1];
     EXPECT_NEAR(std::stod(m[1]), L, 1e-9 * L);
     EXPECT_NEAR(std::stod(m[4]), 2.0 * f, 1e-12);
-    for (std::size_t i = 0; i < 600; ++i) ASSERT_TRUE(std::regex_match(lines[f * 602 + 2 + i], particle)) << lines[f * 602 + 2 + i];
+    for (std::size_t i = 0; i < 600; ++i) {
+      ASSERT_TRUE(std::regex_match(lines[f * 602 + 2 + i], m, particle)) << lines[f * 602 + 2 + i];
+      EXPECT_EQ(std::stoul(m[2]), i);  // the particle's id, /particles/all/id, in every frame
+    }
   }
-  // Columns: name x y z vx vy vz m r.
+  // Columns: name x y z vx vy vz m r id.
   double x, y, z, vx, vy, vz, m, rad;
   char name[8];
   ASSERT_EQ(std::sscanf(lines[2].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf", name, &x, &y, &z, &vx, &vy, &vz, &m, &rad), 9);
@@ -952,14 +959,16 @@ TEST(ExportCommand, AngularVelocitiesOfRoughSpheres) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_GT(lines.size(), 602u + 2u + 17u);
-  EXPECT_NE(lines[603].find("Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1:angular_velocity:R:3 "),
+  EXPECT_NE(lines[603].find("Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1:radius:R:1:angular_velocity:R:3:id:I:1 "),
             std::string::npos)
       << lines[603];
   double v[11];
   char name[8];
-  ASSERT_EQ(std::sscanf(lines[604 + 17].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", name, &v[0], &v[1],
-                        &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]),
-            12);
+  unsigned id = 0;
+  ASSERT_EQ(std::sscanf(lines[604 + 17].c_str(), "%7s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %u", name, &v[0], &v[1],
+                        &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &id),
+            13);
+  EXPECT_EQ(id, 17u);
   for (std::size_t d = 0; d < 3; ++d)
     EXPECT_NEAR(v[8 + d], s.angular_velocity[3 * 17 + d], 1e-9 * std::abs(s.angular_velocity[3 * 17 + d]));
 }
@@ -1008,7 +1017,7 @@ TEST(ExportCommand, ExtendedXyzWritesASpeciesNameWithASpaceAsOneColumn) {
     ASSERT_EQ(lines.size(), 602u);
     std::map<std::string, std::size_t> count;
     for (std::size_t i = 2; i < lines.size(); ++i) {
-      ASSERT_TRUE(std::regex_match(lines[i], std::regex(R"(^\S+( \S+){8}$)"))) << lines[i];
+      ASSERT_TRUE(std::regex_match(lines[i], std::regex(R"(^\S+( \S+){9}$)"))) << lines[i];
       ++count[lines[i].substr(0, lines[i].find(' '))];
     }
     EXPECT_EQ(count[token], 300u) << other;
