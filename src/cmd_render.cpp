@@ -58,11 +58,8 @@ std::pair<int, int> parse_size(const std::string& text) {
 }
 
 viewer::ColorMode parse_color(const std::string& s) {
-  if (s == "species") return viewer::ColorMode::species;
-  if (s == "speed") return viewer::ColorMode::speed;
-  if (s == "height") return viewer::ColorMode::height;
-  if (s == "energy" || s == "kinetic-energy" || s == "kinetic_energy") return viewer::ColorMode::kinetic_energy;
-  throw BadInput("--color must be species, speed, height or energy (got '" + s + "')");
+  if (const auto mode = viewer::color_mode_named(s)) return *mode;
+  throw BadInput("--color must be " + viewer::color_mode_list() + " (got '" + s + "')");
 }
 
 struct Slab {
@@ -186,7 +183,7 @@ ColorRange parse_color_range(const std::string& s, viewer::ColorMode mode) {
   ColorRange r;
   if (s.empty() || s == "first") return r;
   if (mode == viewer::ColorMode::species)
-    throw BadInput("--color-range applies to --color speed, height or energy (the colours are by species)");
+    throw BadInput("--color-range applies to --color speed, height, energy or spin (the colours are by species)");
   if (s == "auto") {
     r.kind = ColorRange::Kind::per_frame;
     return r;
@@ -333,6 +330,17 @@ RenderInput frames_of_a_run_file(const RenderOptions& o) {
   return in;
 }
 
+// Colour by spin needs angular velocities: rough spheres in the config, or
+// in the run's file.
+void check_color_has_data(const RenderOptions& o, viewer::ColorMode mode, const RenderInput& in) {
+  if (!viewer::needs_rotation(mode)) return;
+  if (in.from_config ? is_rough(in.spec.system) : in.file->rough()) return;
+  throw BadInput("--color " + o.color + " needs rough spheres, and " + o.input +
+                 (in.from_config ? " has smooth ones: set collisions.tangential_restitution above -1"
+                                 : " holds no angular velocities (smooth spheres)") +
+                 "; colour by another quantity");
+}
+
 // The frames on disk, the seconds spent, summed over them (getting the
 // snapshot by reading or simulating, filling the scene, drawing and reading
 // the pixels back, writing the PNG), and the colour range of the first.
@@ -433,6 +441,7 @@ int render(const RenderOptions& o) {
   std::optional<io::OutputDir> out_dir;  // removed again if the render fails before its first frame
   const auto open_input = [&] {
     input = o.input.ends_with(".toml") ? frames_of_a_config(o) : frames_of_a_run_file(o);
+    check_color_has_data(o, settings.scene.color, input);
     if (!o.mp4.empty()) io::check_output_writable(o.mp4);  // before the frames, not after
     out_dir.emplace(o.out_dir);
   };
@@ -475,9 +484,10 @@ void add_render_command(CLI::App& app, int& exit_status) {
   cmd->add_option("-o,--out", o->out_dir, "Directory for frame_00000.png, ...")->required();
   cmd->add_option("--every", o->every, "Draw every K-th snapshot (default 1)")->check(positive_number());
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default 1280x720)");
-  cmd->add_option("--color", o->color, "Colour by species, speed, height or energy (default species)");
+  cmd->add_option("--color", o->color,
+                  "Colour by " + viewer::color_mode_list() + " (default species; spin: |omega| of rough spheres)");
   cmd->add_option("--color-range", o->color_range,
-                  "Colour scale of speed, height or energy: first (the first frame's range for every frame, the "
+                  "Colour scale of speed, height, energy or spin: first (the first frame's range for every frame, the "
                   "default), auto (each frame its own) or MIN:MAX");
   cmd->add_option("--camera", o->camera, "front, side, top (parallel views), perspective, or orbit (a full turn over the frames); default front");
   cmd->add_option("--slab", o->slab, "Only a slab of the box, AXIS:CENTER:WIDTH as fractions of the edge, e.g. y:0.5:0.1");

@@ -47,7 +47,7 @@ struct RenderOptions {
   std::string out_dir;
   std::size_t every = 1;
   std::string size = "1280x720";
-  std::string color = "species";  // species | speed | height | energy
+  std::string color = "species";  // species | speed | height | energy | spin
   std::string color_range = "first";  // first | auto | MIN:MAX
   std::string camera = "front";   // front | side | top | perspective | orbit
   std::string slab;               // "" or AXIS:CENTER:WIDTH, e.g. "y:0.5:0.1"

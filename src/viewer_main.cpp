@@ -69,8 +69,10 @@ void add_options(CLI::App& app, CommandLine& c) {
   app.add_option("--size", c.size, "Window size WIDTHxHEIGHT");
   app.add_option("--camera", c.camera, "front, side, top or reset")
       ->check(CLI::IsMember({"front", "side", "top", "reset"}));
-  app.add_option("--color", c.color, "species, speed, height or energy")
-      ->check(CLI::IsMember({"species", "speed", "height", "energy"}));
+  app.add_option("--color", c.color, color_mode_list() + " (spin: rough spheres only)")
+      ->check([](const std::string& v) {
+        return color_mode_named(v) ? std::string() : "must be " + color_mode_list() + " (got '" + v + "')";
+      });
   app.add_option("--orbit", c.orbit, "Turn the camera about the box, degrees per second");
   app.add_option("--max-fps", c.max_fps, "At most this many frames a second (default 30), leaving the rest to the engine")
       ->check(CLI::Range(1.0, 1000.0));
@@ -126,10 +128,7 @@ UiOptions ui_options(const CommandLine& c) {
              : c.camera == "side" ? CameraPreset::side
              : c.camera == "top"  ? CameraPreset::top
                                   : CameraPreset::reset;
-  o.color = c.color == "speed"    ? ColorMode::speed
-            : c.color == "height" ? ColorMode::height
-            : c.color == "energy" ? ColorMode::kinetic_energy
-                                  : ColorMode::species;
+  o.color = color_mode_named(c.color).value_or(ColorMode::species);
   o.orbit_degrees_per_second = c.orbit;
   o.max_fps = c.max_fps;
   return o;
@@ -145,6 +144,10 @@ Setup check(const CommandLine& c) {
                                    : io::load_config(c.config_file, c.overrides);
   s.worker = worker_options(c);
   s.ui = ui_options(c);
+  if (needs_rotation(s.ui.color) && !is_rough(s.config.spec.system))
+    throw std::invalid_argument("--color " + c.color +
+                                " needs rough spheres, and this config's are smooth: set "
+                                "collisions.tangential_restitution above -1 (or colour by another quantity)");
   s.window.width = size->first;
   s.window.height = size->second;
   s.window.title = "granmix-viewer: " + s.config.source;

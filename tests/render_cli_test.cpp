@@ -140,7 +140,45 @@ std::size_t count_files(const fs::path& dir, const std::string& ext) {
   return n;
 }
 
+// Makes (once) rough.h5 from tiny_config with rough spheres (beta = 0.5),
+// beside its config rough.toml.
+fs::path rough_run() {
+  const fs::path toml = work() / "rough.toml", run = work() / "rough.h5";
+  if (fs::exists(run)) return run;
+  std::string cfg = tiny_config(0.9, 3);
+  cfg.replace(cfg.find("[collisions]\n"), 13, "[collisions]\ntangential_restitution = 0.5\n");
+  std::ofstream(toml) << cfg;
+  const Result r = granmix("run '" + toml.string() + "' -o '" + run.string() + "' --quiet");
+  EXPECT_EQ(r.status, 0) << r.output;
+  return run;
+}
+
 // ---- render ---------------------------------------------------------------------
+
+// --color spin draws |omega| of rough spheres, from a run's file or a config;
+// smooth spheres have none: exit status 2 naming the option, no folder made.
+TEST(RenderCommand, ColourBySpinOfRoughSpheresAndARefusalForSmoothOnes) {
+  const fs::path rough = rough_run();
+  Result r = granmix("render '" + rough.string() + "' --out spin --size 240x180 --every 16 --color spin");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("colour by spin"), std::string::npos) << r.output;
+  const viewer::Image img = viewer::read_png(work() / "spin" / "frame_00001.png");
+  EXPECT_GT(test::count_pixels(img, [](const std::uint8_t* p) { return !test::is_white(p); }), 2000u);
+  r = granmix("render rough.toml --out spin_cfg --size 240x180 --interval 4 -q --color spin");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(count_files(work() / "spin_cfg", ".png"), 3u);
+
+  const fs::path smooth = tiny_run(0.9);
+  r = granmix("render '" + smooth.string() + "' --out spin_smooth --color spin");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--color spin needs rough spheres"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no angular velocities"), std::string::npos) << r.output;
+  r = granmix("render tiny_e0.90_s1.toml --out spin_smooth --color spin");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("collisions.tangential_restitution"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(work() / "spin_smooth"));
+}
+
 
 TEST(RenderCommand, OnePngPerSnapshotShowingBothSpeciesAndThePlate) {
   EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
@@ -936,12 +974,8 @@ TEST(ExportCommand, ExtendedXyzForOvito) {
 // Rough spheres: the VTP files carry `angular_velocity` and the XYZ lines
 // three more columns, the run file's spins.
 TEST(ExportCommand, AngularVelocitiesOfRoughSpheres) {
-  std::string cfg = tiny_config(0.9, 3);
-  cfg.replace(cfg.find("[collisions]\n"), 13, "[collisions]\ntangential_restitution = 0.5\n");
-  const fs::path toml = work() / "rough.toml", run = work() / "rough.h5";
-  std::ofstream(toml) << cfg;
-  Result r = granmix("run '" + toml.string() + "' -o '" + run.string() + "' --quiet");
-  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path run = rough_run();
+  Result r;
   const Snapshot s = io::read_run(run).snapshots[4];
   ASSERT_EQ(s.angular_velocity.size(), 3u * 600u);
   r = granmix("export '" + run.string() + "' --format vtp --out rough_vtp --every 4");

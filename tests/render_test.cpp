@@ -448,6 +448,41 @@ TEST(Scene, ColoursBySpeedWithAFixedRange) {
   EXPECT_GT(test::count_pixels(img, test::near_color({253, 231, 37}, 60)), 50u);
 }
 
+// Spin: |omega| on the colour map. Species A spins fast, B not at all: A's
+// spheres are yellow, B's dark purple, whatever their speeds; a snapshot of
+// smooth spheres (no angular velocities) is all 0.
+TEST(Scene, ColoursBySpinOfRoughSpheres) {
+  OffscreenWindow window(320, 240);
+  Scene scene;
+  window.window()->AddRenderer(scene.renderer());
+  scene.set_camera(CameraPreset::reset);
+  Snapshot s = random_snapshot(2000, 0.5, 30.0, 0.0);
+  for (std::uint8_t a : s.species) s.angular_velocity.insert(s.angular_velocity.end(), {0.0, a == 0 ? 6.0 : 0.0, 0.0});
+  EXPECT_EQ(auto_color_range(s, binary_info(), ColorMode::spin), (std::array<double, 2>{0.0, 6.0}));
+  SceneOptions o;
+  o.color = ColorMode::spin;
+  scene.update(s, binary_info(), o);
+  const Image img = window.capture();
+  EXPECT_GT(test::count_pixels(img, test::near_color({68, 1, 84}, 45)), 200u);
+  EXPECT_GT(test::count_pixels(img, test::near_color({253, 231, 37}, 60)), 200u);
+  Snapshot smooth = s;
+  smooth.angular_velocity.clear();
+  EXPECT_EQ(auto_color_range(smooth, binary_info(), ColorMode::spin), (std::array<double, 2>{0.0, 1.0}));
+}
+
+// One list of colour modes for the panel and both command lines.
+TEST(Scene, ColourModesByTheirCommandLineNames) {
+  EXPECT_EQ(color_mode_list(), "species, speed, height, energy or spin");
+  for (const ColorModeName& m : color_modes()) {
+    EXPECT_EQ(color_mode_named(m.name), m.mode);
+    EXPECT_STREQ(color_mode_name(m.mode), m.name);
+  }
+  EXPECT_EQ(color_mode_named("kinetic-energy"), ColorMode::kinetic_energy);
+  EXPECT_EQ(color_mode_named("rainbow"), std::nullopt);
+  EXPECT_TRUE(needs_rotation(ColorMode::spin));
+  EXPECT_FALSE(needs_rotation(ColorMode::speed));
+}
+
 // The orbit is a turntable: the camera goes round the vertical axis through
 // the box's centre at a fixed height, without rolling, and comes back after a
 // full turn. (vtkCamera::Azimuth, used before, turned about the tilted

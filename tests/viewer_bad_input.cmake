@@ -18,6 +18,8 @@ set(cases
   "--size 4294967312x64|--size"  # wrapped to 16 x 64
   "--size +64x64|--size"
   "--speed -1|--speed"
+  "--color rainbow|--color"
+  "--color spin|--color spin needs rough spheres"  # the config's spheres are smooth
   "--set system.particles=0|system.particles"
   "--screenshot /nonexistent-granmix-dir/s.png|does not exist"  # once created the directory, exit 0
   "--screenshot shot.jpg|.png"

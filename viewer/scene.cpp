@@ -71,6 +71,11 @@ double scalar_of(const Snapshot& s, const SceneInfo& info, ColorMode mode, std::
     case ColorMode::height: return s.position[3 * i + 2];
     case ColorMode::kinetic_energy:
       return 0.5 * mass_of(info, s.species[i]) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    case ColorMode::spin: {
+      if (s.angular_velocity.size() != s.velocity.size()) return 0.0;
+      const double* w = &s.angular_velocity[3 * i];
+      return std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    }
     case ColorMode::species: break;
   }
   return 0.0;
@@ -82,6 +87,7 @@ std::string color_title(ColorMode mode) {
     case ColorMode::speed: return "speed |v|";
     case ColorMode::height: return "height z / " + greek("sigma");
     case ColorMode::kinetic_energy: return "m v\xc2\xb2 / 2";
+    case ColorMode::spin: return "spin |" + greek("omega") + "|";
     case ColorMode::species: break;
   }
   return "";
@@ -204,6 +210,40 @@ ColorScale color_scale(const Snapshot& s, const SceneInfo& info, const SceneOpti
 }
 
 }  // namespace
+
+const std::vector<ColorModeName>& color_modes() {
+  static const std::vector<ColorModeName> modes{
+      {"species", "species", ColorMode::species},
+      {"speed", "speed |v|", ColorMode::speed},
+      {"height", "height z", ColorMode::height},
+      {"energy", "kinetic energy m v^2/2", ColorMode::kinetic_energy},
+      {"spin", "spin |omega|", ColorMode::spin},
+  };
+  return modes;
+}
+
+std::optional<ColorMode> color_mode_named(const std::string& name) {
+  if (name == "kinetic-energy" || name == "kinetic_energy") return ColorMode::kinetic_energy;
+  for (const ColorModeName& m : color_modes())
+    if (name == m.name) return m.mode;
+  return std::nullopt;
+}
+
+std::string color_mode_list() {
+  const auto& modes = color_modes();
+  std::string text;
+  for (std::size_t k = 0; k < modes.size(); ++k)
+    text += std::string(k == 0 ? "" : k + 1 == modes.size() ? " or " : ", ") + modes[k].name;
+  return text;
+}
+
+const char* color_mode_name(ColorMode mode) {
+  for (const ColorModeName& m : color_modes())
+    if (m.mode == mode) return m.name;
+  return "";
+}
+
+bool needs_rotation(ColorMode mode) { return mode == ColorMode::spin; }
 
 std::array<unsigned char, 3> species_color(std::size_t a) { return style::species(a); }
 

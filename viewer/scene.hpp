@@ -1,6 +1,6 @@
 // The 3-D scene shared by the live viewer and the headless renderer: the
 // particles as shaded sphere impostors coloured by species (or by speed,
-// height or kinetic energy, with a colour bar), the plate at its current
+// height, kinetic energy or spin, with a colour bar), the plate at its current
 // height, the box outline, a legend and a caption. Knows nothing of windows
 // or contexts: it fills a vtkRenderer that either render context draws.
 //
@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,9 @@ class vtkRenderer;
 
 namespace granmix::viewer {
 
-enum class ColorMode { species, speed, height, kinetic_energy };
+// spin: |omega|, the magnitude of the angular velocity (rough spheres; a
+// snapshot without angular velocities colours every particle as 0).
+enum class ColorMode { species, speed, height, kinetic_energy, spin };
 enum class CameraPreset { front, side, top, reset };
 
 struct SceneOptions {
@@ -51,6 +54,23 @@ struct SceneInfo {
   double plate_amplitude = 0.0;  // the camera presets frame the plate's whole travel
   bool plate = true;             // false: a periodic box, no plate drawn
 };
+
+// The colour modes by the names the command lines take (--color of
+// granmix-viewer and granmix render), in the panel's order.
+struct ColorModeName {
+  const char* name;   // "species", "speed", "height", "energy", "spin"
+  const char* label;  // the panel's text
+  ColorMode mode;
+};
+const std::vector<ColorModeName>& color_modes();
+// The mode a --color value names (also "kinetic-energy", "kinetic_energy"),
+// or nothing.
+std::optional<ColorMode> color_mode_named(const std::string& name);
+// "species, speed, height, energy or spin": for help and error messages.
+std::string color_mode_list();
+const char* color_mode_name(ColorMode mode);
+// True for the modes that need angular velocities (rough spheres).
+bool needs_rotation(ColorMode mode);
 
 // The colour of species `a` (Okabe-Ito, colour-blind safe: blue, orange,
 // bluish green, reddish purple, ...), RGB 0-255. The legend, the figures and

@@ -261,6 +261,11 @@ void Ui::Impl::scene_window(const Frame& f, const FrameLayout& l) {
 
 // The newest particles into the scene, with a caption of tau, the phase and N.
 void Ui::Impl::update_scene(const Frame& f) {
+  if (needs_rotation(scene_options.color) && f.snapshot.angular_velocity.empty()) {
+    say(Message::Kind::info, std::string("colour by ") + color_mode_name(scene_options.color) +
+                                 ": this run's spheres are smooth (no spin); coloured by species");
+    scene_options.color = ColorMode::species;
+  }
   scene.update(f.snapshot, scene_info, scene_options);
   const std::size_t n = f.spec.system.particles;
   std::ostringstream caption;

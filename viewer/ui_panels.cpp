@@ -16,7 +16,6 @@ namespace granmix::viewer {
 
 namespace {
 
-const char* kColorModes[] = {"species", "speed |v|", "height z", "kinetic energy m v^2/2"};
 const char* kCameraNames[] = {"Front", "Side", "Top", "Reset"};
 
 std::string format(const char* f, double x) {
@@ -303,11 +302,24 @@ void Ui::Impl::view_panel(const Frame& f) {
 
 // Colour by species or by a quantity, with its range fixed or per frame.
 void Ui::Impl::colour_controls(const Frame& f) {
-  int mode = static_cast<int>(scene_options.color);
-  if (ImGui::Combo("colour", &mode, kColorModes, 4)) {
-    scene_options.color = static_cast<ColorMode>(mode);
-    scene_dirty = true;
+  const bool rotating = f.has_simulation && !f.snapshot.angular_velocity.empty();
+  const char* shown = "";
+  for (const ColorModeName& m : color_modes())
+    if (m.mode == scene_options.color) shown = m.label;
+  if (ImGui::BeginCombo("colour", shown)) {
+    for (const ColorModeName& m : color_modes()) {
+      // Spin is offered when the particles carry angular velocities.
+      const ImGuiSelectableFlags flags = needs_rotation(m.mode) && !rotating ? ImGuiSelectableFlags_Disabled : 0;
+      if (ImGui::Selectable(m.label, m.mode == scene_options.color, flags)) {
+        scene_options.color = m.mode;
+        scene_dirty = true;
+      }
+    }
+    ImGui::EndCombo();
   }
+  help("Species, or a quantity on a colour map with its colour bar. Spin is |omega|, the angular velocity's "
+       "magnitude, of rough spheres (collisions.tangential_restitution above -1, or beta steered above -1 in "
+       "Live parameters); with smooth spheres it cannot be chosen.");
   if (scene_options.color != ColorMode::species) {
     if (ImGui::Checkbox("fixed range", &fixed_color_range)) {
       if (fixed_color_range && f.has_simulation) {
