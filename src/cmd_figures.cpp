@@ -10,6 +10,9 @@
 //   fig5_temperature_ratio  T_A/T_B against tau, and its late-time mean against e
 //                         beside the Garzo-Dufty HCS prediction
 //   fig6_height_profiles  T(z) with the fit T0 exp(-lambda z), and n(z)
+//   fig7_segregation      under gravity: each species' mean height above the
+//                         plate (shaded over its spread) and the first two
+//                         species' ratio against tau
 // A figure with no data (fig3 when every e is >= 0.875, ...) is not written.
 // With one input point the energy and profile figures also show each species.
 // Ensemble inputs get shaded bands (lines) or error bars (points) of one
@@ -147,24 +150,27 @@ struct MeanError {
   double mean = NAN, error = NAN;
 };
 
-// Mean of T_A/T_B over the second half of the inelastic phase. Its error:
-// the standard error from 10 time blocks (the samples are correlated in time)
-// or, for an ensemble, the mean over the window of the replicas' standard
-// error at each time when that is larger. The latter bounds the replicas'
-// standard error of the time mean from above (the spread of a mean is at most
-// the mean of the spreads), so the bar is never smaller than the scatter
-// between runs.
-MeanError late_time_ratio(const FigurePoint& p) {
-  if (p.time.empty()) return {};
-  const double t_end = p.time.back();
+// Mean of a series (column `j` of `width` per sample: T_A/T_B, a species'
+// T_rot/T_tr, a height ratio) over the second half of the inelastic phase.
+// Its error: the standard error from 10 time blocks (the samples are
+// correlated in time) or, for an ensemble, the mean over the window of the
+// replicas' standard error at each time when that is larger. The latter
+// bounds the replicas' standard error of the time mean from above (the
+// spread of a mean is at most the mean of the spreads), so the bar is never
+// smaller than the scatter between runs.
+MeanError late_time_mean(const std::vector<double>& time, const std::vector<double>& value,
+                         const std::vector<double>& error, std::size_t width = 1, std::size_t j = 0) {
+  if (time.empty() || value.size() < time.size() * width) return {};
+  const double t_end = time.back();
   std::vector<double> v;
   double replica_error_sum = 0.0;
   std::size_t replica_errors = 0;
-  for (std::size_t k = 0; k < p.time.size(); ++k) {
-    if (p.time[k] < 0.5 * t_end || !std::isfinite(p.temperature_ratio[k])) continue;
-    v.push_back(p.temperature_ratio[k]);
-    if (k < p.temperature_ratio_err.size() && std::isfinite(p.temperature_ratio_err[k])) {
-      replica_error_sum += p.temperature_ratio_err[k];
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    const double x = value[k * width + j];
+    if (time[k] < 0.5 * t_end || !std::isfinite(x)) continue;
+    v.push_back(x);
+    if (k * width + j < error.size() && std::isfinite(error[k * width + j])) {
+      replica_error_sum += error[k * width + j];
       ++replica_errors;
     }
   }
@@ -186,6 +192,10 @@ MeanError late_time_ratio(const FigurePoint& p) {
   const double block_error = std::sqrt(ss / static_cast<double>(blocks - 1) / static_cast<double>(blocks));
   r.error = replicas ? std::max(block_error, r.error) : block_error;
   return r;
+}
+
+MeanError late_time_ratio(const FigurePoint& p) {
+  return late_time_mean(p.time, p.temperature_ratio, p.temperature_ratio_err);
 }
 
 // T_A/T_B needs two species.
@@ -413,12 +423,101 @@ std::vector<Panel> profile_panels(const std::vector<FigurePoint>& points) {
   return {temp, dens};
 }
 
+// ---- Fig. 7: segregation under gravity ----------------------------------------
+
+// A vibrated box under gravity whose file has the species' heights.
+bool has_segregation(const FigurePoint& p) { return p.has_heights() && p.spec.system.gravity != 0.0; }
+
+LineStyle species_line(std::size_t a) {
+  constexpr LineStyle kStyles[] = {LineStyle::solid, LineStyle::dashed, LineStyle::dotted};
+  return kStyles[a % 3];
+}
+
+// (a) each species' mean height h = <z - z_b> above the plate against tau, shaded over
+// one spread (standard deviation of the heights; for an ensemble the
+// replicas' mean spread); (b) the first two species' ratio, with the
+// replicas' standard error for an ensemble. One point: a colour per
+// species; several: a colour per point and a line style per species.
+std::vector<Panel> segregation_panels(const std::vector<FigurePoint>& points) {
+  Panel heights;
+  heights.title = "(a) mean height h above the plate";
+  heights.x_label = "tau";
+  heights.y_label = "h / sigma";
+  heights.error_name = "spread";
+  heights.x_min = 0.0;
+  heights.x_max = end_time(points);
+  heights.y_min = 0.0;
+  heights.note = "shaded: one spread (standard deviation) of the heights";
+  Panel ratio;
+  ratio.title = "(b) ratio of the mean heights";
+  ratio.x_label = "tau";
+  ratio.x_min = 0.0;
+  ratio.x_max = heights.x_max;
+  const std::size_t shown = static_cast<std::size_t>(std::count_if(points.begin(), points.end(), has_segregation));
+  const bool one = shown == 1;
+  ratio.legend = LegendCorner::bottom_right;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    if (!has_segregation(p)) continue;
+    const std::size_t i0 = first_inelastic(p), S = p.species_count();
+    for (std::size_t a = 0; a < S; ++a) {
+      const std::string name = rich::escape(p.species[a]);
+      Curve c{one ? "h_{" + name + "}" : p.label + ", " + name, {}, {}, {},
+              one ? viewer::style::species(a) : viewer::style::series(i), one ? LineStyle::solid : species_line(a)};
+      for (std::size_t k = i0; k < p.time.size(); ++k) {
+        c.x.push_back(p.time[k]);
+        c.y.push_back(p.mean_height[k * S + a]);
+        if (!p.height_spread.empty()) c.error.push_back(p.height_spread[k * S + a]);
+      }
+      heights.curves.push_back(std::move(c));
+    }
+    if (S < 2 || p.height_ratio.empty()) continue;
+    if (ratio.y_label.empty())
+      ratio.y_label = "h_{" + rich::escape(p.species[0]) + "} / h_{" + rich::escape(p.species[1]) + "}";
+    Curve c{p.label, {}, {}, {}, one ? viewer::style::kBlack : viewer::style::series(i)};
+    for (std::size_t k = i0; k < p.time.size(); ++k) {
+      c.x.push_back(p.time[k]);
+      c.y.push_back(p.height_ratio[k]);
+      if (!p.height_ratio_err.empty()) c.error.push_back(p.height_ratio_err[k]);
+    }
+    ratio.curves.push_back(std::move(c));
+    // Its mean over the second half (the summary's fig7(b) line).
+    const MeanError late = late_time_mean(p.time, p.height_ratio, p.height_ratio_err);
+    if (std::isfinite(late.mean)) {
+      Curve m{one ? "mean over tau > tau_{end} / 2: " + num(late.mean, "%.3f") : "", {0.5 * p.time.back(), p.time.back()},
+              {late.mean, late.mean}, {}, one ? viewer::style::series(1) : ratio.curves.back().color,
+              one ? LineStyle::solid : LineStyle::dotted};
+      m.width = 1.5;
+      m.data_name = "mean of " + p.label + " over tau > tau_end / 2";
+      ratio.curves.push_back(std::move(m));
+    }
+  }
+  if (ratio.curves.empty()) return {heights};
+  return {heights, ratio};
+}
+
+// fig7(b)'s late-time means, to quote:
+// "h_L/h_S at e = 0.90: 0.6012 +- 0.004 (mean over tau >= 500)".
+std::vector<std::string> late_height_ratio_lines(const std::vector<FigurePoint>& points) {
+  std::vector<std::string> lines;
+  for (const FigurePoint& p : points) {
+    if (!has_segregation(p) || p.species_count() < 2) continue;
+    const MeanError r = late_time_mean(p.time, p.height_ratio, p.height_ratio_err);
+    if (!std::isfinite(r.mean)) continue;
+    lines.push_back("h_" + p.species[0] + "/h_" + p.species[1] + " at " + rich::plain(p.label) + ": " +
+                    num(r.mean, "%.4g") + " +- " + num(r.error, "%.4g") + " (mean over tau >= " +
+                    num(0.5 * p.time.back(), "%.6g") + ")");
+  }
+  return lines;
+}
+
 // ---- Assembly ------------------------------------------------------------------
 
 struct Built {
   std::vector<Figure> figures;
   std::vector<std::string> notes;
   std::vector<std::string> late_ratios;  // fig5(b)'s points, to quote
+  std::vector<std::string> late_height_ratios;  // fig7(b)'s, to quote
 };
 
 // fig5(b)'s points as text, to quote:
@@ -492,6 +591,14 @@ Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
     } else {
       b.notes.push_back("fig6_height_profiles: no height profiles (periodic box?); not written");
     }
+  }
+  if (std::any_of(points.begin(), points.end(), has_segregation)) {
+    Figure f{"fig7_segregation", 2, segregation_panels(points)};
+    if (f.panels.size() == 1) f.columns = 1;
+    b.figures.push_back(std::move(f));
+    b.late_height_ratios = late_height_ratio_lines(points);
+  } else {
+    b.notes.push_back("fig7_segregation: no run under gravity with the species' heights; not written");
   }
   // Inputs of different systems: every figure says so (its labels name each
   // curve's system).
@@ -621,6 +728,7 @@ int figures(const FiguresOptions& o) {
     std::printf("  size        %.0f pt wide (%.2f in, %.1f cm; %s), %d pt high a single panel; text 8-9 pt\n",
                 width_pt, width_pt / 72.0, width_pt * 2.54 / 72.0, o.width.c_str(), size[1]);
     for (const std::string& line : built.late_ratios) std::printf("  fig5(b)     %s\n", line.c_str());
+    for (const std::string& line : built.late_height_ratios) std::printf("  fig7(b)     %s\n", line.c_str());
     for (const std::string& n : built.notes) std::printf("  note        %s\n", n.c_str());
     std::fflush(stdout);
     note_leftovers("figures", o.out_dir, leftover_files(o.out_dir, "fig", 0, {".png", ".pdf", ".svg", ".eps", ".csv"}, written));
@@ -631,7 +739,8 @@ int figures(const FiguresOptions& o) {
 void add_figures_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<FiguresOptions>();
   auto* cmd = app.add_subcommand(
-      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) from run files or an ensemble, "
+      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) and, under gravity, the "
+                 "segregation from run files or an ensemble, "
                  "as PNG, PDF and SVG");
   cmd->add_option("inputs", o->inputs, "RUN.h5 files and/or a campaign's ensemble.h5")->required();
   cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();

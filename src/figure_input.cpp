@@ -48,6 +48,14 @@ FigurePoint load_run(const fs::path& file) {
   p.vacf = io::read_vacf(file);
   p.profiles = io::read_profiles(file);
   p.complete = io::is_complete(file);
+  const std::vector<std::string> names = io::list_series(file);
+  const auto optional = [&](const char* name, std::vector<double>& value) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) value = io::read_series(file, name).value;
+  };
+  optional("mean_height", p.mean_height);
+  optional("height_spread", p.height_spread);
+  optional("height_ratio", p.height_ratio);
+  optional("rotational_temperature_ratio", p.rotation_ratio);
   return p;
 }
 
@@ -78,6 +86,17 @@ std::vector<FigurePoint> load_ensemble(const fs::path& file) {
     p.profiles = prof.mean;
     p.temperature_total_err = prof.temperature_total_stderr;
     p.density_err = prof.density_stderr;
+    const std::vector<std::string> names = io::list_ensemble_series(file, ep.label);
+    const auto optional = [&](const char* name, std::vector<double>& value, std::vector<double>* error) {
+      if (std::find(names.begin(), names.end(), name) == names.end()) return;
+      io::EnsembleSeries s = io::read_ensemble_series(file, ep.label, name);
+      value = std::move(s.value);
+      if (error) *error = std::move(s.std_error);
+    };
+    optional("mean_height", p.mean_height, &p.mean_height_err);
+    optional("height_spread", p.height_spread, nullptr);  // the replicas' mean spread
+    optional("height_ratio", p.height_ratio, &p.height_ratio_err);
+    optional("rotational_temperature_ratio", p.rotation_ratio, &p.rotation_ratio_err);
     // An ensemble sweeping something other than e: label by its point.
     if (index.keys.size() != 1 || index.keys[0] != "collisions.restitution") p.label = viewer::rich::escape(ep.label);
     out.push_back(std::move(p));
@@ -152,6 +171,16 @@ void check_shapes(const FigurePoint& p) {
   if (!p.kinetic_energy_total_err.empty() && p.kinetic_energy_total_err.size() != n) bad("kinetic_energy_total stderr");
   if (!p.temperature_ratio_err.empty() && p.temperature_ratio_err.size() != n) bad("temperature_ratio stderr");
   if (!p.vacf_normalized_err.empty() && p.vacf_normalized_err.size() != p.vacf.normalized.size()) bad("VACF stderr");
+  const auto optional = [&](const std::vector<double>& v, std::size_t width, const char* what) {
+    if (!v.empty() && v.size() != n * width) bad(what);
+  };
+  optional(p.mean_height, S, "mean_height");
+  optional(p.mean_height_err, S, "mean_height stderr");
+  optional(p.height_spread, S, "height_spread");
+  optional(p.height_ratio, 1, "height_ratio");
+  optional(p.height_ratio_err, 1, "height_ratio stderr");
+  optional(p.rotation_ratio, S, "rotational_temperature_ratio");
+  optional(p.rotation_ratio_err, S, "rotational_temperature_ratio stderr");
 }
 
 }  // namespace

@@ -37,6 +37,16 @@ struct FigurePoint {
   std::vector<double> vacf_normalized_err;  // like vacf.normalized; empty for a run
   HeightProfiles profiles;
   std::vector<double> temperature_total_err, density_err;  // empty for a run
+  // A vibrated box's segregation series, on `time` (empty when the input
+  // lacks them, as a periodic box's does): per species [n][S] the mean height
+  // above the plate and its spread over the particles, and [n] the first two
+  // species' ratio. The errors: over the replicas of an ensemble, else empty.
+  std::vector<double> mean_height, mean_height_err, height_spread;
+  std::vector<double> height_ratio, height_ratio_err;
+  // Rough spheres: T_rot,a / T_a per species [n][S] (empty for smooth spheres).
+  std::vector<double> rotation_ratio, rotation_ratio_err;
+  bool has_heights() const { return !mean_height.empty(); }
+  bool rotating() const { return !rotation_ratio.empty(); }
   std::size_t species_count() const { return species.size(); }
 };
 

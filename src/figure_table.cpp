@@ -17,6 +17,7 @@ std::string quantity(const std::string& label) {
   const std::string plain = viewer::rich::plain(label);
   if (plain == "tau") return "tau [sigma sqrt(m_A/T_0)]";
   if (plain == "z / sigma") return "z [sigma]";
+  if (plain.ends_with(" / sigma")) return plain.substr(0, plain.size() - 8) + " [sigma]";
   if (plain == "T(z)") return "T(z) [T_0]";
   if (plain == "coefficient of restitution e") return "e [1]";
   return plain + " [1]";  // the other axes are ratios or products without a unit
@@ -57,7 +58,7 @@ std::string figure_table_csv(const viewer::Figure& figure) {
   for (const viewer::Panel& p : figure.panels) {
     column_of(columns, quantity(p.x_label));
     column_of(columns, quantity(p.y_label));
-    if (std::any_of(p.curves.begin(), p.curves.end(), has_errors)) column_of(columns, quantity(p.y_label) + " stderr");
+    if (std::any_of(p.curves.begin(), p.curves.end(), has_errors)) column_of(columns, quantity(p.y_label) + " " + p.error_name);
   }
   std::string out = "panel,series";
   for (const std::string& c : columns) {
@@ -73,7 +74,7 @@ std::string figure_table_csv(const viewer::Figure& figure) {
       const viewer::Curve& curve = p.curves[c];
       const std::string series = field(viewer::rich::plain(curve.data_name.empty() ? curve.label : curve.data_name));
       const bool errors = has_errors(curve);
-      const std::size_t ec = errors ? column_of(columns, quantity(p.y_label) + " stderr") : 0;
+      const std::size_t ec = errors ? column_of(columns, quantity(p.y_label) + " " + p.error_name) : 0;
       for (std::size_t i = 0; i < curve.x.size() && i < curve.y.size(); ++i) {
         if (!std::isfinite(curve.x[i]) || !std::isfinite(curve.y[i])) continue;
         std::vector<std::string> row(columns.size());

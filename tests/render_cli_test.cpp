@@ -848,6 +848,72 @@ TEST(FiguresCommand, AFitIsDrawnOverTheHeightsOfItsDataOnly) {
   EXPECT_DOUBLE_EQ(fit_top, data_top);
 }
 
+// Under gravity fig7 draws each species' mean height above the plate with
+// its spread, and their ratio, from the run's segregation series; a vibrated
+// box without gravity and a periodic box get none (and a note).
+TEST(FiguresCommand, ASegregationFigureForARunUnderGravityOnly) {
+  std::string config = tiny_config(0.9);
+  config.replace(config.find("[system]\n"), 9, "[system]\ngravity = 1.0\n");
+  const fs::path toml = work() / "gravity.toml", h5 = work() / "gravity.h5";
+  std::ofstream(toml) << config;
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
+  Result r = granmix("figures '" + h5.string() + "' --out figs_gravity --dpi 100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "figs_gravity";
+  for (const char* ext : {".png", ".pdf", ".svg", ".csv"})
+    ASSERT_TRUE(fs::exists(d / (std::string("fig7_segregation") + ext))) << ext;
+  expect_vector_files(d, "fig7_segregation");
+  expect_curve(d / "fig7_segregation.png", viewer::style::species(0), 0.001);
+  expect_curve(d / "fig7_segregation.png", viewer::style::species(1), 0.001);
+  expect_curve(d / "fig7_segregation.png", viewer::style::kBlack, 0.001);
+  // The table holds the file's series at tau >= 0, the spread beside each mean.
+  const io::Series mean = io::read_series(h5, "mean_height"), spread = io::read_series(h5, "height_spread"),
+                   ratio = io::read_series(h5, "height_ratio");
+  const auto fig7 = read_csv(d / "fig7_segregation.csv");
+  const std::size_t tau = column(fig7[0], "tau [sigma sqrt(m_A/T_0)]"),
+                    h = column(fig7[0], "h [sigma]"), hs = column(fig7[0], "h [sigma] spread"),
+                    q = column(fig7[0], "h_A / h_B [1]");
+  std::map<std::string, std::size_t> rows;
+  for (std::size_t k = 1; k < fig7.size(); ++k) {
+    const auto& row = fig7[k];
+    ++rows[row[0] + " " + row[1]];
+    if (row[1].starts_with("mean of ")) continue;  // (b)'s late-time mean, two points
+    const double t = std::stod(row[tau]);
+    const std::size_t i = static_cast<std::size_t>(
+        std::find_if(mean.time.begin(), mean.time.end(), [&](double x) { return std::abs(x - t) < 1e-9; }) -
+        mean.time.begin());
+    ASSERT_LT(i, mean.time.size()) << t;
+    if (row[0] == "a") {
+      const std::size_t a = row[1] == "h_A" ? 0 : 1;
+      EXPECT_NEAR(std::stod(row[h]), mean.at(i, a), 1e-8 * (1 + mean.at(i, a)));
+      EXPECT_NEAR(std::stod(row[hs]), spread.at(i, a), 1e-8 * (1 + spread.at(i, a)));
+    } else {
+      EXPECT_NEAR(std::stod(row[q]), ratio.at(i), 1e-8);
+      EXPECT_NEAR(ratio.at(i), mean.at(i, 0) / mean.at(i, 1), 1e-12);
+    }
+  }
+  EXPECT_EQ(rows["a h_A"], 33u);  // tau = 0, 0.25, ..., 8
+  EXPECT_EQ(rows["a h_B"], 33u);
+  EXPECT_EQ(rows["b e = 0.90"], 33u);
+  EXPECT_EQ(rows["b mean of e = 0.90 over tau > tau_end / 2"], 2u);
+  EXPECT_NE(r.output.find("fig7(b)     h_A/h_B at e = 0.90: "), std::string::npos) << r.output;
+
+  r = granmix("figures '" + tiny_run(0.9).string() + "' --out figs_no_gravity --format png -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(work() / "figs_no_gravity" / "fig7_segregation.png"));
+  const fs::path periodic = work() / "periodic_figs.h5";
+  ASSERT_EQ(granmix("run '" + tiny_run(0.9).replace_extension(".toml").string() + "' -o '" + periodic.string() +
+                    "' --quiet --set 'system.boundary=\"periodic\"'")
+                .status,
+            0);
+  r = granmix("figures '" + periodic.string() + "' --out figs_periodic --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(work() / "figs_periodic" / "fig7_segregation.png"));
+  EXPECT_NE(r.output.find("fig7_segregation: no run under gravity with the species' heights; not written"),
+            std::string::npos)
+      << r.output;
+}
+
 // A campaign's directory given instead of its ensemble.h5: the message says
 // it is a directory and names the file (not "no such file").
 TEST(FiguresCommand, ACampaignDirectoryIsNamedAsOneWithItsEnsembleFile) {

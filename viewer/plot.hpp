@@ -58,6 +58,9 @@ struct Panel {
   double x_min = NAN, x_max = NAN, y_min = NAN, y_max = NAN;
   std::vector<Curve> curves;
   LegendCorner legend = LegendCorner::top_right;
+  // What the curves' `error` is, for a figure's table: "stderr", or e.g.
+  // "spread" for a band of one standard deviation over the particles.
+  std::string error_name = "stderr";
 };
 
 struct Figure {
