@@ -198,6 +198,13 @@ if(GRANMIX_WITH_VIEWER)
       -DXVFB_RUN=${XVFB_RUN} -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_xvfb
       -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.cmake)
     set_tests_properties(viewer_xvfb_screenshot PROPERTIES LABELS gui TIMEOUT 400)
+    # Rough spheres: the T_rot / T_tr plot beside the others.
+    add_test(NAME viewer_xvfb_rough_spheres COMMAND ${CMAKE_COMMAND}
+      -DVIEWER=$<TARGET_FILE:granmix-viewer> -DCHECKER=$<TARGET_FILE:viewer_screenshot_check>
+      -DXVFB_RUN=${XVFB_RUN} -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_xvfb_rough
+      "-DARGS=--set;collisions.tangential_restitution=0.5" -DPLOTS=rotation
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.cmake)
+    set_tests_properties(viewer_xvfb_rough_spheres PROPERTIES LABELS gui TIMEOUT 400)
     add_test(NAME viewer_three_species COMMAND ${CMAKE_COMMAND}
       -DVIEWER=$<TARGET_FILE:granmix-viewer> -DXVFB_RUN=${XVFB_RUN}
       -DCONFIG=${viewer_config} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/viewer_species

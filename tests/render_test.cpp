@@ -1117,5 +1117,64 @@ TEST(Charts, FilledFromOneRunsData) {
   EXPECT_GT(test::count_pixels(img, test::near_color(style::species(0), 40), 0.1, 0.1, 0.95, 0.9), 300u);
 }
 
+// T_rot/T_tr and the mean heights: one curve per species, drawn from the
+// samples that carry them; their charts exist only once the data has them,
+// and a hidden chart is left as it was.
+TEST(Charts, RotationAndSegregationOnlyWhenTheSamplesCarryThem) {
+  ChartSeries d;
+  d.reset({"A", "B"}, {}, 0.5);
+  Charts charts;
+  charts.update(d, 400);
+  EXPECT_EQ(charts.rotation(), nullptr) << "smooth spheres: no rotation chart";
+  EXPECT_EQ(charts.segregation(), nullptr) << "no heights: no segregation chart";
+  for (int k = 0; k < 20000; ++k) {
+    const double tau = 0.5 * k;
+    d.add_sample(tau, 1.2, {1.0, 1.0});
+    if (k >= 100) d.add_rotation(tau, {1.0 - 0.5 * std::exp(-1e-3 * (k - 100)), 0.3});  // steered rough at k = 100
+    d.add_heights(tau, {5.0 + 1e-4 * k, 3.0});
+  }
+  EXPECT_TRUE(d.rotating());
+  EXPECT_TRUE(d.has_heights());
+  const Panel r = rotation_panel(d, 400);
+  ASSERT_EQ(r.curves.size(), 2u);
+  EXPECT_EQ(r.curves[0].label, "T_{rot," + rich::escape("A") + "} / T_{" + rich::escape("A") + "}");
+  EXPECT_EQ(r.curves[0].x.front(), 50.0) << "from the first sample with rotation";
+  EXPECT_DOUBLE_EQ(r.curves[0].y.front(), 0.5);
+  EXPECT_EQ(r.curves[1].y.back(), 0.3);
+  EXPECT_LE(r.curves[0].x.size(), 1600u) << "19,900 samples drawn from at most 4 points per column";
+  const Panel h = segregation_panel(d, 400);
+  ASSERT_EQ(h.curves.size(), 2u);
+  EXPECT_EQ(h.curves[1].label, rich::escape("B"));
+  EXPECT_EQ(h.curves[0].x.front(), 0.0);
+  EXPECT_DOUBLE_EQ(h.curves[0].y.back(), 5.0 + 1e-4 * 19999);
+  EXPECT_EQ(h.curves[1].y.front(), 3.0);
+
+  charts.update(d, 400);
+  ASSERT_NE(charts.rotation(), nullptr);
+  ASSERT_NE(charts.segregation(), nullptr);
+  OffscreenWindow window(600, 450);
+  vtkNew<vtkRenderer> ren;
+  ren->SetBackground(1, 1, 1);
+  vtkNew<vtkContextActor> actor;
+  actor->GetScene()->AddItem(charts.rotation());
+  ren->AddActor(actor);
+  window.window()->AddRenderer(ren);
+  const Image img = window.capture();
+  EXPECT_GT(test::count_pixels(img, test::near_color(style::species(1), 40), 0.1, 0.1, 0.95, 0.9), 150u);
+  Charts others;
+  others.update(d, 400, {others.energy()});
+  EXPECT_EQ(others.energy()->GetNumberOfPlots(), 0) << "a hidden chart is not filled";
+  ASSERT_NE(others.rotation(), nullptr);
+  EXPECT_GT(others.segregation()->GetNumberOfPlots(), 0);
+  others.update(d, 400);
+  EXPECT_GT(others.energy()->GetNumberOfPlots(), 0);
+
+  d.reset({"A", "B"}, {}, 0.5);  // a new run, of smooth spheres in a periodic box
+  d.add_sample(0.0, 1.0, {1.0, 1.0});
+  charts.update(d, 400);
+  EXPECT_EQ(charts.rotation(), nullptr);
+  EXPECT_EQ(charts.segregation(), nullptr);
+}
+
 }  // namespace
 }  // namespace granmix::viewer

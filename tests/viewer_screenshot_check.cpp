@@ -1,5 +1,5 @@
 // Checks a screenshot of granmix-viewer's scripted mode:
-//   viewer_screenshot_check SHOT.png VIEWER_STDOUT.txt
+//   viewer_screenshot_check SHOT.png VIEWER_STDOUT.txt [PLOT ...]
 // VIEWER_STDOUT.txt is what `granmix-viewer ... --frames N --screenshot SHOT.png`
 // printed: "tau_start", "tau", "scene_rect x y w h" and one
 // "plot_area NAME x y w h" per plot (window pixels, top-left origin).
@@ -9,9 +9,10 @@
 //     species colour, saturated);
 //   * the plate is visible: rows of the scene where a long run of pixels has the
 //     plate's light neutral grey (the camera looks at the box from the front);
-//   * every plot has data drawn inside its axes: curve pixels (saturated
-//     colour, or black for the black curves) in the plot area, well beyond
-//     what the grid and a legend would give.
+//   * every plot (the energy, T_A/T_B, VACF, T(z) and segregation plots, and
+//     the PLOTs named after the files) has data drawn inside its axes: curve
+//     pixels (saturated colour, or black for the black curves) in the plot
+//     area, well beyond what the grid and a legend would give.
 // Prints what it measured; exit status 0 when everything holds, 1 otherwise.
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -95,8 +96,8 @@ Rect clip(Rect r, const Image& img) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: viewer_screenshot_check SHOT.png VIEWER_STDOUT.txt\n");
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: viewer_screenshot_check SHOT.png VIEWER_STDOUT.txt [PLOT ...]\n");
     return 2;
   }
   Image img;
@@ -179,7 +180,9 @@ int main(int argc, char** argv) {
   }
 
   // Plots with data.
-  const std::vector<std::string> wanted{"energy", "temperature_ratio", "vacf_0", "vacf_1", "temperature_profile"};
+  std::vector<std::string> wanted{"energy", "temperature_ratio", "vacf_0", "vacf_1", "temperature_profile",
+                                  "segregation"};
+  for (int k = 3; k < argc; ++k) wanted.emplace_back(argv[k]);
   for (const std::string& name : wanted) {
     const auto it = std::find_if(plots.begin(), plots.end(), [&](const auto& p) { return p.first == name; });
     if (it == plots.end()) {

@@ -193,6 +193,9 @@ TEST(Worker, TheRecordOfAFinishedRunHoldsEverySampleAndTheFinalVacf) {
   for (std::size_t k = 0; k < f.samples; ++k) {
     ASSERT_EQ(r.tau[k], samples[k].tau);
     ASSERT_EQ(r.kinetic_energy[2 * k + 1], samples[k].kinetic_energy[1]);
+    ASSERT_EQ(samples[k].mean_height.size(), 2u);
+    ASSERT_EQ(r.mean_height[2 * k], samples[k].mean_height[0]);
+    ASSERT_TRUE(std::isnan(r.rotation_ratio[2 * k + 1])) << "smooth spheres";
     if (!std::isnan(samples[k].temperature_ratio)) {
       ASSERT_EQ(r.temperature_ratio[k], samples[k].temperature_ratio);
     }

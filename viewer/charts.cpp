@@ -3,8 +3,10 @@
 #include <vtkChartXY.h>
 #include <vtkSmartPointer.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "rich_text.hpp"
 
@@ -40,6 +42,9 @@ void ChartSeries::reset(std::vector<std::string> species_names, std::vector<doub
   ratio_.clear();
   vacf_.assign(waits_.size() * names_.size(), Series{});
   profiles_ = HeightProfiles{};
+  rotating_ = has_heights_ = false;
+  rotation_.assign(names_.size(), Series{});
+  height_.assign(names_.size(), Series{});
 }
 
 std::string ChartSeries::species_name(std::size_t a) const {
@@ -67,6 +72,23 @@ void ChartSeries::add_sample(double tau, double temperature_ratio, const std::ve
     total += kinetic_energy[a];
   }
   total_energy_.push_back(tau, total);
+}
+
+namespace {
+// One point per species, each appended to its series.
+void append_per_species(std::vector<Series>& series, double tau, const std::vector<double>& values) {
+  for (std::size_t a = 0; a < std::min(series.size(), values.size()); ++a) series[a].push_back(tau, values[a]);
+}
+}  // namespace
+
+void ChartSeries::add_rotation(double tau, const std::vector<double>& rotation_ratio) {
+  rotating_ = true;
+  append_per_species(rotation_, tau, rotation_ratio);
+}
+
+void ChartSeries::add_heights(double tau, const std::vector<double>& mean_height) {
+  has_heights_ = true;
+  append_per_species(height_, tau, mean_height);
 }
 
 void ChartSeries::set_vacf(std::size_t waiting_time, std::size_t lag, std::size_t species, double raw) {
@@ -170,6 +192,39 @@ Panel density_profile_panel(const ChartSeries& d) {
   return p;
 }
 
+// One curve per species from its series (a ChartSeries getter), labelled
+// label(the species' name, escaped).
+using SpeciesSeries = const Series& (ChartSeries::*)(std::size_t) const;
+void add_species_curves(Panel& p, const ChartSeries& d, SpeciesSeries of_species, std::size_t columns,
+                        const std::function<std::string(const std::string&)>& label) {
+  for (std::size_t a = 0; a < d.species(); ++a)
+    p.curves.push_back(
+        curve_of((d.*of_species)(a), columns, false, 1.0, label(rich::escape(d.species_name(a))), style::species(a)));
+}
+
+// T_rot / T_tr per species: 1 is equipartition between rotation and
+// translation (the elastic perfectly rough gas).
+Panel rotation_panel(const ChartSeries& d, std::size_t columns) {
+  Panel p;
+  p.title = "Rotation";
+  p.x_label = "tau";
+  p.y_label = "T_{rot} / T_{tr}";
+  add_species_curves(p, d, &ChartSeries::rotation_ratio, columns,
+                     [](const std::string& a) { return "T_{rot," + a + "} / T_{" + a + "}"; });
+  return p;
+}
+
+// Mean height of each species above the plate: the larger or heavier rising
+// above the other is (reverse) Brazil-nut segregation.
+Panel segregation_panel(const ChartSeries& d, std::size_t columns) {
+  Panel p;
+  p.title = "Segregation";
+  p.x_label = "tau";
+  p.y_label = "mean height <z - z_b> / sigma";
+  add_species_curves(p, d, &ChartSeries::mean_height, columns, [](const std::string& a) { return a; });
+  return p;
+}
+
 struct Charts::Impl {
   vtkSmartPointer<PanelChart> energy = vtkSmartPointer<PanelChart>::New();
   vtkSmartPointer<PanelChart> ratio = vtkSmartPointer<PanelChart>::New();
@@ -177,26 +232,36 @@ struct Charts::Impl {
                                                 vtkSmartPointer<PanelChart>::New()};
   vtkSmartPointer<PanelChart> profiles = vtkSmartPointer<PanelChart>::New();
   vtkSmartPointer<PanelChart> density = vtkSmartPointer<PanelChart>::New();
+  vtkSmartPointer<PanelChart> rotation = vtkSmartPointer<PanelChart>::New();
+  vtkSmartPointer<PanelChart> segregation = vtkSmartPointer<PanelChart>::New();
   AxisScale energy_scale = AxisScale::semilog;
   double font_scale = 1.0;
   std::size_t species = 2;
+  bool rotating = false, has_heights = false;
 };
 
 Charts::Charts() : impl_(new Impl) {}
 Charts::~Charts() { delete impl_; }
 
-void Charts::update(const ChartSeries& d, std::size_t columns) {
+void Charts::update(const ChartSeries& d, std::size_t columns, const std::vector<const vtkChartXY*>& hidden) {
   Impl& m = *impl_;
-  fill_chart(m.energy, energy_panel(d, m.energy_scale, columns), m.font_scale);
-  fill_chart(m.ratio, temperature_ratio_panel(d, columns), m.font_scale);
+  const auto fill = [&](PanelChart* chart, auto&& panel) {
+    if (std::find(hidden.begin(), hidden.end(), chart) == hidden.end()) fill_chart(chart, panel(), m.font_scale);
+  };
+  fill(m.energy, [&] { return energy_panel(d, m.energy_scale, columns); });
+  fill(m.ratio, [&] { return temperature_ratio_panel(d, columns); });
   if (d.species() > 0) m.species = d.species();
   // One VACF chart per species (a chart dropped here lives on in the scene
   // that holds it until the caller lays the charts out again).
   while (m.vacf.size() < m.species) m.vacf.push_back(vtkSmartPointer<PanelChart>::New());
   m.vacf.resize(m.species);
-  for (std::size_t a = 0; a < m.vacf.size(); ++a) fill_chart(m.vacf[a], vacf_panel(d, a, columns), m.font_scale);
-  fill_chart(m.profiles, temperature_profile_panel(d), m.font_scale);
-  fill_chart(m.density, density_profile_panel(d), m.font_scale);
+  for (std::size_t a = 0; a < m.vacf.size(); ++a) fill(m.vacf[a], [&] { return vacf_panel(d, a, columns); });
+  fill(m.profiles, [&] { return temperature_profile_panel(d); });
+  fill(m.density, [&] { return density_profile_panel(d); });
+  m.rotating = d.rotating();
+  m.has_heights = d.has_heights();
+  if (m.rotating) fill(m.rotation, [&] { return rotation_panel(d, columns); });
+  if (m.has_heights) fill(m.segregation, [&] { return segregation_panel(d, columns); });
 }
 
 void Charts::set_energy_scale(AxisScale scale) { impl_->energy_scale = scale; }
@@ -207,5 +272,7 @@ PanelChart* Charts::vacf(std::size_t a) const { return a < impl_->vacf.size() ? 
 std::size_t Charts::vacf_count() const { return impl_->vacf.size(); }
 PanelChart* Charts::profiles() const { return impl_->profiles; }
 PanelChart* Charts::density() const { return impl_->density; }
+PanelChart* Charts::rotation() const { return impl_->rotating ? impl_->rotation.Get() : nullptr; }
+PanelChart* Charts::segregation() const { return impl_->has_heights ? impl_->segregation.Get() : nullptr; }
 
 }  // namespace granmix::viewer

@@ -1,7 +1,9 @@
 // The live viewer's plots: E(tau)/E(0) per species and total (linear,
 // semi-log or log-log), T_A/T_B against tau, the normalised VACF per species
-// for each waiting time, the height profiles n(z) and T(z). VTK charts
-// (vtkChartXY) in a vtkContextScene, drawn by either render context.
+// for each waiting time, the height profiles n(z) and T(z), and, when the
+// samples carry them, T_rot/T_tr per species (rough spheres) and each
+// species' mean height against tau (segregation in a vibrated box). VTK
+// charts (vtkChartXY) in a vtkContextScene, drawn by either render context.
 //
 // The data grow with the run: ChartSeries takes each sample and each VACF
 // value once as it comes (O(log n) each) and keeps them as Series, which are
@@ -35,6 +37,11 @@ class ChartSeries {
   // C_a(tau_w, tau_w + lag * sample_interval) as it now stands.
   void set_vacf(std::size_t waiting_time, std::size_t lag, std::size_t species, double raw);
   void set_profiles(const HeightProfiles& profiles) { profiles_ = profiles; }
+  // T_rot,a / T_a of each species at a sample of a run with rotation (rough
+  // spheres; samples without it are not given).
+  void add_rotation(double tau, const std::vector<double>& rotation_ratio);
+  // <z - z_b>_a of each species at a sample of a vibrated box.
+  void add_heights(double tau, const std::vector<double>& mean_height);
 
   const std::vector<std::string>& species_names() const { return names_; }
   std::size_t species() const { return names_.size(); }
@@ -52,6 +59,11 @@ class ChartSeries {
   // C_a(tau_w, tau_w + lag) against tau_w + lag (raw, NaN where not reached).
   const Series& vacf(std::size_t waiting_time, std::size_t species) const { return vacf_[waiting_time * names_.size() + species]; }
   const HeightProfiles& profiles() const { return profiles_; }
+  // Whether any sample so far had rotation, or heights.
+  bool rotating() const { return rotating_; }
+  bool has_heights() const { return has_heights_; }
+  const Series& rotation_ratio(std::size_t species) const { return rotation_[species]; }
+  const Series& mean_height(std::size_t species) const { return height_[species]; }
 
  private:
   std::vector<std::string> names_;
@@ -65,6 +77,8 @@ class ChartSeries {
   Series ratio_;
   std::vector<Series> vacf_;  // [w * S + a]
   HeightProfiles profiles_;
+  bool rotating_ = false, has_heights_ = false;
+  std::vector<Series> rotation_, height_;  // [a]
 };
 
 // One chart per quantity; each can be added to a context scene.
@@ -74,8 +88,9 @@ class Charts {
   ~Charts();
   Charts(const Charts&) = delete;
   Charts& operator=(const Charts&) = delete;
-  // Refills every chart; curves are drawn from about `columns` pixel columns.
-  void update(const ChartSeries& data, std::size_t columns);
+  // Refills every chart but the `hidden` ones (they cost nothing until
+  // shown); curves are drawn from about `columns` pixel columns.
+  void update(const ChartSeries& data, std::size_t columns, const std::vector<const vtkChartXY*>& hidden = {});
   void set_energy_scale(AxisScale scale);
   // Fonts and line widths (1: charts about 450 pixels high). Applied at the
   // next update().
@@ -91,6 +106,10 @@ class Charts {
   PanelChart* profiles() const;
   // n_a(z) per species.
   PanelChart* density() const;
+  // T_rot,a / T_a per species: nullptr until the data has rotation.
+  PanelChart* rotation() const;
+  // <z - z_b>_a per species: nullptr until the data has heights.
+  PanelChart* segregation() const;
 
  private:
   struct Impl;
@@ -104,5 +123,7 @@ Panel temperature_ratio_panel(const ChartSeries& data, std::size_t columns);
 Panel vacf_panel(const ChartSeries& data, std::size_t species, std::size_t columns);
 Panel temperature_profile_panel(const ChartSeries& data);
 Panel density_profile_panel(const ChartSeries& data);
+Panel rotation_panel(const ChartSeries& data, std::size_t columns);
+Panel segregation_panel(const ChartSeries& data, std::size_t columns);
 
 }  // namespace granmix::viewer

@@ -183,10 +183,22 @@ void Ui::Impl::take_observables(const Frame& f) {
     charts_dirty = true;
   }
   const RunRecord& r = *f.record;
-  std::vector<double> energy(r.species);
+  std::vector<double> energy(r.species), rotation(r.species), height(r.species);
+  // The species' values of sample k in `values`; false when they are all NaN.
+  const auto take = [&](const AppendLog<double>& values, std::size_t k, std::vector<double>& out) {
+    bool any = false;
+    for (std::size_t a = 0; a < r.species; ++a) {
+      out[a] = values[k * r.species + a];
+      any = any || !std::isnan(out[a]);
+    }
+    return any;
+  };
   for (; series_samples < f.samples; ++series_samples) {
-    for (std::size_t a = 0; a < r.species; ++a) energy[a] = r.kinetic_energy[series_samples * r.species + a];
-    series.add_sample(r.tau[series_samples], r.temperature_ratio[series_samples], energy);
+    const std::size_t k = series_samples;
+    take(r.kinetic_energy, k, energy);
+    series.add_sample(r.tau[k], r.temperature_ratio[k], energy);
+    if (take(r.rotation_ratio, k, rotation)) series.add_rotation(r.tau[k], rotation);
+    if (take(r.mean_height, k, height)) series.add_heights(r.tau[k], height);
     charts_dirty = true;
   }
   for (; series_vacf < f.vacf_values; ++series_vacf) {
@@ -303,12 +315,12 @@ void Ui::Impl::plots_window(const Frame& f, const FrameLayout& l) {
 void Ui::Impl::redraw_charts_when_due(const Frame& f, const std::array<int, 2>& pixels) {
   const auto now = Clock::now();
   if (!charts_dirty || (running(f.status) && seconds_between(last_charts_draw, now) < kChartsInterval)) return;
-  charts.update(series, chart_columns);
-  rebuild_chart_slots();  // update() may add VACF charts for more species
+  charts.update(series, chart_columns, hidden_charts());
+  rebuild_chart_slots();  // update() may add VACF charts for more species, and the rotation and segregation charts
   if (charts_layout_for != pixels) {
     layout_charts(pixels[0], pixels[1]);
     charts_layout_for = pixels;
-    charts.update(series, chart_columns);
+    charts.update(series, chart_columns, hidden_charts());
   }
   charts_view.mark_dirty();
   charts_dirty = false;
@@ -401,6 +413,8 @@ void Ui::Impl::rebuild_chart_slots() {
   }
   want("temperature_profile", "T(z) profile", charts.profiles());
   want("density_profile", "n(z) profile", charts.density());
+  want("rotation", "T_rot / T_tr", charts.rotation());
+  want("segregation", "mean heights", charts.segregation());
   bool same = wanted.size() == slots.size();
   for (std::size_t k = 0; same && k < wanted.size(); ++k)
     same = slots[k].chart == wanted[k].chart && slots[k].label == wanted[k].label;
@@ -429,6 +443,14 @@ void Ui::Impl::rebuild_chart_slots() {
   }
   charts_layout_for = {0, 0};
   charts_dirty = true;
+}
+
+// The charts not ticked: update() leaves them as they are.
+std::vector<const vtkChartXY*> Ui::Impl::hidden_charts() const {
+  std::vector<const vtkChartXY*> hidden;
+  for (const ChartSlot& s : slots)
+    if (!s.visible) hidden.push_back(s.chart);
+  return hidden;
 }
 
 // Visible charts on a grid whose cells are closest to 3:2.

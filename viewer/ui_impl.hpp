@@ -159,6 +159,7 @@ struct Ui::Impl {
   // ui.cpp: the plots view's grid of charts.
   void rebuild_chart_slots();
   void layout_charts(int width, int height);
+  std::vector<const vtkChartXY*> hidden_charts() const;
   // ui.cpp: shared by the parts.
   void set_camera(CameraPreset preset);
   void say(Message::Kind kind, std::string text);

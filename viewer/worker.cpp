@@ -14,6 +14,8 @@ namespace granmix::viewer {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // Shortest wall time between two recomputations of the height profiles.
 constexpr double kProfilesInterval = 0.25;
 
@@ -508,8 +510,11 @@ void Worker::record_new_samples() {
     const Sample& x = all[i];
     r.tau.push_back(x.tau);
     r.temperature_ratio.push_back(x.temperature_ratio);
-    for (std::size_t a = 0; a < r.species; ++a)
+    for (std::size_t a = 0; a < r.species; ++a) {
       r.kinetic_energy.push_back(a < x.kinetic_energy.size() ? x.kinetic_energy[a] : 0.0);
+      r.rotation_ratio.push_back(x.rotation_ratio(a));
+      r.mean_height.push_back(a < x.mean_height.size() ? x.mean_height[a] : kNaN);
+    }
   }
   for (const VacfPoint& p : s.sim->vacf_changes(first)) {
     for (std::size_t a = 0; a < p.raw.size(); ++a)

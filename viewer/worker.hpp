@@ -133,9 +133,11 @@ struct WorkerStatus {
 };
 
 // What one run measured so far, appended by the worker as it goes and read by
-// the UI in place (AppendLog): per sample its time, T_A/T_B and the kinetic
-// energy of each species; and every VACF value each time it changes (a later
-// origin of a waiting time changes lags shown before), in order.
+// the UI in place (AppendLog): per sample its time, T_A/T_B, the kinetic
+// energy of each species, T_rot/T_tr of each species (NaN without rotation)
+// and each species' mean height above the plate (NaN outside a vibrated
+// box); and every VACF value each time it changes (a later origin of a
+// waiting time changes lags shown before), in order.
 struct RunRecord {
   struct VacfValue {
     std::uint32_t waiting_time = 0, lag = 0, species = 0;
@@ -149,6 +151,8 @@ struct RunRecord {
   AppendLog<double> tau;                // [sample]
   AppendLog<double> temperature_ratio;  // [sample]
   AppendLog<double> kinetic_energy;     // [sample * species + a]
+  AppendLog<double> rotation_ratio;     // [sample * species + a], T_rot,a / T_a
+  AppendLog<double> mean_height;        // [sample * species + a], <z - z_b>_a
   AppendLog<VacfValue> vacf;
 };
 
