@@ -314,6 +314,74 @@ TEST(Worker, SteeringIsAppliedBetweenBatchesAndLogged) {
   EXPECT_EQ(w.frame().status.restitution[0], 0.8);
 }
 
+// beta (and e) steered from the viewer take effect between two batches,
+// exactly: paused at tau = 1, steered and stepped to tau = 3, the run is bit
+// for bit the run of the same spec that changes them at tau = 1 by itself
+// (what a run with those values from that state does). Smooth spheres made rough start
+// without spin, and the frames then carry the angular velocities and T_rot/T_tr.
+TEST(Worker, TangentialRestitutionIsSteeredExactlyBetweenBatches) {
+  const Spec spec = small_spec(300, 20.0);
+  Worker::Options o = flat_out(500);
+  o.start_playing = false;
+  Worker w(spec, "", "test", o, kFiles);
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused; }));
+  w.send(Step{3.0});  // from tau = -2
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused && f.status.tau >= 1.0 - 1e-9; }));
+  EXPECT_FALSE(w.frame().status.rotating);
+  EXPECT_EQ(w.frame().status.tangential_restitution, std::vector<double>(4, -1.0));
+  const std::vector<double> beta{0.5, 0.2, 0.2, -0.1}, e{0.8, 0.85, 0.85, 0.9};
+  w.send_together({SetTangentialRestitution{beta}, SetRestitution{e}, Step{2.0}});
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.status.state == RunState::paused && f.status.tau >= 3.0 - 1e-9; }));
+  const Frame& f = w.frame();
+  EXPECT_EQ(f.status.tangential_restitution, beta);
+  EXPECT_EQ(f.spec.system.tangential_restitution, beta) << "what Save config and a restart start from";
+  EXPECT_TRUE(f.status.rotating);
+  ASSERT_EQ(f.parameter_log.size(), 2u);
+  EXPECT_NE(f.parameter_log[0].what.find("tangential restitution"), std::string::npos);
+  EXPECT_EQ(f.parameter_log[0].tau, 1.0);
+
+  Simulation alone(spec);
+  alone.advance_to(1.0);
+  alone.set_tangential_restitution(beta);
+  alone.set_restitution(e);
+  alone.advance_to(3.0);
+  const Snapshot s = alone.snapshot();
+  EXPECT_EQ(f.status.counters.events, alone.counters().events);
+  EXPECT_EQ(f.snapshot.tau, s.tau);
+  ASSERT_EQ(f.snapshot.angular_velocity.size(), 3u * 300u);
+  EXPECT_EQ(f.snapshot.position, s.position);
+  EXPECT_EQ(f.snapshot.velocity, s.velocity);
+  EXPECT_EQ(f.snapshot.angular_velocity, s.angular_velocity);
+  // T_rot/T_tr recorded from the change on, the run's own values.
+  const std::vector<Sample>& samples = alone.samples();
+  ASSERT_EQ(f.samples, samples.size());
+  std::size_t rotating_samples = 0;
+  for (std::size_t k = 0; k < f.samples; ++k)
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double recorded = f.record->rotation_ratio[2 * k + a], own = samples[k].rotation_ratio(a);
+      if (samples[k].tau <= 1.0) {
+        EXPECT_TRUE(std::isnan(recorded)) << "tau " << samples[k].tau;
+      } else {
+        EXPECT_EQ(recorded, own) << "tau " << samples[k].tau;
+        if (a == 0) ++rotating_samples;
+      }
+    }
+  EXPECT_EQ(rotating_samples, 4u) << "tau = 1.5, 2, 2.5, 3";
+  EXPECT_GT(f.record->rotation_ratio[2 * (f.samples - 1)], 0.0) << "the spheres spin up";
+
+  // The change mattered: without it the same run ends elsewhere.
+  Simulation smooth(spec);
+  smooth.advance_to(3.0);
+  EXPECT_NE(smooth.snapshot().velocity, s.velocity);
+
+  std::vector<Message> messages;
+  w.send(SetTangentialRestitution{{1.5, 0.2, 0.2, 0.0}});
+  ASSERT_TRUE(pump(w, [&](const Frame& g) { return g.status.refused == 1 && has_message(messages, w, "tangential"); }));
+  EXPECT_TRUE(has_message(messages, w, "tangential restitution not changed"));
+  EXPECT_TRUE(has_message(messages, w, "1.5"));
+  EXPECT_EQ(w.frame().status.tangential_restitution, beta);
+}
+
 // The viewer puts its sliders back when the worker refuses a change: it
 // needs to know that one was refused, and the user which value was wrong.
 TEST(Worker, ARefusedChangeIsCountedAndItsMessageNamesTheBadValue) {
@@ -457,9 +525,10 @@ TEST(Worker, StressCommandsFromTwoThreadsWhileReading) {
   std::thread commander([&] {
     int k = 0;
     while (!stop.load()) {
-      switch (k++ % 6) {
+      switch (k++ % 7) {
         case 0: w.send(SetBatch{static_cast<std::uint64_t>(200 + 100 * (k % 7))}); break;
         case 1: w.send(SetRestitution{{0.9, 0.9, 0.9, 0.8 + 0.01 * (k % 10)}}); break;
+        case 6: w.send(SetTangentialRestitution{{0.1 * (k % 10), 0.0, 0.0, -0.5}}); break;
         case 2: w.send(SetPlate{0.05 + 0.01 * (k % 5), 1.0}); break;
         case 3: w.send(SetSpeed{50.0, k % 4 == 0}); break;
         case 4: w.send(Step{0.1}); break;

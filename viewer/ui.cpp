@@ -152,6 +152,11 @@ void Ui::Impl::follow_worker_settings(const Frame& f) {
     restitution = shown_restitution;
     if (restitution.size() == S * S) unlike_mean = unlike_pairs_are_mean(restitution, S);
   }
+  if (refused || f.status.tangential_restitution != shown_tangential) {
+    shown_tangential = f.status.tangential_restitution;
+    tangential = shown_tangential;
+    if (tangential.size() == S * S) tangential_unlike_mean = unlike_pairs_are_mean(tangential, S);
+  }
   if (refused || f.status.plate_amplitude != shown_amplitude || f.status.plate_frequency != shown_frequency) {
     shown_amplitude = f.status.plate_amplitude;
     shown_frequency = f.status.plate_frequency;

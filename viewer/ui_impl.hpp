@@ -108,6 +108,9 @@ struct Ui::Impl {
   std::vector<double> shown_restitution;
   std::vector<double> restitution;  // S x S
   bool unlike_mean = true;
+  std::vector<double> shown_tangential;
+  std::vector<double> tangential;  // S x S, beta
+  bool tangential_unlike_mean = true;
   double plate_amplitude = 0.1, plate_frequency = 1.0;
   double shown_amplitude = -1.0, shown_frequency = -1.0;
   std::uint64_t shown_refused = 0;
@@ -171,6 +174,8 @@ struct Ui::Impl {
   void controls_window(const Frame& f, const FrameLayout& l);
   void run_panel(const Frame& f);
   void live_parameters_panel(const Frame& f);
+  bool pair_matrix_sliders(const char* symbol, std::vector<double>& m, std::size_t S, double lo, double hi,
+                           const char* tie_label, bool& tied);
   void system_panel(const Frame& f);
   bool species_table(Spec& spec);
   void files_panel(const Frame& f);

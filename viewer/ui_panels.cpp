@@ -121,33 +121,52 @@ void Ui::Impl::run_panel(const Frame& f) {
   help("Restart the run from tau = -relax_time with this seed, keeping the current parameters.");
 }
 
-// The restitution of every pair (unlike pairs the mean of their like values
-// unless untied) and the plate, sent when a slider is released.
-void Ui::Impl::live_parameters_panel(const Frame& f) {
-  const std::size_t S = f.has_simulation ? f.spec.system.species.size() : 0;
+// The sliders of an S x S pair matrix (`symbol` AA, AB, ...: like pairs,
+// then unlike ones, which are the mean of their like values while `tied`,
+// the check box `tie_label`). True when a slider was released after an edit,
+// or the tie was set.
+bool Ui::Impl::pair_matrix_sliders(const char* symbol, std::vector<double>& m, std::size_t S, double lo, double hi,
+                                   const char* tie_label, bool& tied) {
   const std::vector<std::string>& names = scene_info.species_names;
-  ImGui::TextWrapped("Applied between event batches while the run goes on, and recorded in the run's log.");
-  ImGui::BeginDisabled(!f.has_simulation || restitution.size() != S * S);
-  bool send_e = false;
-  if (restitution.size() == S * S) {
-    for (std::size_t a = 0; a < S; ++a) {
-      slider(("e " + names[a] + names[a]).c_str(), restitution[a * S + a], 0.05, 1.0, "%.3f");
-      send_e |= ImGui::IsItemDeactivatedAfterEdit();
-    }
-    if (S > 1 && ImGui::Checkbox("unlike pairs = mean (paper)", &unlike_mean)) send_e = unlike_mean;
-    for (std::size_t a = 0; a < S; ++a) {
-      for (std::size_t b = a + 1; b < S; ++b) {
-        double& e = restitution[a * S + b];
-        if (unlike_mean) e = 0.5 * (restitution[a * S + a] + restitution[b * S + b]);
-        ImGui::BeginDisabled(unlike_mean);
-        slider(("e " + names[a] + names[b]).c_str(), e, 0.05, 1.0, "%.3f");
-        send_e |= ImGui::IsItemDeactivatedAfterEdit();
-        ImGui::EndDisabled();
-        restitution[b * S + a] = e;
-      }
+  if (m.size() != S * S || names.size() < S) return false;
+  ImGui::PushID(symbol);
+  bool send = false;
+  for (std::size_t a = 0; a < S; ++a) {
+    slider((std::string(symbol) + " " + names[a] + names[a]).c_str(), m[a * S + a], lo, hi, "%.3f");
+    send |= ImGui::IsItemDeactivatedAfterEdit();
+  }
+  if (S > 1 && ImGui::Checkbox(tie_label, &tied)) send = tied;
+  for (std::size_t a = 0; a < S; ++a) {
+    for (std::size_t b = a + 1; b < S; ++b) {
+      double& x = m[a * S + b];
+      if (tied) x = 0.5 * (m[a * S + a] + m[b * S + b]);
+      ImGui::BeginDisabled(tied);
+      slider((std::string(symbol) + " " + names[a] + names[b]).c_str(), x, lo, hi, "%.3f");
+      send |= ImGui::IsItemDeactivatedAfterEdit();
+      ImGui::EndDisabled();
+      m[b * S + a] = x;
     }
   }
-  if (send_e) worker.send(SetRestitution{restitution});
+  ImGui::PopID();
+  return send;
+}
+
+// The restitution and the tangential restitution of every pair (unlike
+// pairs the mean of their like values unless untied) and the plate, sent
+// when a slider is released.
+void Ui::Impl::live_parameters_panel(const Frame& f) {
+  const std::size_t S = f.has_simulation ? f.spec.system.species.size() : 0;
+  ImGui::TextWrapped("Applied between event batches while the run goes on, and recorded in the run's log.");
+  ImGui::BeginDisabled(!f.has_simulation || restitution.size() != S * S);
+  if (pair_matrix_sliders("e", restitution, S, 0.05, 1.0, "unlike pairs = mean (paper)", unlike_mean))
+    worker.send(SetRestitution{restitution});
+  ImGui::EndDisabled();
+  ImGui::BeginDisabled(!f.has_simulation || tangential.size() != S * S);
+  if (pair_matrix_sliders("beta", tangential, S, -1.0, 1.0, "unlike pairs = mean", tangential_unlike_mean))
+    worker.send(SetTangentialRestitution{tangential});
+  help("Tangential restitution of pair collisions (rough spheres): the tangential relative velocity at the "
+       "contact point is reversed by beta; -1 smooth (no spin), 0 sticking, +1 perfectly rough. Smooth spheres "
+       "made rough here start without spin.");
   ImGui::EndDisabled();
   ImGui::BeginDisabled(!f.has_simulation || f.spec.system.boundary != Boundary::vibrated);
   slider("amplitude A", plate_amplitude, 0.0, std::max(f.status.max_plate_amplitude, 0.01), "%.3f");

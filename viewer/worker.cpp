@@ -280,28 +280,31 @@ void Worker::apply(SetSpeed& c) {
 
 void Worker::apply(SetBatch& c) { s_->options.batch_events = std::max<std::uint64_t>(1, c.events); }
 
-void Worker::apply(SetRestitution& c) {
+// A steering change on the Simulation; refused (a message naming `what`,
+// counted) when it throws.
+template <class Change>
+void Worker::steer(const char* what, Change&& change) {
   State& s = *s_;
   if (!s.sim) return;
   try {
-    s.sim->set_restitution(c.matrix);
+    change(*s.sim);
     ++s.spec_seq;
   } catch (const std::exception& e) {
-    say(Message::Kind::error, std::string("restitution not changed: ") + e.what());
+    say(Message::Kind::error, std::string(what) + " not changed: " + e.what());
     ++s.refused;
   }
 }
 
+void Worker::apply(SetRestitution& c) {
+  steer("restitution", [&](Simulation& sim) { sim.set_restitution(c.matrix); });
+}
+
+void Worker::apply(SetTangentialRestitution& c) {
+  steer("tangential restitution", [&](Simulation& sim) { sim.set_tangential_restitution(c.matrix); });
+}
+
 void Worker::apply(SetPlate& c) {
-  State& s = *s_;
-  if (!s.sim) return;
-  try {
-    s.sim->set_plate(c.amplitude, c.frequency);
-    ++s.spec_seq;
-  } catch (const std::exception& e) {
-    say(Message::Kind::error, std::string("plate not changed: ") + e.what());
-    ++s.refused;
-  }
+  steer("plate", [&](Simulation& sim) { sim.set_plate(c.amplitude, c.frequency); });
 }
 
 // The spec the run started from, with the values steered since.
@@ -464,6 +467,8 @@ void Worker::publish_run(Frame& f) {
   st.plate_amplitude = sim.parameters().plate_amplitude;
   st.plate_frequency = sim.parameters().plate_frequency;
   st.restitution = sim.parameters().restitution;
+  st.tangential_restitution = sim.parameters().tangential_restitution;
+  st.rotating = sim.rotating();
   // A plate change takes effect inside a batch, and is logged then: the
   // log's length is part of the spec's version.
   const std::uint64_t spec_seq = (s.spec_seq << 32) | sim.parameter_log().size();

@@ -67,6 +67,12 @@ struct SetBatch {
 struct SetRestitution {
   std::vector<double> matrix;
 };
+// Tangential restitution beta of pair collisions (rough spheres), full S x S
+// matrix, entries in [-1, 1]; applied between batches, logged by the engine.
+// Smooth spheres made rough this way start without spin.
+struct SetTangentialRestitution {
+  std::vector<double> matrix;
+};
 struct SetPlate {
   double amplitude = 0.1;
   double frequency = 1.0;
@@ -87,8 +93,8 @@ struct SaveHdf5 {
   std::filesystem::path path;
 };
 
-using Command = std::variant<Play, Pause, Step, SetSpeed, SetBatch, SetRestitution, SetPlate, RestartSeed, Restart,
-                             SaveHdf5>;
+using Command = std::variant<Play, Pause, Step, SetSpeed, SetBatch, SetRestitution, SetTangentialRestitution,
+                             SetPlate, RestartSeed, Restart, SaveHdf5>;
 
 // ---- what the worker publishes (worker -> UI) -------------------------------
 
@@ -129,6 +135,8 @@ struct WorkerStatus {
   double plate_frequency = 0.0;
   double max_plate_amplitude = 0.0;  // the engine accepts amplitudes up to this
   std::vector<double> restitution;   // S x S
+  std::vector<double> tangential_restitution;  // S x S, beta (-1: smooth)
+  bool rotating = false;             // the particles carry angular velocities
   std::uint64_t refused = 0;         // +1 at every refused restitution or plate change
 };
 
@@ -224,10 +232,13 @@ class Worker {
   void apply(SetSpeed& c);
   void apply(SetBatch& c);
   void apply(SetRestitution& c);
+  void apply(SetTangentialRestitution& c);
   void apply(SetPlate& c);
   void apply(RestartSeed& c);
   void apply(Restart& c);
   void apply(SaveHdf5& c);
+  template <class Change>
+  void steer(const char* what, Change&& change);
   void anchor_clock();
   void advance_once();
   void publish();
