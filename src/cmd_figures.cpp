@@ -13,6 +13,9 @@
 //   fig7_segregation      under gravity: each species' mean height above the
 //                         plate (shaded over its spread) and the first two
 //                         species' ratio against tau
+//   fig8_rotation         rough spheres: T_rot/T_tr per species against tau,
+//                         and its late-time mean against e beside the
+//                         Maxwellian HCS theory (Luding et al. 1998)
 // A figure with no data (fig3 when every e is >= 0.875, ...) is not written.
 // With one input point the energy and profile figures also show each species.
 // Ensemble inputs get shaded bands (lines) or error bars (points) of one
@@ -33,6 +36,7 @@
 #include "commands.hpp"
 #include "figure_input.hpp"
 #include "figure_table.hpp"
+#include "granmix/rough_theory.hpp"
 #include "granmix/theory.hpp"
 #include "io/atomic_file.hpp"
 #include "offscreen_window.hpp"
@@ -511,6 +515,152 @@ std::vector<std::string> late_height_ratio_lines(const std::vector<FigurePoint>&
   return lines;
 }
 
+// ---- Fig. 8: rotation of rough spheres -------------------------------------------
+
+// The Maxwellian T_rot,a / T_a of the homogeneous cooling state of the
+// system of `spec` with e_ij = e for every pair (the spec's tangential
+// restitution and moments of inertia): Luding, Huthmann, McNamara &
+// Zippelius, PRE 58, 3416 (1998) for one species (its closed form), the
+// same rates' HCS for a mixture (rough_theory.hpp). Throws where the theory
+// has no HCS (viscoelastic restitution, smooth pairs).
+std::vector<double> rough_hcs_ratios(const Spec& spec, double e) {
+  const SystemSpec& sys = spec.system;
+  if (sys.restitution_model != RestitutionModel::constant)
+    throw std::invalid_argument("the theory's cooling state is for a constant restitution");
+  const std::size_t S = sys.species.size();
+  const std::vector<double> beta = tangential_matrix(sys);
+  if (S == 1) return {theory::rough_hcs_rotation_ratio(e, beta[0], sys.species[0].inertia)};
+  theory::Mixture mix;
+  theory::Contacts contacts;
+  for (const SpeciesSpec& a : sys.species) {
+    mix.number_density.push_back(sys.number_density * a.fraction);
+    mix.diameter.push_back(a.diameter);
+    mix.mass.push_back(a.mass);
+    contacts.inertia.push_back(a.inertia);
+  }
+  mix.restitution.assign(S * S, e);
+  contacts.tangential_restitution = beta;
+  const theory::HcsTemperatures t = theory::rough_hcs_temperatures(mix, contacts);
+  std::vector<double> r(S);
+  for (std::size_t a = 0; a < S; ++a) r[a] = t.rotational[a] / t.translational[a];
+  return r;
+}
+
+// What the theory of fig8(b) depends on beyond e: the system's theory key,
+// the tangential restitution and the moments of inertia.
+std::string rotation_key(const FigurePoint& p) {
+  std::string key = p.theory_key + "beta=";
+  for (double b : tangential_matrix(p.spec.system)) key += num(b) + ",";
+  for (const SpeciesSpec& a : p.spec.system.species) key += "q=" + num(a.inertia) + ",";
+  return key;
+}
+
+// "beta = 1" (every pair alike) or the matrix "beta_AA = 1, beta_AB = 0.5, ...".
+std::string tangential_label(const Spec& spec) {
+  const std::vector<double> beta = tangential_matrix(spec.system);
+  const std::size_t S = spec.system.species.size();
+  if (std::all_of(beta.begin(), beta.end(), [&](double b) { return b == beta.front(); }))
+    return "beta = " + num(beta.front());
+  std::string out;
+  for (std::size_t a = 0; a < S; ++a)
+    for (std::size_t b = a; b < S; ++b)
+      out += (out.empty() ? "" : ", ") + std::string("beta_{") + rich::escape(spec.system.species[a].name) +
+             rich::escape(spec.system.species[b].name) + "} = " + num(beta[a * S + b]);
+  return out;
+}
+
+// (a) T_rot,a / T_a of each species against tau; (b) its mean over the
+// second half against e, a marker set per system and species, beside the
+// Maxwellian HCS theory with e_ij = e. One point: a colour per species;
+// several: a colour per point and a line style per species in (a).
+std::vector<Panel> rotation_panels(const std::vector<FigurePoint>& points, std::string* note) {
+  Panel in_time;
+  in_time.title = "(a) in time";
+  in_time.x_label = "tau";
+  in_time.y_label = "T_{rot} / T_{tr}";
+  in_time.x_min = 0.0;
+  in_time.x_max = end_time(points);
+  Panel against_e;
+  against_e.title = "(b) late-time mean against e";
+  against_e.x_label = "coefficient of restitution e";
+  against_e.y_label = "T_{rot} / T_{tr}";
+  const std::size_t shown = static_cast<std::size_t>(std::count_if(points.begin(), points.end(),
+                                                                    [](const FigurePoint& p) { return p.rotating(); }));
+  const bool one = shown == 1;
+  std::vector<std::string> keys;  // the distinct systems of the theory, in order
+  double e_min = 1.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    if (!p.rotating()) continue;
+    e_min = std::min(e_min, p.e);
+    if (std::find(keys.begin(), keys.end(), rotation_key(p)) == keys.end()) keys.push_back(rotation_key(p));
+    const std::size_t i0 = first_inelastic(p), S = p.species_count();
+    for (std::size_t a = 0; a < S; ++a) {
+      const std::string name = rich::escape(p.species[a]);
+      Curve c{one ? (S > 1 ? "species " + name : p.label) : p.label + (S > 1 ? ", " + name : ""), {}, {}, {},
+              one ? (S > 1 ? viewer::style::species(a) : viewer::style::kBlack) : viewer::style::series(i),
+              one ? LineStyle::solid : species_line(a)};
+      for (std::size_t k = i0; k < p.time.size(); ++k) {
+        c.x.push_back(p.time[k]);
+        c.y.push_back(p.rotation_ratio[k * S + a]);
+        if (!p.rotation_ratio_err.empty()) c.error.push_back(p.rotation_ratio_err[k * S + a]);
+      }
+      in_time.curves.push_back(std::move(c));
+    }
+  }
+  const double lo = std::clamp(std::min(0.7, e_min - 0.05), 0.3, 0.95);
+  against_e.x_min = lo;
+  against_e.x_max = 1.0;
+  std::vector<Curve> theory, simulated;
+  for (std::size_t g = 0; g < keys.size(); ++g) {
+    const FigurePoint& first = *std::find_if(points.begin(), points.end(), [&](const FigurePoint& p) {
+      return p.rotating() && rotation_key(p) == keys[g];
+    });
+    const std::size_t S = first.species_count();
+    // The legend names beta, and what else sets the system apart.
+    const std::string which = first.system.find("beta = ") != std::string::npos
+                                  ? first.system
+                                  : tangential_label(first.spec) + (first.system.empty() ? "" : ", " + first.system);
+    const auto colour = [&](std::size_t a) { return viewer::style::series(g * S + a); };
+    try {
+      std::vector<Curve> curves;
+      for (std::size_t a = 0; a < S; ++a)
+        curves.push_back(Curve{"Maxwellian HCS (Luding et al.), " + which +
+                                   (S > 1 ? ", " + rich::escape(first.species[a]) : ""),
+                               {}, {}, {}, colour(a)});
+      const int steps = S == 1 ? 80 : 40;
+      for (int k = 0; k <= steps; ++k) {
+        const double e = lo + (1.0 - lo) * k / steps;
+        const std::vector<double> r = rough_hcs_ratios(first.spec, e);
+        for (std::size_t a = 0; a < S; ++a) {
+          curves[a].x.push_back(e);
+          curves[a].y.push_back(r[a]);
+        }
+      }
+      for (Curve& c : curves) theory.push_back(std::move(c));
+    } catch (const std::exception& ex) {
+      *note = "fig8: no theory curve for " + rich::plain(which) + " (" + ex.what() + ")";
+    }
+    for (std::size_t a = 0; a < S; ++a) {
+      Curve sim{"simulation, tau > tau_{end} / 2, " + which + (S > 1 ? ", " + rich::escape(first.species[a]) : ""),
+                {}, {}, {}, colour(a)};
+      sim.markers = true;
+      for (const FigurePoint& p : points) {
+        if (!p.rotating() || rotation_key(p) != keys[g]) continue;
+        const MeanError r = late_time_mean(p.time, p.rotation_ratio, p.rotation_ratio_err, S, a);
+        if (!std::isfinite(r.mean)) continue;
+        sim.x.push_back(p.e);
+        sim.y.push_back(r.mean);
+        sim.error.push_back(std::isfinite(r.error) ? r.error : 0.0);
+      }
+      if (!sim.x.empty()) simulated.push_back(std::move(sim));
+    }
+  }
+  for (auto* group : {&theory, &simulated})
+    for (Curve& c : *group) against_e.curves.push_back(std::move(c));
+  return {in_time, against_e};
+}
+
 // ---- Assembly ------------------------------------------------------------------
 
 struct Built {
@@ -599,6 +749,13 @@ Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
     b.late_height_ratios = late_height_ratio_lines(points);
   } else {
     b.notes.push_back("fig7_segregation: no run under gravity with the species' heights; not written");
+  }
+  if (std::any_of(points.begin(), points.end(), [](const FigurePoint& p) { return p.rotating(); })) {
+    std::string note;
+    b.figures.push_back(Figure{"fig8_rotation", 2, rotation_panels(points, &note)});
+    if (!note.empty()) b.notes.push_back(note);
+  } else {
+    b.notes.push_back("fig8_rotation: no run of rough spheres; not written");
   }
   // Inputs of different systems: every figure says so (its labels name each
   // curve's system).
@@ -739,8 +896,8 @@ int figures(const FiguresOptions& o) {
 void add_figures_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<FiguresOptions>();
   auto* cmd = app.add_subcommand(
-      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) and, under gravity, the "
-                 "segregation from run files or an ensemble, "
+      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) and, under gravity or "
+                 "with rough spheres, the segregation and the rotation from run files or an ensemble, "
                  "as PNG, PDF and SVG");
   cmd->add_option("inputs", o->inputs, "RUN.h5 files and/or a campaign's ensemble.h5")->required();
   cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();

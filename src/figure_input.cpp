@@ -124,6 +124,14 @@ std::vector<std::pair<std::string, std::string>> system_fields(const Spec& spec)
   } else {
     f.emplace_back("box", "periodic");
   }
+  if (is_rough(s)) {  // beta of every pair, or the matrix
+    const std::vector<double> beta = tangential_matrix(s);
+    const bool alike = std::all_of(beta.begin(), beta.end(), [&](double b) { return b == beta.front(); });
+    std::string value = alike ? num(beta.front()) : "[";
+    if (!alike)
+      for (std::size_t k = 0; k < beta.size(); ++k) value += (k ? ", " : "") + num(beta[k]) + (k + 1 == beta.size() ? "]" : "");
+    f.emplace_back("beta", value);
+  }
   return f;
 }
 constexpr std::size_t kTheoryFields = 1;  // n, then 3 per species

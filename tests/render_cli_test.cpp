@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "campaign/aggregate.hpp"
+#include "granmix/rough_theory.hpp"
 #include "granmix/theory.hpp"
 #include "io/ensemble_writer.hpp"
 #include "io/h5_writer.hpp"
@@ -912,6 +913,80 @@ TEST(FiguresCommand, ASegregationFigureForARunUnderGravityOnly) {
   EXPECT_NE(r.output.find("fig7_segregation: no run under gravity with the species' heights; not written"),
             std::string::npos)
       << r.output;
+}
+
+// Rough spheres: fig8 draws T_rot/T_tr in time and its late-time mean
+// against e beside the Maxwellian HCS of Luding et al. (1998), whose closed
+// form for one species is theory::rough_hcs_rotation_ratio; smooth spheres
+// get no fig8.
+TEST(FiguresCommand, ARotationFigureForRoughSpheresOnly) {
+  const std::string config = R"([system]
+particles = 500
+number_density = 0.02
+boundary = "periodic"
+[[species]]
+name = "A"
+mass = 1.0
+diameter = 1.0
+fraction = 1.0
+inertia = 0.4
+[collisions]
+restitution = 0.8
+tangential_restitution = 1.0
+[run]
+seed = 3
+relax_time = 2
+time = 40
+sample_interval = 0.5
+[vacf]
+waiting_times = []
+)";
+  const fs::path toml = work() / "rough.toml", h5 = work() / "rough.h5";
+  std::ofstream(toml) << config;
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + h5.string() + "' --quiet").status, 0);
+  Result r = granmix("figures '" + h5.string() + "' --out figs_rough --dpi 100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "figs_rough";
+  for (const char* ext : {".png", ".pdf", ".svg", ".csv"})
+    ASSERT_TRUE(fs::exists(d / (std::string("fig8_rotation") + ext))) << ext;
+  expect_vector_files(d, "fig8_rotation");
+  expect_curve(d / "fig8_rotation.png", viewer::style::kBlack, 0.001);
+  expect_curve(d / "fig8_rotation.png", viewer::style::series(0), 0.001);
+  const io::Series ratio = io::read_series(h5, "rotational_temperature_ratio");
+  const auto fig8 = read_csv(d / "fig8_rotation.csv");
+  const std::size_t tau = column(fig8[0], "tau [sigma sqrt(m_A/T_0)]"), e = column(fig8[0], "e [1]"),
+                    y = column(fig8[0], "T_rot / T_tr [1]");
+  std::size_t in_time = 0, theory = 0, simulated = 0;
+  double late_sum = 0.0;
+  std::size_t late_count = 0;
+  for (std::size_t k = 0; k < ratio.time.size(); ++k)
+    if (ratio.time[k] >= 20.0) late_sum += ratio.at(k), ++late_count;
+  for (std::size_t k = 1; k < fig8.size(); ++k) {
+    const auto& row = fig8[k];
+    if (row[0] == "a") {
+      ++in_time;
+      const double t = std::stod(row[tau]);
+      const std::size_t i = static_cast<std::size_t>(std::lround(t / 0.5)) + 4;  // samples from tau = -2
+      ASSERT_LT(i, ratio.time.size());
+      EXPECT_NEAR(ratio.time[i], t, 1e-9);
+      EXPECT_NEAR(std::stod(row[y]), ratio.at(i), 1e-8 * ratio.at(i));
+    } else if (row[1] == "Maxwellian HCS (Luding et al.), beta = 1") {
+      ++theory;
+      EXPECT_NEAR(std::stod(row[y]), theory::rough_hcs_rotation_ratio(std::stod(row[e]), 1.0, 0.4), 1e-8);
+    } else if (row[1] == "simulation, tau > tau_end / 2, beta = 1") {
+      ++simulated;
+      EXPECT_DOUBLE_EQ(std::stod(row[e]), 0.8);
+      EXPECT_NEAR(std::stod(row[y]), late_sum / static_cast<double>(late_count), 1e-8);
+    }
+  }
+  EXPECT_EQ(in_time, 81u);  // tau = 0, 0.5, ..., 40
+  EXPECT_EQ(theory, 81u);
+  EXPECT_EQ(simulated, 1u);
+  // A smooth run: no fig8, and a note.
+  r = granmix("figures '" + tiny_run(0.9).string() + "' --out figs_smooth --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(work() / "figs_smooth" / "fig8_rotation.png"));
+  EXPECT_NE(r.output.find("fig8_rotation: no run of rough spheres; not written"), std::string::npos) << r.output;
 }
 
 // A campaign's directory given instead of its ensemble.h5: the message says
