@@ -49,6 +49,7 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
 }
 
 void Sampler::sample(const Engine& engine, double tau) {
+  read_state(engine);
   Sample sample = measure(engine, tau);
   if (!samples_.empty()) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
@@ -67,13 +68,11 @@ void Sampler::sample(const Engine& engine, double tau) {
 // the ratio of the first two species' mean heights.
 void Sampler::measure_heights(const Engine& engine, Sample& out) const {
   const std::size_t s = model_.species;
-  const double t = engine.now(), surface = engine.plate().surface(t);
+  const double surface = engine.plate().surface(engine.now());
   std::vector<double> sum(s, 0.0), sum2(s, 0.0);
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    double r[3], v[3];
-    engine.state_at(i, t, r, v);
     const std::uint8_t a = engine.species(i);
-    const double h = r[2] - surface;
+    const double h = height_[i] - surface;
     sum[a] += h;
     sum2[a] += h * h;
   }
@@ -90,6 +89,20 @@ void Sampler::measure_heights(const Engine& engine, Sample& out) const {
   out.height_ratio = defined ? out.mean_height[0] / out.mean_height[1] : kNaN;
 }
 
+// The positions' heights and the velocities of every particle at the
+// engine's current time, read once a sample for every measurement.
+void Sampler::read_state(const Engine& engine) {
+  const std::size_t n = engine.size();
+  velocity_.resize(3 * n);
+  height_.resize(n);
+  const double t = engine.now();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double r[3];
+    engine.state_at(i, t, r, &velocity_[3 * static_cast<std::size_t>(i)]);
+    height_[i] = r[2];
+  }
+}
+
 Sample Sampler::measure(const Engine& engine, double tau) const {
   const std::size_t s = model_.species;
   Sample out;
@@ -99,15 +112,14 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   out.mean_square_velocity.assign(s, 0.0);
   const double t = engine.now();
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    double r[3], v[3];
-    engine.state_at(i, t, r, v);
+    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
     const std::uint8_t a = engine.species(i);
     const double m = model_.mass[a];
     const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     out.kinetic_energy[a] += 0.5 * m * v2;
     out.mean_square_velocity[a] += v2;
     for (int d = 0; d < 3; ++d) out.momentum[d] += m * v[d];
-    out.potential_energy += m * model_.gravity * r[2];
+    out.potential_energy += m * model_.gravity * height_[i];
   }
   for (std::size_t a = 0; a < s; ++a) {
     const double count = static_cast<double>(species_count_[a]);
@@ -159,7 +171,6 @@ void Sampler::measure_rotation(const Engine& engine, Sample& out) const {
 void Sampler::update_vacf(const Engine& engine, double tau) {
   const std::size_t s = model_.species;
   const std::size_t n = engine.size();
-  const double t = engine.now();
   // new origins at tau_w + o * spacing
   for (std::size_t w = 0; w < run_.vacf_waiting_times.size(); ++w) {
     for (int o = 0; o < run_.vacf_origins; ++o) {
@@ -169,22 +180,14 @@ void Sampler::update_vacf(const Engine& engine, double tau) {
       org.waiting_time = w;
       org.tau = tau;
       org.velocity.resize(3 * n);
-      for (std::uint32_t i = 0; i < n; ++i) {
-        double r[3], v[3];
-        engine.state_at(i, t, r, v);
-        for (int d = 0; d < 3; ++d) org.velocity[3 * i + d] = static_cast<float>(v[d]);
-      }
+      for (std::size_t k = 0; k < 3 * n; ++k) org.velocity[k] = static_cast<float>(velocity_[k]);
       origins_.push_back(std::move(org));
       ++origins_used_[w];
     }
   }
   if (origins_.empty()) return;
   // correlate every live origin with now
-  std::vector<double> velocity(3 * n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    double r[3];
-    engine.state_at(i, t, r, &velocity[3 * i]);
-  }
+  const std::vector<double>& velocity = velocity_;
   std::vector<double> dot(s);
   for (const Origin& org : origins_) {
     const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
@@ -296,16 +299,14 @@ std::vector<VacfPoint> Sampler::vacf_changes(std::size_t first_sample) const {
 
 void Sampler::accumulate_profiles(const Engine& engine, double tau) {
   const std::size_t s = model_.species;
-  const double t = engine.now();
   const double half = 0.5 * run_.time;
   const auto block = static_cast<std::size_t>(std::clamp(
       std::floor((tau - half) / half * static_cast<double>(kProfileBlocks)), 0.0, kProfileBlocks - 1.0));
   double* block_count = &block_count_[block * bins_ * s];
   double* block_mv2 = &block_mv2_[block * bins_ * s];
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    double r[3], v[3];
-    engine.state_at(i, t, r, v);
-    const long bin = std::clamp(static_cast<long>(std::floor(r[2] / bin_width_)), 0L, static_cast<long>(bins_) - 1);
+    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+    const long bin = std::clamp(static_cast<long>(std::floor(height_[i] / bin_width_)), 0L, static_cast<long>(bins_) - 1);
     const std::uint8_t a = engine.species(i);
     const double mv2 = model_.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     profile_count_[bin * s + a] += 1.0;
@@ -430,6 +431,7 @@ std::size_t Sampler::memory_bytes() const {
   std::size_t bytes = (vacf_sum_.capacity() + profile_count_.capacity() + profile_mv2_.capacity()) * sizeof(double) +
                       vacf_count_.capacity() * sizeof(std::uint64_t);
   for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
+  bytes += (velocity_.capacity() + height_.capacity()) * sizeof(double);
   return bytes;
 }
 

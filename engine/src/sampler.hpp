@@ -37,6 +37,7 @@ class Sampler {
   void transfer_state(Archive& a);
   Sample measure(const Engine& engine, double tau) const;
   void measure_rotation(const Engine& engine, Sample& out) const;
+  void read_state(const Engine& engine);
   void measure_heights(const Engine& engine, Sample& out) const;
   void update_vacf(const Engine& engine, double tau);
   void accumulate_profiles(const Engine& engine, double tau);
@@ -56,6 +57,10 @@ class Sampler {
 
   const Model& model_;
   RunSpec run_;
+  // The current sample's velocities [3 i + d] and heights z_i (read_state):
+  // every measurement of a sample reads them, not the engine.
+  std::vector<double> velocity_;
+  std::vector<double> height_;
   std::vector<Sample> samples_;
   std::vector<Origin> origins_;
   std::size_t lags_ = 0;  // lags k dt, k = 0 ... lags_ - 1, the longest one the run reaches
