@@ -1,12 +1,13 @@
 // The summary of a run, as `granmix run` prints it at the end and `granmix
 // info` prints it again from the run's file: the system, the events, the
-// energy books, each species, rotation, cooling, the height profile and the
-// VACF at a few lags.
+// energy books, each species, rotation, the velocity distributions' shape,
+// cooling, the height profile and the VACF at a few lags.
 #include "run_summary.hpp"
 
 #include <cmath>
 #include <cstdio>
 
+#include "granmix/theory.hpp"
 #include "render_common.hpp"
 
 namespace granmix::cli {
@@ -100,6 +101,47 @@ void print_rotation(const Spec& spec, const std::vector<Sample>& samples) {
     if (a + 1 < spec.system.species.size()) std::printf(",");
   }
   std::printf("\n");
+}
+
+// The Sonine a2 that kinetic theory gives for this run's velocity
+// distributions, NaN where none applies: 0 for an elastic gas in a periodic
+// box (equilibrium: a Maxwellian), and for one species of smooth spheres
+// with a constant restitution e < 1 in a periodic box the homogeneous cooling
+// state's a2(e) of van Noije & Ernst (1998), theory::sonine_a2. A mixture's
+// inelastic a2 (Garzo & Dufty 1999) is not computed here; a vibrated box is
+// driven, not cooling.
+double theory_sonine_a2(const Spec& spec) {
+  const SystemSpec& sys = spec.system;
+  if (sys.boundary != Boundary::periodic || is_rough(sys) || sys.restitution.empty()) return NAN;
+  const double e = sys.restitution.front();
+  for (double x : sys.restitution)
+    if (x != e) return NAN;
+  if (e == 1.0) return 0.0;
+  if (sys.species.size() != 1 || sys.restitution_model != RestitutionModel::constant) return NAN;
+  return theory::sonine_a2(e);
+}
+
+// Each species' Sonine a2 and component kurtosis at the end and averaged over
+// the second half, with kinetic theory's values where they apply
+// (theory_sonine_a2; the kurtosis of an isotropic distribution is 3 (1 + a2)).
+void print_distributions(const Spec& spec, const std::vector<Sample>& samples) {
+  const Sample& last = samples.back();
+  const std::size_t S = spec.system.species.size();
+  if (last.sonine_a2.size() != S) return;  // a file written before the distributions were
+  std::printf("  velocities  Sonine a2 and kurtosis <v_x^4>/<v_x^2>^2 at the end (second-half mean):");
+  for (std::size_t a = 0; a < S; ++a) {
+    const double a2 = mean_over_last_half(samples, spec.run.time, [a](const Sample& s) { return s.sonine_a2[a]; });
+    const double k = mean_over_last_half(samples, spec.run.time, [a](const Sample& s) { return s.velocity_kurtosis[a]; });
+    std::printf(" %s a2 = %.4f (%.4f), kurtosis = %.4f (%.4f)%s", spec.system.species[a].name.c_str(),
+                last.sonine_a2[a], a2, last.velocity_kurtosis[a], k, a + 1 < S ? ";" : "");
+  }
+  std::printf("\n");
+  const double theory = theory_sonine_a2(spec);
+  if (std::isnan(theory)) return;
+  const bool elastic = theory == 0.0;
+  std::printf("              theory: a2 = %.4f, kurtosis = 3 (1 + a2) = %.4f (%s)\n", theory, 3.0 * (1.0 + theory),
+              elastic ? "an elastic gas: the Maxwellian"
+                      : "the homogeneous cooling state, van Noije & Ernst, Granular Matter 1, 57 (1998)");
 }
 
 // A vibrated box: each species' mean height above the plate and its spread
@@ -227,6 +269,7 @@ void print_run_summary(const io::RunOutput& out, const std::string& path) {
   print_energy(samples);
   print_species(spec, samples);
   print_rotation(spec, samples);
+  print_distributions(spec, samples);
   print_cooling(out, last);
   print_heights(spec, samples);
   print_profile(out.profiles, spec.run.profile_bins);

@@ -1249,6 +1249,23 @@ TEST(RunCommand, UnderGravityTheSummarySaysTheEnskogRateDoesNotApply) {
   EXPECT_THAT(log, Not(HasSubstr("does not apply")));
 }
 
+// The summary gives each species' Sonine a2 and kurtosis, and kinetic
+// theory's values only where they apply: an elastic periodic gas (the
+// Maxwellian), not a vibrated box.
+TEST(RunCommand, TheSummaryGivesTheVelocityDistributionsShapeAndTheTheoryWhereItApplies) {
+  const fs::path d = work_dir("run_distribution_summary");
+  std::string log;
+  ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
+  EXPECT_THAT(log, HasSubstr("  velocities  Sonine a2 and kurtosis <v_x^4>/<v_x^2>^2 at the end (second-half mean): A a2 = "));
+  EXPECT_THAT(log, Not(HasSubstr("theory: a2")));
+  ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "system.boundary=\"periodic\"", "--set", "collisions.restitution=1.0",
+                         "--set", "vacf.waiting_times=[2]"},
+                     log),
+            0)
+      << log;
+  EXPECT_THAT(log, HasSubstr("theory: a2 = 0.0000, kurtosis = 3 (1 + a2) = 3.0000 (an elastic gas: the Maxwellian)"));
+}
+
 // ---- granmix info ----------------------------------------------------------------
 
 // The lines of `text` from the one starting with `first` to the one starting

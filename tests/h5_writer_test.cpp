@@ -86,6 +86,10 @@ RunOutput synthetic_run() {
     s.mean_height = {1.0 + i, 2.0 + 0.5 * i};
     s.height_spread = {0.5, 0.25 * i};
     s.height_ratio = s.mean_height[0] / s.mean_height[1];
+    s.sonine_a2 = {0.01 * i, -0.02 * i};
+    s.velocity_kurtosis = {3.0 + 0.03 * i, 3.0 - 0.06 * i};
+    for (std::size_t k = 0; k < S * velocity_bins::kComponentBins; ++k) s.velocity_distribution.push_back(0.001 * k + i);
+    for (std::size_t k = 0; k < S * velocity_bins::kSpeedBins; ++k) s.speed_distribution.push_back(0.002 * k + i);
     r.samples.push_back(s);
   }
   VacfResult& v = r.vacf;
@@ -331,6 +335,10 @@ TEST_F(H5WriterTest, RoundTrip) {
     EXPECT_EQ(y.mean_height, x.mean_height);
     EXPECT_EQ(y.height_spread, x.height_spread);
     EXPECT_EQ(y.height_ratio, x.height_ratio);
+    EXPECT_EQ(y.sonine_a2, x.sonine_a2);
+    EXPECT_EQ(y.velocity_kurtosis, x.velocity_kurtosis);
+    EXPECT_EQ(y.velocity_distribution, x.velocity_distribution);
+    EXPECT_EQ(y.speed_distribution, x.speed_distribution);
   }
   EXPECT_EQ(b.vacf.waiting_times, a.vacf.waiting_times);
   EXPECT_EQ(b.vacf.lag, a.vacf.lag);
@@ -424,6 +432,30 @@ TEST_F(H5WriterTest, AFileOfTheOlderLayoutReadsBack) {
   EXPECT_EQ(t.step.back(), 10);  // layout 1: the sample's index
   EXPECT_EQ(t.unit, "T0");
   EXPECT_TRUE(t.per_species);
+  // written before the velocity distributions: none are made up
+  EXPECT_TRUE(r.samples.back().sonine_a2.empty());
+  EXPECT_TRUE(r.samples.back().velocity_distribution.empty());
+}
+
+// The velocity distributions per species, [n][S][bins], with their units,
+// descriptions and species names (docs/file-format.md).
+TEST_F(H5WriterTest, VelocityDistributionsAreSpeciesTablesOfFixedBins) {
+  const fs::path out = dir_ / "run.h5";
+  const RunOutput r = synthetic_run();
+  write_run(out, r);
+  const Series d = read_series(out, "velocity_distribution");
+  ASSERT_EQ(d.shape, (std::vector<std::size_t>{r.samples.size(), 2, velocity_bins::kComponentBins}));
+  EXPECT_EQ(d.at(3, velocity_bins::kComponentBins + 7), r.samples[3].velocity_distribution[velocity_bins::kComponentBins + 7]);
+  EXPECT_TRUE(d.per_species);
+  EXPECT_EQ(d.unit, "1");
+  EXPECT_NE(d.description.find("50 bins of width 0.2 from -5 to 5"), std::string::npos) << d.description;
+  const Series c = read_series(out, "speed_distribution");
+  ASSERT_EQ(c.shape, (std::vector<std::size_t>{r.samples.size(), 2, velocity_bins::kSpeedBins}));
+  const Series a2 = read_series(out, "sonine_a2");
+  ASSERT_EQ(a2.shape, (std::vector<std::size_t>{r.samples.size(), 2}));
+  EXPECT_EQ(a2.at(4, 1), r.samples[4].sonine_a2[1]);
+  EXPECT_NE(a2.description.find("(3/5) <v^4>_a / <v^2>_a^2 - 1"), std::string::npos) << a2.description;
+  EXPECT_EQ(read_series(out, "velocity_kurtosis").at(2, 0), r.samples[2].velocity_kurtosis[0]);
 }
 
 TEST_F(H5WriterTest, NoSnapshotsNoParticlesGroupAndEmptyVacf) {

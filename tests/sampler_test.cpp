@@ -1,6 +1,6 @@
 // The measurements (engine/src/sampler.cpp): temperatures and their ratio,
-// the Enskog cooling rate, the two-time VACF and the height profiles with
-// the error of their fit.
+// the Enskog cooling rate, the velocity distributions and their moments, the
+// two-time VACF and the height profiles with the error of their fit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -254,6 +254,169 @@ TEST(HeightProfiles, TheFitErrorFromTimeBlocksMatchesTheScatterBetweenRuns) {
               mean_error);
   EXPECT_LT(mean_error, 3.0 * scatter);
   EXPECT_GT(mean_error, scatter / 3.0);
+}
+
+// ---- velocity distributions -------------------------------------------------------
+
+// a2, the kurtosis and both histograms of a sample are those of the snapshot
+// at its time, recomputed here from the velocities (c = v / sqrt(2 T_a/m_a)).
+TEST(VelocityDistribution, MomentsAndHistogramsAreThoseOfTheSnapshot) {
+  namespace vb = velocity_bins;
+  Spec spec = periodic_gas(800, 0.05, 0.8, 21);
+  spec.system.species = {SpeciesSpec{"A", 1.0, 1.0, 0.5}, SpeciesSpec{"B", 0.1, 1.0, 0.5}};
+  spec.system.restitution = restitution_from_like({0.8, 0.8});
+  Simulation sim(spec);
+  sim.advance_to(5.0);
+  const Sample& s = sim.samples().back();
+  ASSERT_NEAR(s.tau, 5.0, 1e-12);
+  const Snapshot snap = sim.snapshot();
+  ASSERT_EQ(s.sonine_a2.size(), 2u);
+  ASSERT_EQ(s.velocity_distribution.size(), 2u * vb::kComponentBins);
+  ASSERT_EQ(s.speed_distribution.size(), 2u * vb::kSpeedBins);
+  for (std::size_t a = 0; a < 2; ++a) {
+    double n = 0, v2 = 0, v4 = 0, c4 = 0;
+    for (std::size_t i = 0; i < snap.species.size(); ++i) {
+      if (snap.species[i] != a) continue;
+      const double* v = &snap.velocity[3 * i];
+      const double w = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+      n += 1;
+      v2 += w;
+      v4 += w * w;
+      for (int d = 0; d < 3; ++d) c4 += std::pow(v[d], 4);
+    }
+    EXPECT_NEAR(s.sonine_a2[a], 0.6 * n * v4 / (v2 * v2) - 1.0, 1e-12) << a;
+    EXPECT_NEAR(s.velocity_kurtosis[a], 3.0 * n * c4 / (v2 * v2), 1e-12) << a;
+    // the histograms: counts of the components and speeds in units of the thermal speed
+    const double scale = std::sqrt(1.5 * n / v2);
+    std::vector<double> comp(vb::kComponentBins, 0.0), speed(vb::kSpeedBins, 0.0);
+    for (std::size_t i = 0; i < snap.species.size(); ++i) {
+      if (snap.species[i] != a) continue;
+      double c2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double c = snap.velocity[3 * i + d] * scale;
+        c2 += c * c;
+        const auto k = static_cast<long>(std::floor((c + 5.0) / 0.2));
+        if (k >= 0 && k < 50) comp[static_cast<std::size_t>(k)] += 1;
+      }
+      const auto k = static_cast<long>(std::floor(std::sqrt(c2) / 0.2));
+      if (k < 25) speed[static_cast<std::size_t>(k)] += 1;
+    }
+    double integral = 0;
+    for (std::size_t k = 0; k < vb::kComponentBins; ++k) {
+      EXPECT_NEAR(s.velocity_distribution[a * vb::kComponentBins + k], comp[k] / (3 * n * 0.2), 1e-12) << a << " " << k;
+      integral += s.velocity_distribution[a * vb::kComponentBins + k] * vb::kWidth;
+    }
+    EXPECT_NEAR(integral, 1.0, 1e-12);  // nothing beyond |c_x| = 5 here
+    integral = 0;
+    for (std::size_t k = 0; k < vb::kSpeedBins; ++k) {
+      EXPECT_NEAR(s.speed_distribution[a * vb::kSpeedBins + k], speed[k] / (n * 0.2), 1e-12) << a << " " << k;
+      integral += s.speed_distribution[a * vb::kSpeedBins + k] * vb::kWidth;
+    }
+    EXPECT_NEAR(integral, 1.0, 1e-12);
+  }
+}
+
+// A species without particles has no distribution: NaN moments, empty bins.
+TEST(VelocityDistribution, AnEmptySpeciesHasNaNMoments) {
+  Spec spec = periodic_gas(200, 0.05, 0.8, 8);
+  spec.system.species = {SpeciesSpec{"A", 1.0, 1.0, 0.999}, SpeciesSpec{"B", 0.1, 1.0, 0.001}};
+  spec.system.restitution = restitution_from_like({0.8, 0.8});
+  Simulation sim(spec);
+  const Sample& s = sim.samples().front();
+  EXPECT_TRUE(std::isnan(s.sonine_a2[1]));
+  EXPECT_TRUE(std::isnan(s.velocity_kurtosis[1]));
+  EXPECT_TRUE(std::isfinite(s.sonine_a2[0]));
+  for (std::size_t k = 0; k < velocity_bins::kSpeedBins; ++k) EXPECT_EQ(s.speed_distribution[velocity_bins::kSpeedBins + k], 0.0);
+}
+
+// The mean of a series over consecutive blocks of samples from `first` on,
+// with the standard error over the blocks (each several collision times long).
+Estimate block_mean(const std::vector<Sample>& samples, std::size_t first, std::size_t blocks,
+                    double (*get)(const Sample&)) {
+  const std::size_t per_block = (samples.size() - first) / blocks;
+  std::vector<double> means;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double sum = 0;
+    for (std::size_t i = 0; i < per_block; ++i) sum += get(samples[first + b * per_block + i]);
+    means.push_back(sum / static_cast<double>(per_block));
+  }
+  return mean_and_error(means);
+}
+
+// An elastic gas in equilibrium is Maxwellian: a2 = 0 and kurtosis 3 within
+// 4 standard errors (12 blocks of 10 samples, a sample every ~2 collisions per
+// particle), and the component density at c = 0 that of exp(-c^2)/sqrt(pi).
+TEST(VelocityDistribution, AnElasticGasIsMaxwellian) {
+  Spec spec = periodic_gas(2000, 0.05, 1.0, 31);
+  const double nu = theory::enskog_collision_frequency(0.05, 1.0, theory::cs_contact_value(theory::packing_fraction(0.05, 1.0)), 1.0, 1.0);
+  spec.run.relax_time = 20.0 / nu;
+  spec.run.sample_interval = 2.0 / nu;
+  spec.run.time = 120 * spec.run.sample_interval;
+  Simulation sim(spec);
+  sim.advance_to(spec.run.time);
+  const std::vector<Sample>& samples = sim.samples();
+  std::size_t first = 0;
+  while (samples[first].tau < 0.5 * spec.run.sample_interval) ++first;
+  const Estimate a2 = block_mean(samples, first, 12, [](const Sample& s) { return s.sonine_a2[0]; });
+  const Estimate kurtosis = block_mean(samples, first, 12, [](const Sample& s) { return s.velocity_kurtosis[0]; });
+  std::printf("elastic gas: a2 = %.4f +- %.4f, kurtosis = %.4f +- %.4f\n", a2.mean, a2.error, kurtosis.mean, kurtosis.error);
+  EXPECT_LT(std::abs(a2.mean), 4.0 * a2.error);
+  EXPECT_LT(a2.error, 0.005);
+  EXPECT_LT(std::abs(kurtosis.mean - 3.0), 4.0 * kurtosis.error);
+  // the two bins around c_x = 0, [-0.2, 0) and [0, 0.2): the Maxwellian's mean over each
+  const Estimate centre = block_mean(samples, first, 12, [](const Sample& s) {
+    return 0.5 * (s.velocity_distribution[24] + s.velocity_distribution[25]);
+  });
+  const double maxwellian = std::erf(0.2) / 2.0 / 0.2;  // (1/0.2) int_0^0.2 exp(-c^2)/sqrt(pi) dc
+  EXPECT_LT(std::abs(centre.mean - maxwellian), 4.0 * centre.error + 1e-3) << centre.mean << " vs " << maxwellian;
+}
+
+// The homogeneous cooling state of smooth inelastic spheres at e = 0.5 has
+// a2 = 16(1-e)(1-2e^2)/(81-17e+30e^2(1-e)) = 0.0525 (van Noije & Ernst,
+// Granular Matter 1, 57 (1998); theory::sonine_a2), measured here once per
+// collision per particle from 15 to 60 (the Maxwellian start relaxes within
+// a few) in a box far below the clustering length (L / L_c ~ 0.3). The
+// allowance, 0.01 besides 3 standard errors, is for what the linear first
+// Sonine approximation leaves out: a2^2 terms and the third Sonine
+// coefficient a3, which is of the order of a2 at strong dissipation
+// (Brilliantov & Poeschel, Europhys. Lett. 74, 424 (2006)). The kurtosis is
+// 3 (1 + a2) for an isotropic distribution.
+TEST(VelocityDistribution, TheHomogeneousCoolingStateHasTheSonineA2OfVanNoijeAndErnst) {
+  const double e = 0.5, n = 0.02;
+  Spec spec = periodic_gas(2000, n, e, 41);
+  const double g = theory::cs_contact_value(theory::packing_fraction(n, 1.0));
+  const double nu = theory::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  const double zeta = theory::hcs_cooling_rate(n, 1.0, g, 1.0, 1.0, e);
+  // collisions per particle by tau: (2 nu / zeta) ln(1 + zeta tau / 2); 60 of them
+  const double t_end = 2.0 / zeta * std::expm1(60.0 * zeta / (2.0 * nu));
+  spec.run.relax_time = 10.0 / nu;
+  spec.run.time = t_end;
+  spec.run.sample_interval = t_end / 4000.0;
+  Simulation sim(spec);
+  sim.advance_to(t_end);
+  // the first sample past each whole collision per particle from 15 on (the
+  // cooling gas's clock: samples a fixed time apart crowd at the end)
+  std::vector<Sample> picked;
+  const Sample* start = nullptr;
+  double next = 15.0;
+  for (const Sample& s : sim.samples()) {
+    if (s.tau < -1e-12) continue;
+    if (!start) start = &s;
+    const double c = 2.0 * static_cast<double>(s.counters.pair_collisions - start->counters.pair_collisions) / 2000.0;
+    if (c < next) continue;
+    next = std::floor(c) + 1.0;
+    picked.push_back(s);
+  }
+  ASSERT_GE(picked.size(), 40u);
+  const Estimate a2 = block_mean(picked, 0, 9, [](const Sample& s) { return s.sonine_a2[0]; });
+  const Estimate kurtosis = block_mean(picked, 0, 9, [](const Sample& s) { return s.velocity_kurtosis[0]; });
+  const double theory_a2 = theory::sonine_a2(e);
+  std::printf("HCS e = 0.5: a2 = %.4f +- %.4f (theory %.4f), kurtosis = %.4f +- %.4f, %zu samples\n", a2.mean,
+              a2.error, theory_a2, kurtosis.mean, kurtosis.error, picked.size());
+  EXPECT_NEAR(theory_a2, 0.0525, 5e-5);
+  EXPECT_LT(std::abs(a2.mean - theory_a2), 0.01 + 3.0 * a2.error);
+  EXPECT_GT(a2.mean - 4.0 * a2.error, 0.02);  // told apart from the Maxwellian
+  EXPECT_LT(std::abs(kurtosis.mean - 3.0 * (1.0 + theory_a2)), 0.03 + 3.0 * kurtosis.error);
 }
 
 }  // namespace

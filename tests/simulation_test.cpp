@@ -215,16 +215,18 @@ TEST(Checkpoint, OlderFormatIsRefusedNamingItsVersion) {
   Spec spec = test::vibrated_binary(500, 0.9, 34);
   Simulation sim(spec);
   std::vector<std::uint8_t> bytes = sim.checkpoint();
-  const std::string current = "granmix-checkpoint-v9";
+  const std::string current = "granmix-checkpoint-v10";
   auto at = std::search(bytes.begin(), bytes.end(), current.begin(), current.end());
   ASSERT_NE(at, bytes.end());
-  for (char older : {'1', '2', '3', '4', '5', '6', '7', '8'}) {
+  // the same length as the current name (the archive stores its length): v01 ... v09
+  for (char older : {'1', '2', '3', '4', '5', '6', '7', '8', '9'}) {
+    at[current.size() - 2] = '0';
     at[current.size() - 1] = older;
     try {
       Simulation::restore(spec, bytes);
       FAIL() << "an older checkpoint was accepted";
     } catch (const SpecError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string("granmix-checkpoint-v") + older + " is from another version"),
+      EXPECT_NE(std::string(e.what()).find(std::string("granmix-checkpoint-v0") + older + " is from another version"),
                 std::string::npos)
           << e.what();
     }

@@ -103,6 +103,56 @@ void Sampler::read_state(const Engine& engine) {
   }
 }
 
+// Each species' Sonine a2, component kurtosis and velocity distributions
+// (docs/model.md) from the sums over its particles of v^2, v^4 and
+// sum_d v_d^4 (`moments`, [a * 3 + 0, 1, 2], summed by measure) and, for the
+// histograms in the species' thermal-speed units, one pass over velocity_.
+void Sampler::measure_distributions(const Engine& engine, const std::vector<double>& moments, Sample& out) const {
+  namespace vb = velocity_bins;
+  const std::size_t s = model_.species;
+  out.sonine_a2.assign(s, kNaN);
+  out.velocity_kurtosis.assign(s, kNaN);
+  // c / bin width per unit velocity: 1 / (sqrt(2 T_a / m_a) w) = sqrt(3 N_a / (2 sum v^2)) / w
+  std::vector<double> scale(s, 0.0);
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    const double v2 = moments[3 * a], v4 = moments[3 * a + 1], component4 = moments[3 * a + 2];
+    if (count == 0 || !(v2 > 0.0)) continue;
+    out.sonine_a2[a] = 0.6 * count * v4 / (v2 * v2) - 1.0;
+    out.velocity_kurtosis[a] = 3.0 * count * component4 / (v2 * v2);
+    scale[a] = std::sqrt(1.5 * count / v2) / vb::kWidth;
+  }
+  // counts: bin k of c_d holds (c_d + kComponentMax) / w in [k, k + 1)
+  constexpr double offset = vb::kComponentMax / vb::kWidth;
+  std::vector<std::uint32_t> components(s * vb::kComponentBins, 0), speeds(s * vb::kSpeedBins, 0);
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    const std::uint8_t a = engine.species(i);
+    if (scale[a] == 0.0) continue;
+    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+    double speed2 = 0.0;  // (|c| / w)^2
+    for (int d = 0; d < 3; ++d) {
+      const double x = v[d] * scale[a];
+      speed2 += x * x;
+      const double bin = x + offset;  // a NaN fails both tests
+      if (bin >= 0.0 && bin < static_cast<double>(vb::kComponentBins))
+        ++components[a * vb::kComponentBins + static_cast<std::size_t>(bin)];
+    }
+    const double bin = std::sqrt(speed2);
+    if (bin < static_cast<double>(vb::kSpeedBins)) ++speeds[a * vb::kSpeedBins + static_cast<std::size_t>(bin)];
+  }
+  // counts to probability densities: the components' over 3 N_a values, the speeds' over N_a
+  out.velocity_distribution.assign(s * vb::kComponentBins, 0.0);
+  out.speed_distribution.assign(s * vb::kSpeedBins, 0.0);
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    if (count == 0) continue;
+    for (std::size_t k = 0; k < vb::kComponentBins; ++k)
+      out.velocity_distribution[a * vb::kComponentBins + k] = components[a * vb::kComponentBins + k] / (3.0 * count * vb::kWidth);
+    for (std::size_t k = 0; k < vb::kSpeedBins; ++k)
+      out.speed_distribution[a * vb::kSpeedBins + k] = speeds[a * vb::kSpeedBins + k] / (count * vb::kWidth);
+  }
+}
+
 Sample Sampler::measure(const Engine& engine, double tau) const {
   const std::size_t s = model_.species;
   Sample out;
@@ -111,15 +161,20 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   out.temperature.assign(s, 0.0);
   out.mean_square_velocity.assign(s, 0.0);
   const double t = engine.now();
+  std::vector<double> moments(3 * s, 0.0);  // per species: sum v^2, sum v^4, sum_d v_d^4
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
     const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
     const std::uint8_t a = engine.species(i);
     const double m = model_.mass[a];
-    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const double x2 = v[0] * v[0], y2 = v[1] * v[1], z2 = v[2] * v[2];
+    const double v2 = x2 + y2 + z2;
     out.kinetic_energy[a] += 0.5 * m * v2;
     out.mean_square_velocity[a] += v2;
     for (int d = 0; d < 3; ++d) out.momentum[d] += m * v[d];
     out.potential_energy += m * model_.gravity * height_[i];
+    moments[3 * a] += v2;
+    moments[3 * a + 1] += v2 * v2;
+    moments[3 * a + 2] += x2 * x2 + y2 * y2 + z2 * z2;
   }
   for (std::size_t a = 0; a < s; ++a) {
     const double count = static_cast<double>(species_count_[a]);
@@ -131,6 +186,7 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   // species is empty, or when the second is at rest
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
+  measure_distributions(engine, moments, out);
   if (engine.rotating()) measure_rotation(engine, out);
   if (model_.vibrated) measure_heights(engine, out);
   out.counters = engine.counters();
@@ -400,6 +456,10 @@ void transfer(Archive& a, Sample& s) {
   a.field(s.mean_height);
   a.field(s.height_spread);
   a.field(s.height_ratio);
+  a.field(s.sonine_a2);
+  a.field(s.velocity_kurtosis);
+  a.field(s.velocity_distribution);
+  a.field(s.speed_distribution);
   transfer(a, s.counters);
   a.field(s.riding);
   a.field(s.plate_height);
@@ -431,6 +491,8 @@ std::size_t Sampler::memory_bytes() const {
   std::size_t bytes = (vacf_sum_.capacity() + profile_count_.capacity() + profile_mv2_.capacity()) * sizeof(double) +
                       vacf_count_.capacity() * sizeof(std::uint64_t);
   for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
+  for (const Sample& x : samples_)
+    bytes += (x.velocity_distribution.capacity() + x.speed_distribution.capacity()) * sizeof(double);
   bytes += (velocity_.capacity() + height_.capacity()) * sizeof(double);
   return bytes;
 }

@@ -1,6 +1,6 @@
 // Measurements at the sampling times: per-species energies and temperatures,
-// momentum, cooling rates, the two-time VACF and the height profiles. Reads
-// the engine, never changes it.
+// momentum, cooling rates, velocity distributions, the two-time VACF and the
+// height profiles. Reads the engine, never changes it.
 #pragma once
 
 #include <vector>
@@ -39,6 +39,7 @@ class Sampler {
   void measure_rotation(const Engine& engine, Sample& out) const;
   void read_state(const Engine& engine);
   void measure_heights(const Engine& engine, Sample& out) const;
+  void measure_distributions(const Engine& engine, const std::vector<double>& moments, Sample& out) const;
   void update_vacf(const Engine& engine, double tau);
   void accumulate_profiles(const Engine& engine, double tau);
 

@@ -40,6 +40,7 @@ struct SpeciesSeries {  // /observables/<name>, [n][S] (or [n][S][k] for k value
   const char* name;
   std::vector<double> Sample::*member;
   Quantity what;
+  std::size_t values = 1;  // k, the values a species
 };
 constexpr SpeciesSeries kSpeciesSeries[] = {
     {"kinetic_energy", &Sample::kinetic_energy, {u::kEnergy, "per species: the sum of m v^2 / 2 over its particles"}},
@@ -58,6 +59,25 @@ constexpr SpeciesSeries kHeightSeries[] = {
 constexpr Quantity kHeightRatio{u::kNumber,
                                 "vibrated box: <z - z_b>_0 / <z - z_b>_1, the first two species' centre-of-mass "
                                 "heights' ratio; NaN with one species or a species without particles"};
+
+// The shape of each species' velocity distribution (docs/model.md), read
+// back where present (files written before them have none).
+constexpr SpeciesSeries kDistributionSeries[] = {
+    {"sonine_a2", &Sample::sonine_a2,
+     {u::kNumber, "per species: the Sonine coefficient a2 = (3/5) <v^4>_a / <v^2>_a^2 - 1 of its velocity "
+                  "distribution (0 for a Maxwellian); NaN for a species without particles"}},
+    {"velocity_kurtosis", &Sample::velocity_kurtosis,
+     {u::kNumber, "per species: the kurtosis <v_d^4>_a / <v_d^2>_a^2 of the velocity components, the three "
+                  "pooled (3 for a Maxwellian); NaN for a species without particles"}},
+    {"velocity_distribution", &Sample::velocity_distribution,
+     {u::kNumber, "per species: probability density of a velocity component c_d = v_d / sqrt(2 T_a / m_a) (the "
+                  "three pooled) on 50 bins of width 0.2 from -5 to 5 (Maxwellian: exp(-c^2) / sqrt(pi))"},
+     velocity_bins::kComponentBins},
+    {"speed_distribution", &Sample::speed_distribution,
+     {u::kNumber, "per species: probability density of |c| = |v| / sqrt(2 T_a / m_a) on 25 bins of width 0.2 "
+                  "from 0 to 5 (Maxwellian: 4 c^2 exp(-c^2) / sqrt(pi))"},
+     velocity_bins::kSpeedBins},
+};
 
 // Rough spheres' series that read_run reads back (the writer also writes
 // rotational_energy_total and rotational_temperature_ratio, derived from these).
@@ -311,11 +331,20 @@ class RunWriter {
     }
     for (const CounterSum& x : kCounterSums)
       scalar(x.name, x.what, [&](const Sample& s) { return s.counters.*x.member; });
+    if (has_distributions())
+      for (const SpeciesSeries& x : kDistributionSeries) per_species(x);
     if (rotating()) write_rotation(obs, clock);
     if (has_heights()) {
       for (const SpeciesSeries& x : kHeightSeries) per_species(x);
       scalar("height_ratio", kHeightRatio, [](const Sample& s) { return s.height_ratio; });
     }
+  }
+
+  // Samples measured by this build carry the velocity distributions (those
+  // read from an older file do not).
+  bool has_distributions() const {
+    return !r_.samples.empty() && std::all_of(r_.samples.begin(), r_.samples.end(),
+                                              [&](const Sample& s) { return s.sonine_a2.size() == S_; });
   }
 
   // A vibrated box's samples carry the species' heights.
@@ -631,6 +660,8 @@ SeriesQuantity observable_quantity(std::string_view name) {
     if (name == x.name) return found(x.what, true);
   for (const SpeciesSeries& x : kHeightSeries)
     if (name == x.name) return found(x.what, true);
+  for (const SpeciesSeries& x : kDistributionSeries)
+    if (name == x.name) return found(x.what, true);
   if (name == "height_ratio") return found(kHeightRatio);
   if (name == "rotational_energy_total") return found(kRotationalEnergyTotal);
   if (name == "rotational_temperature_ratio") return found(kRotationalTemperatureRatio, true);
@@ -775,6 +806,12 @@ std::vector<Sample> read_samples(hid_t f, std::size_t S) {
     const Series s = series(x.name);
     check_rows(x.name, s.time.size(), s.width(), S);
     for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
+  }
+  for (const SpeciesSeries& x : kDistributionSeries) {  // files written before them have none
+    if (!exists(f, std::string("/observables/") + x.name)) continue;
+    const Series s = series(x.name);
+    check_rows(x.name, s.time.size(), s.width(), S * x.values);
+    for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S * x.values);
   }
   auto scalar = [&](const char* name, auto&& set) {
     const Series s = series(name);

@@ -1649,6 +1649,120 @@ Plan case8(Context& ctx) {
   return plan;
 }
 
+// ===========================================================================
+// Case 9: the shape of the velocity distribution (the sampler's moments)
+// ===========================================================================
+//
+// What the run file's /observables/sonine_a2 and velocity_kurtosis hold,
+// measured by the sampler (docs/model.md), against kinetic theory, one
+// species of unit spheres at n = 0.02 in a periodic box:
+//   * elastic: equilibrium is Maxwellian, a2 = 0 and kurtosis 3 exactly
+//     (finite N in the microcanonical ensemble shifts a2 by O(1/N) ~ 1e-4,
+//     far below the errors): no allowance.
+//   * the homogeneous cooling state at e = 0.5, a2 = 16(1-e)(1-2e^2)/(81 -
+//     17e + 30e^2(1-e)) = 0.0525 (van Noije & Ernst, Granular Matter 1, 57
+//     (1998), linear first Sonine approximation; theory::sonine_a2), the
+//     kurtosis of an isotropic distribution 3 (1 + a2). Allowance 0.01 on a2
+//     (0.03 on the kurtosis): what the linear first Sonine approximation
+//     leaves out, the a2^2 terms and the third Sonine coefficient a3, of the
+//     order of a2 at strong dissipation (Brilliantov & Poeschel, Europhys.
+//     Lett. 74, 424 (2006)). The box (L ~ 0.3 L_c at N = 2000, 0.5 L_c at
+//     10^4) is stable against clustering (case 4's argument); the run goes
+//     from a relaxed elastic start to 60 collisions per particle, and the
+//     samples after the first 15 (the Maxwellian start's transient), one per
+//     collision per particle (the cooling gas's clock; a sample a fixed time
+//     apart would crowd at the end), are averaged.
+// Errors: each replica's mean over its samples, the error over the seeds.
+
+struct DistributionRun {
+  double a2 = 0, kurtosis = 0, collisions = 0;
+  std::size_t samples = 0;
+};
+
+void run_distribution(Context& ctx, DistributionRun& r, double e, std::size_t N, int k) {
+  Timer timer;
+  const double n = 0.02, g = th::cs_contact_value(th::packing_fraction(n, 1.0));
+  const double nu0 = th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  Spec spec = periodic_spec(N, n, one_species(), e, case_seed(ctx.options.seed, 9, k));
+  const bool elastic = e == 1.0;
+  spec.run.relax_time = (elastic ? 20.0 : 10.0) / nu0;
+  if (elastic) {  // a sample every 2 collisions per particle
+    spec.run.sample_interval = 2.0 / nu0;
+    spec.run.time = 100 * spec.run.sample_interval;
+  } else {  // Haff: (2 nu0 / zeta0) ln(1 + zeta0 tau / 2) collisions per particle by tau
+    const double zeta0 = th::hcs_cooling_rate(n, 1.0, g, 1.0, 1.0, e);
+    spec.run.time = 2.0 / zeta0 * std::expm1(60.0 * zeta0 / (2.0 * nu0));
+    spec.run.sample_interval = spec.run.time / 4000.0;  // under a collision per particle apart from 15 on
+  }
+  Simulation sim(spec);
+  sim.advance_to(spec.run.time);
+  const double per_particle = 2.0 / static_cast<double>(N);
+  const Sample* start = nullptr;
+  double a2 = 0, kurtosis = 0, next = 15.0;  // HCS: the first sample past each whole collision per particle
+  for (const Sample& s : sim.samples()) {
+    if (s.tau < -1e-12) continue;
+    if (!start) start = &s;
+    const double collisions = per_particle * static_cast<double>(s.counters.pair_collisions - start->counters.pair_collisions);
+    if (s.tau <= 0.0 || (!elastic && collisions < next)) continue;
+    next = std::floor(collisions) + 1.0;
+    a2 += s.sonine_a2[0];
+    kurtosis += s.velocity_kurtosis[0];
+    ++r.samples;
+    r.collisions = collisions;
+  }
+  r.a2 = a2 / static_cast<double>(r.samples);
+  r.kurtosis = kurtosis / static_cast<double>(r.samples);
+  ctx.log("case 9: velocity distribution e = " + fmt("%g", e) + " seed " + std::to_string(k), timer.seconds());
+}
+
+std::vector<Row> distribution_rows(const std::vector<DistributionRun>& runs, const std::vector<double>& es, int R,
+                                   std::size_t N) {
+  std::vector<Row> rows;
+  for (std::size_t ie = 0; ie < es.size(); ++ie) {
+    const double e = es[ie];
+    std::vector<double> a2, kurtosis;
+    for (int rep = 0; rep < R; ++rep) {
+      const DistributionRun& r = runs[ie * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
+      a2.push_back(r.a2);
+      kurtosis.push_back(r.kurtosis);
+    }
+    const bool elastic = e == 1.0;
+    const std::string name = elastic ? "9 distribution e=1" : "9 distribution HCS e=" + fmt("%g", e);
+    const double theory = elastic ? 0.0 : th::sonine_a2(e);
+    Row a = measured_row(name, elastic ? "Sonine a2 (Maxwellian 0)" : "Sonine a2 vs van Noije & Ernst",
+                         stats::mean_and_error(a2), seeds_text(a2.size()));
+    a.theory = theory;
+    a.check = band(0.0, 3.0, elastic ? 0.0 : 0.01);
+    a.precision = 3;
+    const DistributionRun& r0 = runs[ie * static_cast<std::size_t>(R)];
+    a.note = "N = " + std::to_string(N) + ", n = 0.02; the mean of " + std::to_string(r0.samples) + " samples" +
+             (elastic ? " 2 collisions per particle apart"
+                      : ", one per collision per particle from 15 to " + fmt("%.0f", r0.collisions));
+    rows.push_back(a);
+    Row b = measured_row(name, "kurtosis <v_x^4>/<v_x^2>^2 vs 3 (1 + a2)", stats::mean_and_error(kurtosis),
+                         seeds_text(kurtosis.size()));
+    b.theory = 3.0 * (1.0 + theory);
+    b.check = band(0.0, 3.0, elastic ? 0.0 : 0.03);
+    b.precision = 4;
+    rows.push_back(b);
+  }
+  return rows;
+}
+
+Plan case9(Context& ctx) {
+  const bool quick = ctx.options.quick;
+  const std::size_t N = quick ? 2000 : 10000;
+  const int R = quick ? 4 : 6;
+  const std::vector<double> es = {1.0, 0.5};
+  auto runs = std::make_shared<std::vector<DistributionRun>>(es.size() * static_cast<std::size_t>(R));
+  Plan plan;
+  add_replica_tasks(plan, es, R, 0.3, [&ctx, runs, N](std::size_t slot, double e, std::size_t ie, int rep) {
+    run_distribution(ctx, (*runs)[slot], e, N, static_cast<int>(ie) * 100 + rep);
+  });
+  plan.finish = [runs, es, R, N] { return distribution_rows(*runs, es, R, N); };
+  return plan;
+}
+
 }  // namespace
 
 Table run_validation(const Options& options) {
@@ -1680,6 +1794,7 @@ Table run_validation(const Options& options) {
   const std::size_t after_case6 = plans.size();  // the rows of the plans from here follow case 6's
   if (wanted(7)) plans.push_back(case7(ctx));
   if (wanted(8)) plans.push_back(case8(ctx));
+  if (wanted(9)) plans.push_back(case9(ctx));
   // all simulations of all cases in one pool, longest first
   std::vector<std::pair<double, std::function<void()>*>> order;
   for (Plan& p : plans)

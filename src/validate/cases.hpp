@@ -24,6 +24,9 @@
 //      velocity cumulants; the elastic perfectly rough gas's equipartition.
 //   8  viscoelastic cooling, T ~ tau^(-5/3) (Schwager & Poeschel 1998), beside
 //      Haff's tau^-2 for constant e: late-time exponent and T(tau_end).
+//   9  the shape of the velocity distribution (the sampler's Sonine a2 and
+//      kurtosis): the elastic gas's Maxwellian, and the HCS at e = 0.5 vs
+//      van Noije & Ernst (1998).
 #pragma once
 
 #include <cstdint>

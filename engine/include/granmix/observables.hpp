@@ -10,6 +10,19 @@
 
 namespace granmix {
 
+// The fixed bins of a sample's velocity distributions (docs/model.md,
+// Velocity distributions). Velocities are scaled by each species' thermal
+// speed, c = v / sqrt(2 T_a / m_a) (van Noije & Ernst, Granular Matter 1, 57
+// (1998)), in which the Maxwellian is pi^(-3/2) exp(-c^2): a component's
+// density pi^(-1/2) exp(-c_x^2), the speed's (4/sqrt(pi)) c^2 exp(-c^2).
+namespace velocity_bins {
+inline constexpr std::size_t kComponentBins = 50;  // c_x, c_y and c_z pooled, on [-5, 5]
+inline constexpr double kComponentMax = 5.0;
+inline constexpr std::size_t kSpeedBins = 25;  // |c| on [0, 5]
+inline constexpr double kSpeedMax = 5.0;
+inline constexpr double kWidth = 0.2;  // of every bin: 2 kComponentMax / kComponentBins = kSpeedMax / kSpeedBins
+}  // namespace velocity_bins
+
 // Cumulative event counts and energy bookkeeping since the start of the run
 // (relaxation included). Energy balance, exact up to round-off:
 //   E(t) - E(0) = energy_injected - energy_dissipated.
@@ -67,6 +80,19 @@ struct Sample {
   // centre-of-mass heights (> 1: the first sits higher; Brazil-nut
   // segregation when the first is the larger); NaN as temperature_ratio is.
   double height_ratio = std::numeric_limits<double>::quiet_NaN();
+  // The shape of each species' velocity distribution (docs/model.md), with
+  // v the velocity in the box's frame (as in T_a): the Sonine coefficient
+  // a2 = (3/5) <v^4>_a / <v^2>_a^2 - 1 (0 for a Maxwellian) and the
+  // components' kurtosis <v_d^4>_a / <v_d^2>_a^2 over the three components
+  // pooled (3 for a Maxwellian; 3 (1 + a2) when isotropic); NaN for a species
+  // without particles or at rest.
+  std::vector<double> sonine_a2;
+  std::vector<double> velocity_kurtosis;
+  // Probability densities on velocity_bins, [a * bins + k]: of a component
+  // c_d (the three pooled) and of the speed |c|, c = v / sqrt(2 T_a / m_a);
+  // a velocity beyond the last bin is counted in none (0 for an empty species).
+  std::vector<double> velocity_distribution;
+  std::vector<double> speed_distribution;
   Counters counters;
   std::uint64_t riding = 0;             // grains riding the plate
   double plate_height = 0.0;
