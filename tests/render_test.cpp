@@ -11,7 +11,13 @@
 #include <vtkActor.h>
 #include <vtkAxis.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkGL2PSExporter.h>
 #include <vtkContext2D.h>
 #include <vtkContextActor.h>
@@ -40,6 +46,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <regex>
 #include <string>
@@ -55,6 +62,7 @@
 #include "rich_text.hpp"
 #include "scene.hpp"
 #include "series.hpp"
+#include "sphere_mapper.hpp"
 #include "style.hpp"
 #include "viewer_io/png_file.hpp"
 
@@ -533,6 +541,164 @@ TEST(Scene, DrawsHalfAMillionParticles) {
   EXPECT_GT(test::count_pixels(img, test::is_species_a) + test::count_pixels(img, test::is_species_b), 20000u);
   EXPECT_LT(seconds, 60.0);
   std::printf("500000 particles, 640 x 360: %.2f s for the first frame\n", seconds);
+}
+
+// ---- Sphere impostors ----------------------------------------------------------
+
+// Spheres of radius 0.5 at random in a cube of side L, coloured by position
+// (so that a missing or misplaced disc shows), as SphereImpostorMapper reads them.
+vtkSmartPointer<vtkPolyData> impostor_input(std::size_t n, double L, unsigned seed = 5) {
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  vtkNew<vtkUnsignedCharArray> colors;
+  colors->SetNumberOfComponents(3);
+  vtkNew<vtkFloatArray> radius;
+  radius->SetName("radius");
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, L);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    points->InsertNextPoint(p);
+    const unsigned char c[3] = {static_cast<unsigned char>(40 + 200 * p[0] / L),
+                                static_cast<unsigned char>(40 + 200 * p[1] / L), 90};
+    colors->InsertNextTypedTuple(c);
+    radius->InsertNextValue(0.5f);
+  }
+  vtkNew<vtkCellArray> verts;  // VTK renders no polydata without cells
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(n); ++i) verts->InsertNextCell(1, &i);
+  data->SetPoints(points);
+  data->SetVerts(verts);
+  data->GetPointData()->SetScalars(colors);
+  data->GetPointData()->AddArray(radius);
+  return data;
+}
+
+struct ImpostorView {
+  OffscreenWindow window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<viewer::SphereImpostorMapper> mapper;
+  vtkNew<vtkActor> actor;
+  ImpostorView(int w, int h, vtkPolyData* input, int multisamples = 0) : window(w, h) {
+    window.set_multisamples(multisamples);
+    mapper->SetInputData(input);
+    actor->SetMapper(mapper);
+    renderer->AddActor(actor);
+    renderer->SetBackground(1.0, 1.0, 1.0);
+    window.window()->AddRenderer(renderer);
+  }
+  Image draw(std::optional<viewer::SphereImpostorMapper::Primitive> primitive) {
+    mapper->force_primitive(primitive);
+    return window.capture();
+  }
+};
+
+// The fraction of pixels whose colours differ by more than `tol` in a channel.
+double fraction_differing(const Image& a, const Image& b, int tol, int x0 = 0, int x1 = -1) {
+  if (x1 < 0) x1 = a.width;
+  std::size_t differ = 0, all = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = x0; x < x1; ++x, ++all)
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > tol) {
+          ++differ;
+          break;
+        }
+  return static_cast<double>(differ) / static_cast<double>(all);
+}
+
+// A point sprite and a triangle put the same disc on the same pixels, shaded
+// alike, in perspective and in parallel projection, and at the image's
+// edges, where a sphere whose centre is outside the view is still partly
+// drawn. (Into a multisampled framebuffer llvmpipe draws a point's samples
+// about 0.4 pixel off the triangle's: the mapper draws triangles there.)
+TEST(SphereImpostors, PointsAndTrianglesDrawTheSameDiscs) {
+  using Primitive = viewer::SphereImpostorMapper::Primitive;
+  const auto input = impostor_input(3000, 40.0);
+  ImpostorView view(480, 360, input);
+  for (const bool parallel : {false, true}) {
+    vtkCamera* camera = view.renderer->GetActiveCamera();
+    camera->SetParallelProjection(parallel);
+    view.renderer->ResetCamera();
+    camera->Azimuth(25.0);
+    camera->Elevation(20.0);
+    camera->Zoom(1.6);  // discs cut by every edge of the image
+    view.renderer->ResetCameraClippingRange();
+    const Image points = view.draw(Primitive::point);
+    EXPECT_EQ(view.mapper->drawn_primitive(), Primitive::point);
+    const Image triangles = view.draw(Primitive::triangle);
+    EXPECT_EQ(view.mapper->drawn_primitive(), Primitive::triangle);
+    const double drawn = 1.0 - static_cast<double>(test::count_pixels(points, test::is_white)) /
+                                   (points.width * points.height);
+    ASSERT_GT(drawn, 0.5) << "parallel " << parallel;
+    EXPECT_LT(fraction_differing(points, triangles, 24), 0.01) << "parallel " << parallel;
+    EXPECT_LT(fraction_differing(points, triangles, 24, 0, 6), 0.02) << "left edge, parallel " << parallel;
+    EXPECT_LT(fraction_differing(points, triangles, 24, points.width - 6), 0.02)
+        << "right edge, parallel " << parallel;
+  }
+}
+
+// A disc wider than the largest point the implementation draws (255 pixels
+// for llvmpipe) is drawn as a triangle, at its full size; a small one as a point.
+TEST(SphereImpostors, ADiscTooLargeForAPointIsDrawnAsATriangle) {
+  using Primitive = viewer::SphereImpostorMapper::Primitive;
+  const auto input = impostor_input(1, 1.0);
+  ImpostorView view(600, 600, input);
+  vtkCamera* camera = view.renderer->GetActiveCamera();
+  camera->SetParallelProjection(true);
+  double centre[3];
+  input->GetPoint(0, centre);
+  camera->SetFocalPoint(centre);
+  camera->SetPosition(centre[0], centre[1] - 10.0, centre[2]);
+  camera->SetViewUp(0.0, 0.0, 1.0);
+  view.renderer->ResetCameraClippingRange(-1.0, 2.0, -1.0, 2.0, -1.0, 2.0);  // the sphere, not only its centre
+  for (const double parallel_scale : {5.0, 0.8}) {
+    camera->SetParallelScale(parallel_scale);  // the image's half height in world units
+    const Image img = view.draw(std::nullopt);
+    const double expected = 600.0 / parallel_scale * 0.5;  // the disc's diameter in pixels
+    EXPECT_EQ(view.mapper->drawn_primitive(), expected > 200.0 ? Primitive::triangle : Primitive::point);
+    int width = 0;
+    for (int x = 0; x < img.width; ++x) width += !test::is_white(img.at(x, img.height / 2));
+    EXPECT_NEAR(width, expected, 3.0) << "parallel scale " << parallel_scale;
+  }
+}
+
+// The mean brightness (0 to 1) of the drawn pixels next to a white one: the
+// discs' rims.
+double rim_brightness(const Image& img) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (int y = 1; y + 1 < img.height; ++y)
+    for (int x = 1; x + 1 < img.width; ++x) {
+      if (test::is_white(img.at(x, y))) continue;
+      if (!test::is_white(img.at(x - 1, y)) && !test::is_white(img.at(x + 1, y)) && !test::is_white(img.at(x, y - 1)) &&
+          !test::is_white(img.at(x, y + 1)))
+        continue;
+      const std::uint8_t* p = img.at(x, y);
+      sum += (p[0] + p[1] + p[2]) / (3.0 * 255.0);
+      ++n;
+    }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+// With multisampling the discs' rims are antialiased: each rim pixel takes
+// the share of its samples inside the disc, so the rim is a blend of disc and
+// background, lighter than the shaded rim drawn without it; and the discs
+// are triangles there.
+TEST(SphereImpostors, MultisamplingSmoothsTheDiscsRims) {
+  using Primitive = viewer::SphereImpostorMapper::Primitive;
+  const auto input = impostor_input(60, 40.0);
+  double rim[2];
+  for (const int multisamples : {0, 4}) {
+    ImpostorView view(400, 400, input, multisamples);
+    view.renderer->GetActiveCamera()->SetParallelProjection(true);
+    view.renderer->ResetCamera();
+    const Image img = view.draw(std::nullopt);
+    EXPECT_EQ(view.mapper->drawn_primitive(), multisamples ? Primitive::triangle : Primitive::point);
+    rim[multisamples ? 1 : 0] = rim_brightness(img);
+  }
+  std::printf("rim brightness: %.3f without multisampling, %.3f with 4 samples\n", rim[0], rim[1]);
+  EXPECT_GT(rim[1], rim[0] + 0.1);
 }
 
 // ---- Rich labels ----------------------------------------------------------------
