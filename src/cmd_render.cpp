@@ -249,7 +249,20 @@ struct RenderSettings {
   ColorRange color_range;
   viewer::CameraPreset preset = viewer::CameraPreset::front;
   bool orbit = false;
+  int msaa = -1;  // samples a pixel; -1: auto (multisampling_for)
 };
+
+// --msaa auto: 4 samples a pixel up to kMsaaAutoParticles particles, none
+// above. Multisampling costs a quarter of a frame's time; beyond this size
+// the spheres are a few pixels across, and without it the mapper draws them
+// as point sprites (viewer/sphere_mapper.hpp), so that a frame of the
+// paper's 500,000 draws in well under a second (docs/benchmarks.md).
+constexpr std::size_t kMsaaAutoParticles = 200000;
+
+int multisampling_for(int asked, std::size_t particles) {
+  if (asked >= 0) return asked;
+  return particles > kMsaaAutoParticles ? 0 : 4;
+}
 
 RenderSettings parse_render_options(const RenderOptions& o) {
   RenderSettings s;
@@ -279,7 +292,9 @@ RenderSettings parse_render_options(const RenderOptions& o) {
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw BadInput("--fps must be in (0, 240]");
   if (!o.mp4.empty() && !o.mp4.ends_with(".mp4")) throw BadInput("--mp4 FILE must end in .mp4");
   if (!(o.interval >= 0.0)) throw BadInput("--interval must be positive");
-  if (o.msaa != 0 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) throw BadInput("--msaa must be 0, 2, 4 or 8");
+  if (o.msaa == "auto") s.msaa = -1;
+  else if (o.msaa == "0" || o.msaa == "2" || o.msaa == "4" || o.msaa == "8") s.msaa = std::stoi(o.msaa);
+  else throw BadInput("--msaa must be 0, 2, 4, 8 or auto (got '" + o.msaa + "')");
   return s;
 }
 
@@ -292,6 +307,11 @@ struct RenderInput {
   std::vector<double> frame_times;
   std::vector<std::size_t> file_frames;
 };
+
+std::size_t particles_of(const RenderInput& in) {
+  if (in.frame_times.empty()) return 0;
+  return in.file ? in.file->particles() : in.spec.system.particles;
+}
 
 RenderInput frames_of_a_config(const RenderOptions& o) {
   RenderInput in;
@@ -412,8 +432,7 @@ void print_render_summary(const RenderOptions& o, const RenderSettings& s, const
   note_leftovers("render", o.out_dir, leftover_files(o.out_dir, "frame_", 5, {".png"}, names));
   std::printf("granmix render: %zu frames of %d x %d from %s into %s\n", written, s.width, s.height, o.input.c_str(),
               o.out_dir.c_str());
-  std::printf("  particles   %s (%s), colour by %s, camera %s\n",
-              grouped(in.frame_times.empty() ? 0 : (in.file ? in.file->particles() : in.spec.system.particles)).c_str(),
+  std::printf("  particles   %s (%s), colour by %s, camera %s\n", grouped(particles_of(in)).c_str(),
               viewer::rich::plain(restitution_label(in.spec)).c_str(), o.color.c_str(), o.camera.c_str());
   const double n = written ? static_cast<double>(written) : 1.0;
   std::printf("  per frame   %.3f s: %s %.3f, scene %.3f, draw %.3f, PNG %.3f (%.1f s in all)\n",
@@ -427,7 +446,10 @@ void print_render_summary(const RenderOptions& o, const RenderSettings& s, const
       std::printf("  colours     %s %s in every frame (%s)\n", o.color.c_str(), range.c_str(),
                   s.color_range.kind == ColorRange::Kind::fixed ? "--color-range" : "the first frame's range");
   }
-  std::printf("  OpenGL      %s, %d x multisampling\n", gl_info.c_str(), o.msaa);
+  const int samples = multisampling_for(s.msaa, particles_of(in));
+  std::printf("  OpenGL      %s, %d x multisampling%s\n", gl_info.c_str(), samples,
+              s.msaa >= 0 ? "" : (" (--msaa auto: " + std::string(samples ? "up to " : "above ") +
+                                  grouped(kMsaaAutoParticles) + " particles)").c_str());
   if (const std::string note = aliasing_note(in.frame_times, in.spec); !note.empty())
     std::printf("  note        %s\n", note.c_str());
 }
@@ -452,7 +474,7 @@ int render(const RenderOptions& o) {
   std::size_t written = 0;
   try {
     viewer::OffscreenWindow window(settings.width, settings.height);
-    window.set_multisamples(o.msaa);
+    window.set_multisamples(multisampling_for(settings.msaa, particles_of(input)));
     const FrameCosts costs = draw_frames(o, settings, input, window);
     written = costs.written;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -495,7 +517,9 @@ void add_render_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--fps", o->fps, "Frames per second of the MP4 (default 25)");
   cmd->add_option("--set", o->overrides, "CONFIG.toml only: override a config value, section.key=value");
   cmd->add_option("--interval", o->interval, "CONFIG.toml only: simulated time between frames (default run.snapshot_interval)");
-  cmd->add_option("--msaa", o->msaa, "Anti-aliasing samples: 0 (off, fastest), 2, 4 (default) or 8");
+  cmd->add_option("--msaa", o->msaa,
+                  "Anti-aliasing samples a pixel: 0 (off, fastest), 2, 4, 8, or auto (the default: 4 up to 200,000 "
+                  "particles, 0 above)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress or summary");
   cmd->callback([o, &exit_status] { exit_status = render(*o); });
 }

@@ -55,7 +55,7 @@ struct RenderOptions {
   double fps = 25.0;
   std::vector<std::string> overrides;  // CONFIG.toml only
   double interval = 0.0;               // CONFIG.toml only; 0: run.snapshot_interval
-  int msaa = 4;                        // multisampling (anti-aliasing) samples, 0 = off
+  std::string msaa = "auto";           // multisampling samples: 0 (off), 2, 4, 8 or auto (see render.cpp)
   bool quiet = false;
 };
 int render(const RenderOptions& options);

@@ -305,6 +305,21 @@ TEST(RenderCommand, ColourModesCamerasAndSlab) {
   }
 }
 
+// --msaa auto (the default) multisamples a small system with 4 samples a
+// pixel and says so; a number is taken as asked; anything else is refused.
+TEST(RenderCommand, MultisamplingIsAutoUnlessAsked) {
+  const fs::path run = tiny_run(0.9);
+  Result r = granmix("render '" + run.string() + "' --out msaa --size 160x120 --every 16");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("4 x multisampling (--msaa auto: up to 200 000 particles)"), std::string::npos) << r.output;
+  r = granmix("render '" + run.string() + "' --out msaa --size 160x120 --every 16 --msaa 0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("0 x multisampling\n"), std::string::npos) << r.output;
+  r = granmix("render '" + run.string() + "' --out msaa --size 160x120 --every 16 --msaa 3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--msaa must be 0, 2, 4, 8 or auto (got '3')"), std::string::npos) << r.output;
+}
+
 TEST(RenderCommand, Mp4WithFfmpegAndAClearMessageWithout) {
   const fs::path run = tiny_run(0.9);
   const bool have_ffmpeg = std::system("command -v ffmpeg > /dev/null 2>&1") == 0;

@@ -63,14 +63,14 @@ paper() {
     "$(key peak_rss_mb "$work/paper.txt")" "$(load)"
 }
 
-# granmix render of one snapshot of N particles at 1280x720 (MSAA 4, the
-# default, and off): seconds per frame and for the whole command
+# granmix render of one snapshot of N particles at 1280x720 (--msaa auto,
+# the default, then 4 and off): seconds per frame and for the whole command
 render() {
   local n=$1
   [ -f "$work/s$n.h5" ] || "$granmix" run "$src/assets/paper.toml" --set system.particles="$n" \
     --set run.relax_time=0 --set run.time=0.5 --set run.sample_interval=0.25 --set 'vacf.waiting_times=[0.25]' \
     --set run.snapshot_interval=1 -q -o "$work/s$n.h5" > /dev/null
-  for msaa in 4 0; do
+  for msaa in auto 4 0; do
     /usr/bin/time -f '%e %U %S' -o "$work/time$n" \
       "$granmix" render "$work/s$n.h5" --out "$work/frames$n" --size 1280x720 --msaa $msaa > "$work/render$n.txt"
     printf 'render N=%s msaa=%s %s command_wall_s=%s cpu_s=%s load=%s\n' "$n" "$msaa" \
