@@ -6,7 +6,9 @@
 # run-length check at N = 10,000 and `granmix render` of one snapshot at
 # 1280x720. Prints one line per measurement and the load average.
 #   tests/benchmarks/viewer_and_render.sh [BUILD_DIR] [ROUNDS] [PARTS]
-# PARTS: any of share run_time paper render (default all four).
+# PARTS: any of share run_time paper render rough (default the first four;
+# rough: the share at N = 20,000 with rough spheres, beta = 0.5, so that the
+# viewer also colours by spin and draws the T_rot / T_tr plot).
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:-$src/build}" && pwd)
@@ -28,18 +30,19 @@ viewer_run() {
 }
 
 # engine share at N: the viewer's mean rate against granmix run's over the
-# simulated time the viewer reached
+# simulated time the viewer reached (more --set options after N and FRAMES
+# go to both)
 share() {
-  local n=$1 frames=$2
-  viewer_run "$src/assets/viewer_small.toml" "$frames" v$n --set system.particles=$n --set run.time=100000
+  local n=$1 frames=$2; shift 2
+  viewer_run "$src/assets/viewer_small.toml" "$frames" v$n --set system.particles=$n --set run.time=100000 "$@"
   local tau; tau=$(key tau "$work/v$n.txt")
   local time; time=$(awk -v t="$tau" 'BEGIN { t = int(t) + 1; print (t < 10 ? 10 : t) }')
-  "$granmix" run "$src/assets/viewer_small.toml" --set system.particles=$n --set run.time="$time" -q \
+  "$granmix" run "$src/assets/viewer_small.toml" --set system.particles=$n --set run.time="$time" "$@" -q \
     -o "$work/r$n.h5" > "$work/r$n.txt"
   local standalone; standalone=$(awk '/collisions\/s/ { for (i = 1; i < NF; ++i) if ($(i + 1) == "collisions/s") print $i }' "$work/r$n.txt")
   local mean; mean=$(key collisions_per_second_mean "$work/v$n.txt")
-  printf 'share N=%s viewer_tau=%s viewer_collisions_per_s=%s cpu_rate=%s run_collisions_per_s=%s share=%s fps=%s scene_ms=%s peak_rss_mb=%s load=%s\n' \
-    "$n" "$tau" "$mean" "$(key collisions_per_cpu_second "$work/v$n.txt")" "$standalone" \
+  printf 'share%s N=%s viewer_tau=%s viewer_collisions_per_s=%s cpu_rate=%s run_collisions_per_s=%s share=%s fps=%s scene_ms=%s peak_rss_mb=%s load=%s\n' \
+    "${1:+ ($*)}" "$n" "$tau" "$mean" "$(key collisions_per_cpu_second "$work/v$n.txt")" "$standalone" \
     "$(awk -v a="$mean" -v b="$standalone" 'BEGIN { printf "%.2f", a / b }')" \
     "$(key frames_per_second "$work/v$n.txt")" "$(key scene_render_ms_last "$work/v$n.txt")" \
     "$(key peak_rss_mb "$work/v$n.txt")" "$(load)"
@@ -87,4 +90,5 @@ for round in $(seq "$rounds"); do
   if [[ " $parts " == *" run_time "* ]]; then run_length 2000; run_length 100000; fi
   if [[ " $parts " == *" paper "* ]]; then paper; fi
   if [[ " $parts " == *" render "* ]]; then for n in 20000 100000 500000; do render $n; done; fi
+  if [[ " $parts " == *" rough "* ]]; then share 20000 150; share 20000 150 --set collisions.tangential_restitution=0.5; fi
 done
