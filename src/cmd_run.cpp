@@ -96,6 +96,7 @@ int run(const RunOptions& options) {
     campaign::RunStart start;
     Simulation sim = campaign::start_run(config.spec, checkpoint, start);
     if (!start.note.empty()) std::fprintf(stderr, "granmix run: %s\n", start.note.c_str());
+    if (!sim.start_note().empty()) std::fprintf(stderr, "granmix run: note: %s\n", sim.start_note().c_str());
     if (start.resumed)
       std::fprintf(stderr, "granmix run: resumed from %s at tau = %s\n", checkpoint.string().c_str(),
                    num(start.tau, "%.6g").c_str());

@@ -135,5 +135,38 @@ TEST(InitialState, UnderGravityEachSpeciesStartsBarometricAndStaysAtTheAskedTemp
   }
 }
 
+// A bed too dense for the barometric heights at T0 starts at uniform heights
+// (and falls in the relaxation, which heats it): the start says so, naming
+// run.initial_temperature and a value that fits, which the note has tried:
+// at it the start is barometric (no note), at half of it it is not.
+TEST(InitialState, ABedTooDenseForTheBarometricHeightsSaysSoNamingATemperatureThatFits) {
+  Spec spec = test::vibrated_binary(600, 0.9, 5);
+  spec.system.gravity = 1.0;
+  spec.system.number_density = 0.3;  // uniform heights fit (packing fraction 0.16)
+  spec.system.box_aspect = {1.0, 1.0, 4.0};  // a plate of 63 sigma^2: about 10 grains on each sigma^2
+  spec.run.initial_temperature = 1.0;        // scale heights 1 and 10 sigma
+  const Model model = Model::from_spec(spec);
+  const InitialState uniform = make_initial_state(model, spec.run);
+  EXPECT_THAT(uniform.note, HasSubstr("the barometric heights at run.initial_temperature = 1 do not fit"));
+  EXPECT_THAT(uniform.note, HasSubstr("at heights spread evenly"));
+  double fits = 0.0;
+  const std::string key = "run.initial_temperature = ";
+  const std::size_t at = uniform.note.rfind(key);
+  ASSERT_NE(at, std::string::npos) << uniform.note;
+  fits = std::stod(uniform.note.substr(at + key.size()));
+  EXPECT_THAT(uniform.note, HasSubstr(" fits them"));
+  EXPECT_GT(fits, 1.0);
+  RunSpec run = spec.run;
+  run.initial_temperature = fits;
+  EXPECT_EQ(make_initial_state(model, run).note, "") << "at " << fits;
+  run.initial_temperature = 0.5 * fits;
+  EXPECT_NE(make_initial_state(model, run).note, "") << "at " << 0.5 * fits;
+  // The run carries the note to print (granmix run, campaigns).
+  EXPECT_EQ(Simulation(spec).start_note(), uniform.note);
+  // A gas the barometric heights fit: no note.
+  spec.system.number_density = 0.01;
+  EXPECT_EQ(Simulation(spec).start_note(), "");
+}
+
 }  // namespace
 }  // namespace granmix

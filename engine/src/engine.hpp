@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "cell_grid.hpp"
@@ -77,6 +78,10 @@ struct InitialState {
   std::vector<double> velocity;
   std::vector<double> angular_velocity;  // [i * 3 + d]; empty: the spheres do not spin
   std::vector<std::uint8_t> species;
+  // How the placement departs from the one the protocol asks for, for the
+  // run to print (empty: it does not): under gravity, a bed too dense for
+  // the barometric heights at the initial temperature.
+  std::string note;
 };
 
 // The restitution coefficients of one contact: normal e and tangential beta.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <string>
 
 #include "granmix/simulation.hpp"
 #include "random.hpp"
@@ -257,6 +258,40 @@ void draw_angular_velocities(const Model& model, double temperature, Random& rng
   for (double& w : s.angular_velocity) w *= scale;
 }
 
+// The lowest initial temperature, 2^k T0 (k = 1 ... 12), at which the
+// barometric heights fit, or 0 when none does: tried on a copy of the
+// generator and of the state, so the run's own start is unchanged.
+double barometric_temperature(const Model& model, double t0, const Random& rng, const InitialState& s) {
+  const Region reg = placement_region(model);
+  for (int k = 1; k <= 12; ++k) {
+    const double t = std::ldexp(t0, k);
+    Random trial_rng = rng;
+    InitialState trial = s;
+    if (insert_randomly(model, trial_rng, trial, HeightDraw(model, reg, t, true))) return t;
+  }
+  return 0.0;
+}
+
+// Under gravity a bed too dense for the barometric heights at T0 starts at
+// heights spread evenly (or on the lattice) and falls in the relaxation,
+// which heats it: the note says so and names the key that avoids it.
+std::string barometric_fallback_note(const Model& model, double t0, const Random& rng, const InitialState& s,
+                                     bool lattice) {
+  char text[512];
+  const double fits = barometric_temperature(model, t0, rng, s);
+  char cure[160];
+  if (fits > 0.0)
+    std::snprintf(cure, sizeof cure, "run.initial_temperature = %g fits them (%g does not)", fits, 0.5 * fits);
+  else
+    std::snprintf(cure, sizeof cure, "no run.initial_temperature up to %g fits them: lower system.number_density",
+                  std::ldexp(t0, 12));
+  std::snprintf(text, sizeof text,
+                "the barometric heights at run.initial_temperature = %g do not fit at the bottom of this bed; its "
+                "grains start %s and the relaxation heats them as they fall, so T at tau = 0 is above %g; %s",
+                t0, lattice ? "on a lattice" : "at heights spread evenly", t0, cure);
+  return text;
+}
+
 }  // namespace
 
 InitialState make_initial_state(const Model& model, const RunSpec& run) {
@@ -270,14 +305,17 @@ InitialState make_initial_state(const Model& model, const RunSpec& run) {
   for (std::size_t a = 0; a < counts.size(); ++a) s.species.insert(s.species.end(), counts[a], static_cast<std::uint8_t>(a));
   // Under gravity the barometric heights first; where the bed is too dense
   // for them (the hard spheres do not fit at the bottom) uniform heights, and
-  // the lattice when even those do not fit. Without gravity the first try is
-  // the uniform one.
+  // the lattice when even those do not fit, with a note (s.note). Without
+  // gravity the first try is the uniform one.
   const Region reg = placement_region(model);
   const HeightDraw barometric(model, reg, run.initial_temperature, true);
+  const Random before = rng;
   bool placed = insert_randomly(model, rng, s, barometric);
-  if (!placed && barometric.active())
-    placed = insert_randomly(model, rng, s, HeightDraw(model, reg, run.initial_temperature, false));
+  const bool fell_back = !placed && barometric.active();
+  if (fell_back) placed = insert_randomly(model, rng, s, HeightDraw(model, reg, run.initial_temperature, false));
+  const bool lattice = !placed;
   if (!placed) placed = place_on_lattice(model, rng, s);
+  if (fell_back && placed) s.note = barometric_fallback_note(model, run.initial_temperature, before, s, lattice);
   if (!placed) {
     double occupied = 0.0;  // volume of the spheres
     for (std::size_t a = 0; a < counts.size(); ++a)

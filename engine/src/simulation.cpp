@@ -114,7 +114,7 @@ class Driver {
 
   explicit Driver(const Spec& spec)
       : spec_(checked(spec)),
-        engine_(start_engine(spec_)),
+        engine_(start_engine(spec_, start_note_)),
         sampler_(engine_.model(), spec_.run),
         t_relax_(spec_.run.relax_time),
         t_end_(spec_.run.relax_time + spec_.run.time) {
@@ -126,6 +126,7 @@ class Driver {
 
   double tau() const { return engine_.now() - t_relax_; }
   Phase phase() const { return phase_; }
+  const std::string& start_note() const { return start_note_; }
 
   // Absolute time of the next stop: phase change, sample, snapshot, plate change, end.
   double next_stop() const {
@@ -283,9 +284,11 @@ class Driver {
     return p;
   }
 
-  static Engine start_engine(const Spec& spec) {
+  static Engine start_engine(const Spec& spec, std::string& note) {
     const Model model = Model::from_spec(spec);
-    return Engine(model, initial_parameters(spec.system), make_initial_state(model, spec.run));
+    const InitialState init = make_initial_state(model, spec.run);
+    note = init.note;
+    return Engine(model, initial_parameters(spec.system), init);
   }
 
   // Checks the checkpoint's header against the spec; returns the spec.
@@ -341,6 +344,7 @@ class Driver {
   }
 
   const Spec spec_;
+  std::string start_note_;  // before engine_, which start_engine() fills it while making
   Engine engine_;
   Sampler sampler_;
   double t_relax_, t_end_;
@@ -421,6 +425,7 @@ double Simulation::rotational_energy() const {
 }
 bool Simulation::rotating() const { return driver_->engine().rotating(); }
 std::size_t Simulation::riding() const { return driver_->engine().riders(); }
+const std::string& Simulation::start_note() const { return driver_->start_note(); }
 double Simulation::min_gap() const { return driver_->engine().min_gap(); }
 double Simulation::min_plate_gap() const { return driver_->engine().min_plate_gap(); }
 std::size_t Simulation::memory_bytes() const { return driver_->memory_bytes(); }

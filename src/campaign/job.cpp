@@ -98,6 +98,7 @@ RunResult execute_run(const RunPlan& run, const JobOptions& options,
     result.resumed = start.resumed;
     result.resumed_at_tau = start.tau;
     if (!start.note.empty()) add_message(result, start.note);
+    if (!sim.start_note().empty()) add_message(result, sim.start_note());
     checkpoints.emplace(run.checkpoint, run.config.spec, options.checkpoint_every, start.wall_before, started);
     if (progress) progress(run_fraction(sim));
     cli::WallStallWatch stall(sim.counters());

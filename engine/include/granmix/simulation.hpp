@@ -127,6 +127,10 @@ class Simulation {
   bool rotating() const;
   // Grains riding the plate now.
   std::size_t riding() const;
+  // How the initial placement departs from the protocol's (docs/model.md, the
+  // run protocol), for the run to print; empty when it does not, and for a
+  // run restored from a checkpoint.
+  const std::string& start_note() const;
   // Smallest centre distance minus contact distance over all pairs that share
   // a cell neighbourhood (negative means overlap). For tests.
   double min_gap() const;
