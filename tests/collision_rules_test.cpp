@@ -219,29 +219,34 @@ TEST(RoughCollision, ConservesLinearAndAngularMomentum) {
   }
 }
 
+// beta = 0 included: the contact point's tangential velocity is stopped.
 TEST(RoughCollision, ContactVelocityChangesByMinusOnePlusEAndMinusOnePlusBeta) {
-  RoughPair p;
-  const double e = 0.7, beta = 0.4;
-  const double gn = p.normal_contact_velocity();
-  double gt[3], gt_after[3];
-  p.tangential_contact_velocity(gt);
-  rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
-  EXPECT_NEAR(p.normal_contact_velocity(), -e * gn, 1e-14);
-  p.tangential_contact_velocity(gt_after);
-  for (int d = 0; d < 3; ++d) EXPECT_NEAR(gt_after[d], -beta * gt[d], 1e-14);
+  for (const double beta : {0.0, 0.4}) {
+    RoughPair p;
+    const double e = 0.7;
+    const double gn = p.normal_contact_velocity();
+    double gt[3], gt_after[3];
+    p.tangential_contact_velocity(gt);
+    rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
+    EXPECT_NEAR(p.normal_contact_velocity(), -e * gn, 1e-14);
+    p.tangential_contact_velocity(gt_after);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(gt_after[d], -beta * gt[d], 1e-14) << "beta " << beta;
+  }
 }
 
 TEST(RoughCollision, EnergyLostIsTheNormalPlusTheTangentialLoss) {
-  RoughPair p;
-  const double e = 0.85, beta = 0.2;
-  const double gn = p.normal_contact_velocity();
-  double gt[3];
-  p.tangential_contact_velocity(gt);
-  const double expected = 0.5 * (1 - e * e) * p.mu() * gn * gn + 0.5 * (1 - beta * beta) * p.mu_t() * norm2(gt);
-  const double before = p.energy();
-  const double reported = rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
-  EXPECT_NEAR(before - p.energy(), expected, 1e-14);
-  EXPECT_NEAR(reported, expected, 1e-14);
+  for (const double beta : {0.0, 0.2}) {
+    RoughPair p;
+    const double e = 0.85;
+    const double gn = p.normal_contact_velocity();
+    double gt[3];
+    p.tangential_contact_velocity(gt);
+    const double expected = 0.5 * (1 - e * e) * p.mu() * gn * gn + 0.5 * (1 - beta * beta) * p.mu_t() * norm2(gt);
+    const double before = p.energy();
+    const double reported = rules::collide_rough_pair(p.vi, p.vj, p.mi, p.mj, p.spin_i(), p.spin_j(), p.n, e, beta);
+    EXPECT_NEAR(before - p.energy(), expected, 1e-14) << "beta " << beta;
+    EXPECT_NEAR(reported, expected, 1e-14) << "beta " << beta;
+  }
 }
 
 TEST(RoughCollision, BetaMinusOneIsTheSmoothRuleBitForBit) {

@@ -65,6 +65,70 @@ TEST(RoughTheory, TheHcsSolverGivesTheClosedFormRatio) {
   EXPECT_NEAR(th::rough_hcs_rotation_ratio(1.0, 1.0, 0.4), 1.0, 1e-15);  // elastic, perfectly rough: equipartition
 }
 
+// The production rates in Santos, Kremer & Garzo's notation (R1)-(R2) are
+// the rates of temperature_rates divided by -T_i and -T^rot_i, pair by pair:
+// two writings of the same averages.
+TEST(RoughTheory, TheProductionRatesAreTheTemperatureRatesPairByPair) {
+  const th::Mixture mix = unequal_pair();
+  const std::vector<double> q = {0.4, 0.25}, beta = {0.2, -0.3, -0.3, 0.6}, T = {1.3, 0.7}, T_rot = {0.4, 2.2};
+  const std::vector<double> g = th::contact_values(mix);
+  const th::ProductionRates xi = th::production_rates(mix, rough(q, beta), T, T_rot, g);
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::size_t j = 0; j < 2; ++j) {
+      th::Mixture only_j = mix;  // the rates of i due to j alone: every other species absent
+      for (std::size_t k = 0; k < 2; ++k)
+        if (k != j) only_j.number_density[k] = 0.0;
+      const th::TemperatureRates r = th::temperature_rates(only_j, rough(q, beta), T, T_rot, g);
+      EXPECT_NEAR(xi.translational[i * 2 + j], -r.translational[i] / T[i], 1e-14) << i << j;
+      EXPECT_NEAR(xi.rotational[i * 2 + j], -r.rotational[i] / T_rot[i], 1e-14) << i << j;
+    }
+}
+
+// Two species that differ only in name: their HCS is the one-species HCS.
+TEST(RoughTheory, TheBinaryHcsOfTwoEqualSpeciesIsTheMonodisperseOne) {
+  for (const double beta : {0.0, 0.5, 1.0}) {
+    const th::Mixture mix = th::binary_mixture(0.02, 0.3, 1.0, 1.0, 1.0, 1.0, 0.9, 0.9, 0.9);
+    const th::BinaryRoughHcs h = th::binary_rough_hcs(mix, rough({0.4, 0.4}, {beta, beta, beta, beta}));
+    const double r = th::rough_hcs_rotation_ratio(0.9, beta, 0.4);
+    EXPECT_NEAR(h.temperature_ratio, 1.0, 1e-10) << beta;
+    EXPECT_NEAR(h.rotation_ratio[0], r, 1e-9) << beta;
+    EXPECT_NEAR(h.rotation_ratio[1], r, 1e-9) << beta;
+    // the common rate: Huthmann & Zippelius's (4 nu/3)(A - B r) at T = 1
+    const th::Mixture one = th::single_species(0.02, 1.0, 1.0, 0.9);
+    const double zeta = -th::temperature_rates(one, rough({0.4}, {beta}), {1.0}, {r}, th::contact_values(one))
+                             .translational[0];
+    EXPECT_NEAR(h.cooling_rate, zeta, 1e-9 * zeta) << beta;
+  }
+}
+
+// At the rough HCS the four production rates (R1)-(R2), summed over the
+// partners, are equal (R3): the solver (temperature_rates) and the closed
+// forms agree on the state, for unequal masses, sizes and inertias.
+TEST(RoughTheory, AtTheBinaryHcsTheFourProductionRatesAreEqual) {
+  const th::Mixture mix = th::binary_mixture(0.02, 0.5, 1.0, 1.5, 1.0, 0.5, 0.9, 0.9, 0.9);
+  const th::Contacts c = rough({0.4, 0.25}, {0.0, 0.0, 0.0, 0.0});
+  const th::BinaryRoughHcs h = th::binary_rough_hcs(mix, c);
+  const th::HcsTemperatures t = th::rough_hcs_temperatures(mix, c);
+  const th::ProductionRates xi = th::production_rates(mix, c, t.translational, t.rotational, th::contact_values(mix));
+  for (const double x : {xi.translational[2] + xi.translational[3], xi.rotational[0] + xi.rotational[1],
+                         xi.rotational[2] + xi.rotational[3]})
+    EXPECT_NEAR(x, h.cooling_rate, 1e-10 * h.cooling_rate);
+  EXPECT_NE(h.temperature_ratio, 1.0);
+}
+
+// beta = -1 for every pair: the spins take no part and the HCS is Garzo &
+// Dufty's smooth one (theory.cpp's hcs_temperature_fractions), found here by
+// the rough solver from temperature_rates.
+TEST(RoughTheory, TheSmoothLimitOfTheHcsIsGarzoDuftys) {
+  const th::Mixture mix = unequal_pair();
+  const std::vector<double> gd = th::hcs_temperature_fractions(mix);
+  for (const th::Contacts& c : {th::Contacts{}, rough({0.4, 0.3}, {-1, -1, -1, -1})}) {
+    const th::HcsTemperatures t = th::rough_hcs_temperatures(mix, c);
+    EXPECT_TRUE(t.rotational.empty());
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(t.translational[i], gd[i], 1e-9);
+  }
+}
+
 // e = 1 and beta = +1 conserve energy collision by collision, and beta = -1
 // with e = 1 too: the rates must add up to zero at any temperatures.
 TEST(RoughTheory, ElasticRulesConserveTheTotalEnergy) {
@@ -172,6 +236,94 @@ TEST(RoughTheory, PerCollisionAveragesMatchMonteCarloWithTheEngineRule) {
   EXPECT_LT(se_rot, 0.02 * std::abs(mc_rot));
   EXPECT_NEAR(theory_tr, mc_tr, 4 * se_tr);
   EXPECT_NEAR(theory_rot, mc_rot, 4 * se_rot);
+}
+
+// The homogeneous Boltzmann equation solved by direct simulation Monte
+// Carlo (Bird's scheme without space: random pairs and random contact
+// normals, accepted with probability |g_n| / g_max for approaching pairs),
+// each accepted pair put through rules::collide_rough_pair: molecular chaos
+// exactly, no Maxwellian assumption. Its HCS ratio T_rot/T_tr, averaged
+// over collisions per particle [60, 160) (the HCS is reached after 8
+// relaxation times, 51 collisions per particle at beta = 0), against the
+// Maxwellian theory. The scale is reset to T_tr = 1 every 5 collisions per
+// particle (the HCS is self-similar for constant e and beta), with the
+// total momentum zero (collisions conserve it; the rescaling would blow up
+// any remainder until it held the whole "temperature").
+double dsmc_rotation_ratio(double e, double beta, std::uint64_t seed) {
+  constexpr int N = 4000;
+  constexpr double q = 0.4, a = 0.5, I = q * a * a;  // unit mass and diameter
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, N - 1);
+  std::vector<double> v(3 * N), w(3 * N);
+  for (int k = 0; k < 3 * N; ++k) {
+    v[k] = normal(rng);
+    w[k] = normal(rng) / std::sqrt(I);  // T_rot = T_tr = 1
+  }
+  for (int d = 0; d < 3; ++d) {  // zero total momentum: the rescaling would otherwise blow it up
+    double mean = 0.0;
+    for (int i = 0; i < N; ++i) mean += v[3 * i + d] / N;
+    for (int i = 0; i < N; ++i) v[3 * i + d] -= mean;
+  }
+  auto temperatures = [&](double& tr, double& rot) {
+    tr = rot = 0.0;
+    for (int k = 0; k < 3 * N; ++k) {
+      tr += v[k] * v[k] / (3.0 * N);
+      rot += I * w[k] * w[k] / (3.0 * N);
+    }
+  };
+  double g_max = 12.0, sum = 0.0;  // g_max: a bound on |g_n|, raised if ever exceeded
+  long collisions = 0, samples = 0;
+  for (long next_rescale = 0, next_sample = 0; collisions < 80L * N;) {
+    const int i = pick(rng), j = pick(rng);
+    if (i == j) continue;
+    double n[3], norm = 0.0;
+    for (double& x : n) {
+      x = normal(rng);
+      norm += x * x;
+    }
+    double gn = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      n[d] /= std::sqrt(norm);
+      gn += n[d] * (v[3 * i + d] - v[3 * j + d]);
+    }
+    g_max = std::max(g_max, -gn);
+    if (gn >= 0.0 || uniform(rng) * g_max > -gn) continue;
+    rules::collide_rough_pair(&v[3 * i], &v[3 * j], 1.0, 1.0, {&w[3 * i], a, q}, {&w[3 * j], a, q}, n, e, beta);
+    ++collisions;
+    if (collisions >= next_rescale) {  // back to T_tr = 1
+      double tr, rot;
+      temperatures(tr, rot);
+      const double s = 1.0 / std::sqrt(tr);
+      for (int k = 0; k < 3 * N; ++k) {
+        v[k] *= s;
+        w[k] *= s;
+      }
+      g_max = 12.0;  // 8.5 standard deviations of g_n at T_tr = 1
+      next_rescale += 5L * N / 2;
+    }
+    if (collisions >= 30L * N && collisions >= next_sample) {  // from 60 collisions per particle
+      double tr, rot;
+      temperatures(tr, rot);
+      sum += rot / tr;
+      ++samples;
+      next_sample = collisions + N / 4;  // every half collision per particle
+    }
+  }
+  return sum / static_cast<double>(samples);
+}
+
+// At beta = 1 the Boltzmann equation's ratio is the Maxwellian one within
+// 1%; at beta = 0 it lies below it (-4.8% with N = 20000, -4.3% in the
+// engine's MD of validate case 7): the Maxwellian approximation's error at
+// small roughness, made by the kinetic equation itself, not by the engine.
+TEST(RoughTheory, DsmcOfTheBoltzmannEquationPutsTheBetaZeroRatioBelowTheMaxwellian) {
+  const double r1 = dsmc_rotation_ratio(0.9, 1.0, 20261222u) / th::rough_hcs_rotation_ratio(0.9, 1.0, 0.4);
+  EXPECT_NEAR(r1, 1.0, 0.01);
+  const double r0 = dsmc_rotation_ratio(0.9, 0.0, 20261223u) / th::rough_hcs_rotation_ratio(0.9, 0.0, 0.4);
+  EXPECT_GT(r0, 0.93);
+  EXPECT_LT(r0, 0.98);
 }
 
 TEST(RoughTheory, TheViscoelasticMomentsAreThoseOfAnElasticGasAtDeltaZeroAndFallToFirstOrder) {

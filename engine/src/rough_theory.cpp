@@ -26,6 +26,30 @@
 //   dT/dt = -(4 nu/3) [A T - B T_rot],  dT_rot/dt = (4 nu/3) [B T - C T_rot]
 // with nu = 4 sqrt(pi) n sigma^2 g sqrt(T/m) and A, B, C of
 // rough_hcs_rotation_ratio (Huthmann & Zippelius 1997, Luding et al. 1998).
+//
+// The same rates in the notation of Santos, Kremer & Garzo (2010): with
+// mu_ij = m_i / (m_i + m_j), kappa_i = q_i, theta_i = T^rot_i / T_i,
+// a = (1 + e_ij) / 2 and b = (1 + beta_ij) / 2 * mu_t / mu, i.e.
+// b = (1 + beta_ij)/2 * kappa_i kappa_j / (kappa_i kappa_j + kappa_i mu_ij + kappa_j mu_ji)
+// (mu / m_i = mu_ji, mu / m_j = mu_ij), the averages above divided by -T_i
+// and -T^rot_i give the production rates
+//  (R1) xi_ij^tr  = (8/3) nu_ij mu_ji [a (1 - mu_ji a) + b (1 - mu_ji b) - (a^2 + b^2) mu_ij T_j / T_i
+//                                      - b^2 (mu_ji theta_i / kappa_i + mu_ij theta_j T_j / (kappa_j T_i))],
+//  (R2) xi_ij^rot = (8/3) nu_ij mu_ji (b / kappa_i) [1 - mu_ji b / kappa_i
+//                                      - b (mu_ji T_i + mu_ij T_j (1 + theta_j / kappa_j)) / T^rot_i],
+// and the homogeneous cooling state is where the 2 S species rates
+// xi_i^tr = sum_j xi_ij^tr and xi_i^rot = sum_j xi_ij^rot are all equal:
+//  (R3) xi_1^tr = xi_2^tr = xi_1^rot = xi_2^rot (binary), the common value the
+//       cooling rate zeta of every temperature.
+// For one species (mu_ij = 1/2) R1 and R2 are Huthmann & Zippelius's rates
+// (4 nu/3)(A - B theta) and (4 nu/3)(C - B/theta), in the form Santos,
+// Kremer & dos Santos, Phys. Fluids 23, 030604 (2011) write them; for
+// beta_ij = -1 (b = 0) R1 is Garzo & Dufty's partial cooling rate. These
+// are the Maxwellian rates of Santos, Kremer & Garzo, Prog. Theor. Phys.
+// Suppl. 184, 31 (2010), derived here from the engine's collision rule; their
+// published equations were not at hand to compare term by term, so the
+// labels R1-R3 are this file's, and the checks are the limits above and a
+// Monte Carlo of the engine's rule (tests/rough_theory_test.cpp).
 #include "granmix/rough_theory.hpp"
 
 #include <algorithm>
@@ -128,6 +152,47 @@ double energy_cooling_rate(const Mixture& mix, const Contacts& contacts, const s
   return -change / energy;
 }
 
+ProductionRates production_rates(const Mixture& mix, const Contacts& c, const std::vector<double>& T,
+                                 const std::vector<double>& T_rot, const std::vector<double>& g) {
+  check_contacts(mix, c);
+  require(!c.inertia.empty() && c.viscoelastic_delta.empty(), "production rates need rough spheres, constant e");
+  const std::size_t S = mix.species();
+  require(T.size() == S && T_rot.size() == S && g.size() == S * S, "one temperature per species");
+  for (std::size_t i = 0; i < S; ++i) require(T[i] > 0.0 && T_rot[i] > 0.0, "temperatures must be > 0");
+  ProductionRates xi{std::vector<double>(S * S), std::vector<double>(S * S)};
+  for (std::size_t i = 0; i < S; ++i)
+    for (std::size_t j = 0; j < S; ++j) {
+      const double mu_ij = mix.mass[i] / (mix.mass[i] + mix.mass[j]), mu_ji = 1.0 - mu_ij;
+      const double ki = c.inertia[i], kj = c.inertia[j];
+      const double a = 0.5 * (1.0 + mix.restitution[i * S + j]);
+      const double b = 0.5 * (1.0 + beta_of(c, S, i, j)) * ki * kj / (ki * kj + ki * mu_ij + kj * mu_ji);
+      const double theta_i = T_rot[i] / T[i], theta_j = T_rot[j] / T[j], tji = T[j] / T[i];
+      const double sigma = 0.5 * (mix.diameter[i] + mix.diameter[j]);
+      const double nu = mix.number_density[j] * sigma * sigma * g[i * S + j] * kSqrt8Pi *
+                        std::sqrt(T[i] / mix.mass[i] + T[j] / mix.mass[j]);
+      const double pre = 8.0 / 3.0 * nu * mu_ji;
+      xi.translational[i * S + j] =  // (R1)
+          pre * (a * (1.0 - mu_ji * a) + b * (1.0 - mu_ji * b) - (a * a + b * b) * mu_ij * tji -
+                 b * b * (mu_ji * theta_i / ki + mu_ij * theta_j * tji / kj));
+      xi.rotational[i * S + j] =  // (R2)
+          pre * b / ki * (1.0 - mu_ji * b / ki - b * (mu_ji * T[i] + mu_ij * T[j] * (1.0 + theta_j / kj)) / T_rot[i]);
+    }
+  return xi;
+}
+
+BinaryRoughHcs binary_rough_hcs(const Mixture& mix, const Contacts& contacts) {
+  require(mix.species() == 2, "a binary mixture");
+  const std::vector<double> g = contact_values(mix);
+  const HcsTemperatures t = rough_hcs_temperatures(mix, contacts, g);
+  require(!t.rotational.empty(), "the binary rough HCS needs beta > -1 for some pair");
+  BinaryRoughHcs out;
+  out.temperature_ratio = t.translational[0] / t.translational[1];
+  for (std::size_t i = 0; i < 2; ++i) out.rotation_ratio[i] = t.rotational[i] / t.translational[i];
+  const ProductionRates xi = production_rates(mix, contacts, t.translational, t.rotational, g);
+  out.cooling_rate = xi.translational[0] + xi.translational[1];  // (R3): any of the four
+  return out;
+}
+
 double rough_hcs_rotation_ratio(double e, double beta, double q) {
   require(e >= 0.0 && e <= 1.0 && beta > -1.0 && beta <= 1.0 && q > 0.0, "e in [0, 1], beta in (-1, 1], q > 0");
   const double eta = q * (1.0 + beta) / (2.0 * (1.0 + q));
@@ -137,44 +202,46 @@ double rough_hcs_rotation_ratio(double e, double beta, double q) {
   return ((a - c) + std::sqrt((a - c) * (a - c) + 4.0 * b * b)) / (2.0 * b);
 }
 
-// The scaled temperatures relax to the state where every one of the 2 S
-// temperatures decays at the common rate: each is multiplied by
+// The scaled temperatures relax to the state where every one of the
+// temperatures taking part (S translational, S rotational unless the
+// spheres are smooth) decays at the common rate: each is multiplied by
 // exp(-h (its rate - the mean rate)) and the set rescaled to T = 1, as
 // theory.cpp's hcs_temperature_fractions does for smooth mixtures.
 HcsTemperatures rough_hcs_temperatures(const Mixture& mix, const Contacts& contacts, const std::vector<double>& g) {
-  require(!contacts.inertia.empty() && contacts.viscoelastic_delta.empty(),
-          "the rough HCS needs rough spheres with constant restitution");
+  require(contacts.viscoelastic_delta.empty(), "the HCS needs constant restitution");
+  check_contacts(mix, contacts);
   const std::size_t S = mix.species();
+  const bool spins = std::any_of(contacts.tangential_restitution.begin(), contacts.tangential_restitution.end(),
+                                 [](double b) { return b > -1.0; });
+  const std::size_t K = spins ? 2 * S : S;  // the temperatures taking part
   double ntot = 0.0;
   for (double n : mix.number_density) ntot += n;
-  HcsTemperatures t{std::vector<double>(S, 1.0), std::vector<double>(S, 1.0)};
-  const std::vector<double> nu = species_collision_frequencies(mix, t.translational, g);
+  std::vector<double> t(K, 1.0);  // T_i, then T^rot_i
+  const std::vector<double> nu = species_collision_frequencies(mix, std::vector<double>(S, 1.0), g);
   const double h = 0.1 / *std::max_element(nu.begin(), nu.end());
   constexpr long kMaxSteps = 10'000'000;
   for (long step = 0; step < kMaxSteps; ++step) {
-    const TemperatureRates r = temperature_rates(mix, contacts, t.translational, t.rotational, g);
-    std::vector<double> rate(2 * S);  // -d ln T / dt of each of the 2 S temperatures
+    const std::vector<double> T(t.begin(), t.begin() + static_cast<long>(S));
+    const std::vector<double> T_rot = spins ? std::vector<double>(t.begin() + static_cast<long>(S), t.end()) : T;
+    const TemperatureRates r = temperature_rates(mix, spins ? contacts : Contacts{}, T, T_rot, g);
+    std::vector<double> rate(K);  // -d ln T / dt of each temperature
     double mean = 0.0;
-    for (std::size_t i = 0; i < S; ++i) {
-      rate[i] = -r.translational[i] / t.translational[i];
-      rate[S + i] = -r.rotational[i] / t.rotational[i];
-      mean += rate[i] + rate[S + i];
+    for (std::size_t k = 0; k < K; ++k) {
+      rate[k] = k < S ? -r.translational[k] / t[k] : -r.rotational[k - S] / t[k];
+      mean += rate[k] / static_cast<double>(K);
     }
-    mean /= static_cast<double>(2 * S);
     double resid = 0.0;
     for (double x : rate) resid = std::max(resid, std::abs(x - mean));
-    if (resid <= 1e-12 * std::abs(mean)) return t;
+    if (resid <= 1e-12 * std::abs(mean)) {
+      HcsTemperatures out{T, {}};
+      if (spins) out.rotational = T_rot;
+      return out;
+    }
     double norm = 0.0;
-    for (std::size_t i = 0; i < S; ++i) {
-      t.translational[i] *= std::exp(-h * (rate[i] - mean));
-      t.rotational[i] *= std::exp(-h * (rate[S + i] - mean));
-      norm += mix.number_density[i] * t.translational[i];
-    }
+    for (std::size_t k = 0; k < K; ++k) t[k] *= std::exp(-h * (rate[k] - mean));
+    for (std::size_t i = 0; i < S; ++i) norm += mix.number_density[i] * t[i];
     norm /= ntot;
-    for (std::size_t i = 0; i < S; ++i) {
-      t.translational[i] /= norm;
-      t.rotational[i] /= norm;
-    }
+    for (double& x : t) x /= norm;
   }
   throw std::runtime_error("granmix::theory: the rough HCS temperatures did not converge");
 }

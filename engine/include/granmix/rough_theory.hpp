@@ -63,12 +63,39 @@ double rough_hcs_rotation_ratio(double e, double beta, double q);
 /// The homogeneous cooling state of an S-species rough mixture: T_i / T and
 /// T^rot_i / T (T = sum_i x_i T_i), at which every translational and
 /// rotational temperature decays at the same rate. Constant restitution only.
+/// Smooth spheres (no inertia, or beta = -1 for every pair): the spins
+/// keep their energy and take no part; only T_i / T is found (rotational
+/// empty), Garzo & Dufty's HCS.
 struct HcsTemperatures {
   std::vector<double> translational;
   std::vector<double> rotational;
 };
 HcsTemperatures rough_hcs_temperatures(const Mixture& mix, const Contacts& contacts, const std::vector<double>& g);
 HcsTemperatures rough_hcs_temperatures(const Mixture& mix, const Contacts& contacts);
+
+/// The energy production rates of Santos, Kremer & Garzo (2010) pair by
+/// pair, in their notation: xi_ij^tr = -(dT_i/dt)_j / T_i and xi_ij^rot =
+/// -(dT^rot_i/dt)_j / T^rot_i, the rates of change of species i's
+/// translational and rotational temperatures by its collisions with j
+/// (S x S, row i). Constant restitution, rough spheres; the closed forms
+/// (R1)-(R2) are in rough_theory.cpp. The species' rates are the row sums.
+struct ProductionRates {
+  std::vector<double> translational;  ///< xi_ij^tr, [i * S + j]
+  std::vector<double> rotational;     ///< xi_ij^rot, [i * S + j]
+};
+ProductionRates production_rates(const Mixture& mix, const Contacts& contacts, const std::vector<double>& T,
+                                 const std::vector<double>& T_rot, const std::vector<double>& g);
+
+/// The HCS of a binary rough mixture as Santos, Kremer & Garzo (2010) state
+/// it: T_1/T_2 (translational) and theta_i = T^rot_i / T_i, at which the four
+/// production rates xi_1^tr = xi_2^tr = xi_1^rot = xi_2^rot (R3), with the
+/// production rates of (R1)-(R2); BMCSL contact values.
+struct BinaryRoughHcs {
+  double temperature_ratio = 0;  ///< T_1 / T_2
+  double rotation_ratio[2]{};    ///< T^rot_i / T_i
+  double cooling_rate = 0;       ///< the common rate at T = sum_i x_i T_i = 1
+};
+BinaryRoughHcs binary_rough_hcs(const Mixture& mix, const Contacts& contacts);
 
 /// The Maxwellian average of (1 + e)^power over the normal relative
 /// velocities g_n of colliding pairs, weighted by g_n^2 (the weight of the
