@@ -1233,27 +1233,34 @@ std::vector<Row> case6_rows(const VibratedSet& vib, const Params& P) {
 // theory::rough_hcs_rotation_ratio). The same Maxwellian theory gives the
 // cooling rate of E = (3/2) n (T_tr + T_rot) (theory::energy_cooling_rate),
 // checked here as the energy lost over the window (E at its start minus E at
-// its end) / the prediction integrated over the measured T_tr(t), T_rot(t).
+// its end) / the prediction integrated over the measured T_tr(t), T_rot(t),
+// and the collision rate as the collisions over the window / the Enskog
+// frequency integrated the same way. The run is read on the collision clock
+// (run_on_collision_clock): at beta = 0 the energy falls by 16 orders of
+// magnitude over the window, and readings evenly spaced in time, integrated
+// by the trapezoid in time, would overstate the prediction by 10-30%.
 // Beyond Maxwell: the cooling gas's distribution has non-zero fourth-degree
 // cumulants a20 (of v), a02 (of w) and a11 (v-w correlation), reported here
 // from the last snapshot. Santos, Kremer & dos Santos (Phys. Fluids 23, 030604
-// (2011)) find the Maxwellian T_rot/T_tr close to the Sonine one while the
-// cumulants "cannot be ignored, especially in the homogeneous cooling state
-// for medium and small roughness"; Vega Reyes, Santos & Kremer (PRE 89,
-// 020202(R) (2014)) find that the relaxation to the HCS slows dramatically
-// with decreasing roughness and that the roughness can "produce a huge
-// distortion from the Maxwellian". The simulations here show it: at beta = 0
-// a02 is 0.2 (e = 0.9) to 0.5 (e = 0.7), a11 0.05-0.13, the ratio lies 4-8%
-// below the Maxwellian value, and the energy lost is 10-30% below the
-// Maxwellian rate, the more the longer the run (no macroscopic flow builds
-// up: the coarse-grained flow energy stays at its thermal-noise level);
-// at beta >= 0.5 the cumulants are below ~0.08 and both agree within 2.5%. So T_rot/T_tr and the cooling rate are judged at beta >= 0.5, with
-// an allowance of 3% (the Sonine corrections to the rates go as ~3a/16 with
-// |a| <= 0.08, plus the ~1% v-w correlation Brilliantov, Poeschel, Kranz &
+// (2011)) find the cumulants "cannot be ignored, especially in the homogeneous
+// cooling state for medium and small roughness"; Vega Reyes, Santos & Kremer
+// (PRE 89, 020202(R) (2014)) that the roughness can "produce a huge
+// distortion from the Maxwellian". At beta = 0 the measured T_rot/T_tr lies
+// 4% (e = 0.9) and 7.5% (e = 0.7) below the Maxwellian value, steady over
+// the window, with a02 = 0.2-0.5 and a11 = 0.07-0.14; a DSMC solution of the
+// Boltzmann equation with the engine's collision rule
+// (tests/rough_theory_test.cpp) puts it at the same place, so the gap is the
+// Maxwellian approximation's, not the engine's: the ratio is shown, not
+// judged, at beta = 0, judged at beta >= 0.5 with an allowance of 3% (there
+// the cumulants are below ~0.08; the Sonine corrections to the rates go as
+// ~3a/16, plus the ~1% v-w correlation Brilliantov, Poeschel, Kranz &
 // Zippelius, PRL 98, 128001 (2007) find beyond them), plus 3 standard errors
-// over seeds; at beta = 0 they are shown beside the Maxwellian value, not
-// judged, with the cumulants that explain the difference (a Sonine-corrected
-// theory is not implemented).
+// over seeds. The rates at the measured temperatures are judged at every
+// beta: the loss per collision depends on the distribution only through
+// collision-weighted averages of v^2 and w^2, whose corrections are of order
+// a11/9 and a20/16 (1-2% here); allowance 3%. The collision rate depends on
+// the translational distribution only, its Sonine factor 1 - a20/16 is
+// within 0.2% of 1 (|a20| <= 0.03): allowance 1%.
 // Window: ln(T_rot/T_tr) relaxes to its HCS value at the rate lambda of the
 // linearised theory (derived numerically from theory::temperature_rates);
 // skip 8/lambda (e^-8 of the start at T_rot = T_tr remains), then blocks of
@@ -1339,55 +1346,125 @@ Cumulants velocity_cumulants(const Snapshot& s) {
   return c;
 }
 
+// The state of a cooling run read every dc collisions per particle from
+// tau = 0, "the collision clock" of the HCS. The rough HCS at beta = 0 loses
+// 16 orders of magnitude of energy over the window while t grows as
+// exp(collisions): samples evenly spaced in time would all fall in its last
+// few collisions, and a trapezoid in time between them overestimates the
+// integral of E ~ t^-2 by tens of percent. On the collision clock E changes
+// by a fraction of a percent from one reading to the next.
+struct ClockSample {
+  double tau = 0, collisions = 0;  // collisions per particle since tau = 0
+  double energy = 0;               // translational plus rotational
+  std::vector<double> T, T_rot;    // per species
+};
+
+ClockSample clock_sample(const Simulation& sim, std::uint64_t pairs0) {
+  const Snapshot s = sim.snapshot();
+  const std::vector<SpeciesSpec>& sp = sim.spec().system.species;
+  ClockSample c;
+  c.tau = s.tau;
+  c.collisions = 2.0 * static_cast<double>(sim.counters().pair_collisions - pairs0) / static_cast<double>(s.species.size());
+  c.energy = sim.kinetic_energy() + sim.rotational_energy();
+  c.T = species_temperatures(s, sp);
+  c.T_rot.assign(sp.size(), 0.0);
+  std::vector<double> count(sp.size(), 0.0);
+  for (std::size_t i = 0; i < s.species.size() && !s.angular_velocity.empty(); ++i) {
+    const std::size_t a = s.species[i];
+    const double* w = &s.angular_velocity[3 * i];
+    const double I = sp[a].inertia * sp[a].mass * 0.25 * sp[a].diameter * sp[a].diameter;
+    c.T_rot[a] += I * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / 3.0;
+    count[a] += 1.0;
+  }
+  for (std::size_t a = 0; a < sp.size(); ++a)
+    if (count[a] > 0) c.T_rot[a] /= count[a];
+  return c;
+}
+
+// Runs to tau = 0, then reads the state every dc collisions per particle
+// until c_end (or the end of the run). The events run between two readings
+// are bounded by the collisions still missing, so no reading overshoots.
+std::vector<ClockSample> run_on_collision_clock(Simulation& sim, double c_end, double dc) {
+  sim.advance_to(0.0);
+  const std::uint64_t pairs0 = sim.counters().pair_collisions;
+  const double half_n = 0.5 * static_cast<double>(sim.spec().system.particles);
+  std::vector<ClockSample> out{clock_sample(sim, pairs0)};
+  for (int k = 1; out.back().collisions < c_end && !sim.finished(); ++k) {
+    const auto target = pairs0 + static_cast<std::uint64_t>(std::ceil(k * dc * half_n));
+    while (sim.counters().pair_collisions < target && !sim.finished())
+      sim.advance_events(target - sim.counters().pair_collisions);
+    out.push_back(clock_sample(sim, pairs0));
+  }
+  return out;
+}
+
+// The trapezoid over the clock's readings [first, last] of f(reading) dt.
+template <class F>
+double clock_integral(const std::vector<ClockSample>& s, std::size_t first, std::size_t last, F f) {
+  double sum = 0.0;
+  for (std::size_t i = first; i < last; ++i) sum += 0.5 * (f(s[i]) + f(s[i + 1])) * (s[i + 1].tau - s[i].tau);
+  return sum;
+}
+
 struct RoughRun {
   std::size_t N = 0;
   double L = 0, Lc = 0;
   std::vector<double> blocks;  // T_rot/T_tr over each block
   double loss_ratio = 0;       // energy lost / Maxwellian prediction over the window
+  double collision_ratio = 0;  // collisions / Enskog prediction over the window
   double drift = 0;            // relative energy change (elastic run)
   double collisions_end = 0;
   Cumulants cumulants;  // at the end
 };
 
-// T_rot/T_tr block means and, for an inelastic run, the energy lost over
-// the window against the integral of zeta(T_tr, T_rot) E.
-void measure_rough_run(const std::vector<Sample>& samples, const RoughWindow& w, int B, double n, double e, double beta,
-                       RoughRun& r) {
-  const double N = static_cast<double>(r.N);
-  std::vector<const Sample*> s;
-  for (const Sample& x : samples)
-    if (x.tau >= -1e-12) s.push_back(&x);
-  auto coll = [&](const Sample* x) { return 2.0 * static_cast<double>(x->counters.pair_collisions) / N; };
-  const double c0 = coll(s.front());
-  r.collisions_end = coll(s.back()) - c0;
-  std::vector<double> sum(static_cast<std::size_t>(B), 0.0), cnt(static_cast<std::size_t>(B), 0.0);
+// The indices of the clock's readings in the window [skip, skip + B block).
+std::pair<std::size_t, std::size_t> window_of(const std::vector<ClockSample>& s, double skip, double block, int B) {
   std::size_t first = s.size(), last = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double c = coll(s[i]) - c0;
-    if (c < w.skip) continue;
-    const int b = static_cast<int>((c - w.skip) / w.block_c);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i].collisions >= skip && s[i].collisions < skip + B * block) {
+      first = std::min(first, i);
+      last = i;
+    }
+  return {first, last};
+}
+
+// The mean of f over the readings of each of the B blocks of the window.
+template <class F>
+std::vector<double> clock_blocks(const std::vector<ClockSample>& s, double skip, double block, int B, F f) {
+  std::vector<double> sum(static_cast<std::size_t>(B), 0.0), cnt(static_cast<std::size_t>(B), 0.0), out;
+  for (const ClockSample& x : s) {
+    if (x.collisions < skip) continue;
+    const int b = static_cast<int>((x.collisions - skip) / block);
     if (b >= B) break;
-    sum[static_cast<std::size_t>(b)] += s[i]->rotation_ratio(0);
+    sum[static_cast<std::size_t>(b)] += f(x);
     cnt[static_cast<std::size_t>(b)] += 1.0;
-    first = std::min(first, i);
-    last = i;
   }
   for (int b = 0; b < B; ++b)
-    if (cnt[static_cast<std::size_t>(b)] > 0)
-      r.blocks.push_back(sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)]);
+    if (cnt[static_cast<std::size_t>(b)] > 0) out.push_back(sum[static_cast<std::size_t>(b)] / cnt[static_cast<std::size_t>(b)]);
+  return out;
+}
+
+// T_rot/T_tr block means and, for an inelastic run, the energy lost and the
+// collisions over the window against the Maxwellian (Enskog) predictions
+// integrated over the measured T_tr(t), T_rot(t). The second separates the
+// collision rate from the loss per collision: their quotient is the loss per
+// collision against the Maxwellian one.
+void measure_rough_run(const std::vector<ClockSample>& s, const RoughWindow& w, int B, double n, double g, double e,
+                       double beta, RoughRun& r) {
+  r.collisions_end = s.back().collisions;
+  r.blocks = clock_blocks(s, w.skip, w.block_c, B, [](const ClockSample& x) { return x.T_rot[0] / x.T[0]; });
+  const auto [first, last] = window_of(s, w.skip, w.block_c, B);
   if (e >= 1.0 || first >= last) return;
   const th::Mixture mix = th::single_species(n, 1.0, 1.0, e);
   const th::Contacts c = rough_contacts(beta);
-  double expected = 0.0;
-  auto rate = [&](const Sample* x) {
-    return th::energy_cooling_rate(mix, c, x->temperature, x->rotational_temperature) * x->total_energy_of_motion();
-  };
-  for (std::size_t i = first; i < last; ++i)
-    expected += 0.5 * (rate(s[i]) + rate(s[i + 1])) * (s[i + 1]->tau - s[i]->tau);
-  // the energy lost is E(first) - E(last) (a periodic box, nothing injected):
-  // the difference of the booked dissipation would cancel to nothing once E
-  // has fallen by 16 orders of magnitude, as it does over the long windows at beta = 0
-  r.loss_ratio = (s[first]->total_energy_of_motion() - s[last]->total_energy_of_motion()) / expected;
+  const double expected = clock_integral(s, first, last, [&](const ClockSample& x) {
+    return th::energy_cooling_rate(mix, c, x.T, x.T_rot) * x.energy;
+  });
+  r.loss_ratio = (s[first].energy - s[last].energy) / expected;
+  const double collisions = clock_integral(s, first, last, [&](const ClockSample& x) {
+    return th::enskog_collision_frequency(n, 1.0, g, x.T[0], 1.0);
+  });
+  r.collision_ratio = (s[last].collisions - s[first].collisions) / collisions;
 }
 
 struct RoughPoint {
@@ -1407,15 +1484,16 @@ void run_rough(Context& ctx, RoughRun& r, RoughPoint pt, std::size_t ip, int rep
   spec.system.species[0].inertia = kSolidSphere;
   if (!elastic) spec.system.tangential_restitution = {pt.beta};
   spec.run.relax_time = elastic ? 0.0 : 10.0 / w.nu0;
-  spec.run.time = w.t_end;
-  spec.run.sample_interval = w.t_end / 2000.0;
+  spec.run.time = 10.0 * w.t_end;  // a bound: the clock below stops the run
+  spec.run.sample_interval = spec.run.time;
   Simulation sim(spec);
   if (elastic) sim.set_tangential_restitution({pt.beta});  // from rest: T_rot = 0 at the start
   const double e0 = sim.kinetic_energy() + sim.rotational_energy();
-  sim.advance_to(1e300);
+  const double c_end = w.skip + P.c7_blocks * w.block_c;
+  const std::vector<ClockSample> clock = run_on_collision_clock(sim, c_end, c_end / 2000.0);
   r.drift = std::abs((sim.kinetic_energy() + sim.rotational_energy()) / e0 - 1.0);
   r.cumulants = velocity_cumulants(sim.snapshot());
-  measure_rough_run(sim.samples(), w, P.c7_blocks, n, pt.e, pt.beta, r);
+  measure_rough_run(clock, w, P.c7_blocks, n, g, pt.e, pt.beta, r);
   ctx.log("case 7: rough e = " + fmt("%g", pt.e) + ", beta = " + fmt("%g", pt.beta) + " seed " + std::to_string(rep),
           timer.seconds());
 }
@@ -1431,7 +1509,7 @@ std::vector<Row> rough_rows(const std::vector<RoughRun>& runs, const std::vector
     // cumulants grow large (see the case's comment) and the rows are shown
     const bool judged = pt.beta >= 0.5;
     const RoughWindow w = rough_window(n, g, pt.e, pt.beta, P.c7_blocks, elastic ? 10.0 : 8.0);
-    std::vector<double> ratio, loss, first_last, colls, a20, a02, a11;
+    std::vector<double> ratio, loss, rate, first_last, colls, a20, a02, a11;
     double worst_drift = 0.0;
     for (int rep = 0; rep < R; ++rep) {
       const RoughRun& r = runs[ip * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
@@ -1439,6 +1517,7 @@ std::vector<Row> rough_rows(const std::vector<RoughRun>& runs, const std::vector
       for (double b : r.blocks) mean += b / static_cast<double>(r.blocks.size());
       ratio.push_back(mean);
       loss.push_back(r.loss_ratio);
+      rate.push_back(r.collision_ratio);
       first_last.push_back(r.blocks.back() - r.blocks.front());
       colls.push_back(r.collisions_end);
       a20.push_back(r.cumulants.a20);
@@ -1451,23 +1530,31 @@ std::vector<Row> rough_rows(const std::vector<RoughRun>& runs, const std::vector
     auto add = [&](const std::string& q, const std::vector<double>& v, double theory, Check check) {
       Row row = measured_row(name, q, stats::mean_and_error(v), seeds_text(v.size()));
       row.theory = theory;
-      row.check = judged ? check : info();
+      row.check = check;
       rows.push_back(row);
       return rows.size() - 1;
     };
     const std::size_t i0 = add(elastic ? "T_rot/T_tr, equipartition" : "T_rot/T_tr vs Maxwellian HCS", ratio,
-                               elastic ? 1.0 : w.ratio, band(elastic ? 0.001 : 0.03));
+                               elastic ? 1.0 : w.ratio, judged ? band(elastic ? 0.001 : 0.03) : info());
     rows[i0].note = "N = " + std::to_string(r0.N) + ", n = 0.02, q = 0.4; " + std::to_string(P.c7_blocks) +
                     " blocks of " + fmt("%.3g", w.block_c) + " collisions per particle after " + fmt("%.3g", w.skip) +
                     (elastic ? " (started without spin)" : "") + "; " +
                     fmt("%.0f", stats::mean_and_error(colls).mean) + " collisions per particle in all" +
-                    (judged ? "" : "; not judged: the Maxwellian theory leaves out a02, see the rows below");
+                    (judged ? "" : "; not judged: beyond the Maxwellian approximation (a DSMC of the Boltzmann "
+                                 "equation finds the same ratio), see the cumulants below");
     if (elastic) {
       rows.push_back(energy_drift_row(name, "energy drift |E_end/E_0 − 1| (with rotation), worst seed", worst_drift));
       continue;
     }
+    // the rates at the measured temperatures are judged at every beta: the
+    // cumulants enter them only through collision-weighted corrections (see
+    // the case's comment), unlike the ratio, which they move at beta = 0
     add("energy lost / ∫ζ_M(T_tr,T_rot) E dt", loss, 1.0, band(0.03));
-    const std::size_t i2 = add("homogeneity: T_rot/T_tr last − first block", first_last, 0.0, band(0.0, 3.0, 0.02));
+    const std::size_t ic = add("collisions / ∫ν_Enskog(T_tr) dt", rate, 1.0, band(0.01));
+    rows[ic].note = "loss per collision / Maxwellian: " +
+                    fmt("%.4f", stats::mean_and_error(loss).mean / stats::mean_and_error(rate).mean);
+    const std::size_t i2 = add("homogeneity: T_rot/T_tr last − first block", first_last, 0.0,
+                               judged ? band(0.0, 3.0, 0.02) : info());
     rows[i2].note = "L / L_c(smooth, same e) = " + fmt("%.2f", r0.L / r0.Lc);
     for (auto [q, v] : {std::pair{"cumulant a02 of ω, end (Maxwellian 0)", &a02},
                         std::pair{"cumulant a11 of v and ω, end (Maxwellian 0)", &a11},
@@ -1763,6 +1850,129 @@ Plan case9(Context& ctx) {
   return plan;
 }
 
+// ===========================================================================
+// Case 10: a binary rough mixture: T_1/T_2 and T_rot,i/T_i of the HCS
+// ===========================================================================
+//
+// Theory. Two species of rough spheres cool homogeneously with all four
+// temperatures decaying at one rate; in the Maxwellian approximation that
+// fixes T_1/T_2 and theta_i = T_rot,i/T_i (Santos, Kremer & Garzo, Prog.
+// Theor. Phys. Suppl. 184, 31 (2010); theory::binary_rough_hcs, the
+// production rates (R1)-(R3) of rough_theory.cpp). The mixture: equal
+// numbers, sigma_2 = 1.5 sigma_1, m_2 = m_1 / 2 (the larger spheres the
+// lighter), solid spheres (kappa = 2/5), e = 0.9 for every pair, beta = 0 and
+// 1; n = 0.02. The smooth mixture (Garzo & Dufty) would have T_1/T_2 = 1.11;
+// rough, the theory gives 1.34 (beta = 0) and 1.04 (beta = 1), with theta_1
+// and theta_2 apart by a factor two at beta = 0.
+// What is judged: at beta = 1, where the one-species ratio and the smooth
+// mixture's T_A/T_B agree with the Maxwellian theory within 0.8% (cases 5,
+// 7), T_1/T_2 with an allowance of 2% (Garzo & Dufty 1999b and the DSMC of
+// Montanero & Garzo 2002 put the Sonine corrections to the smooth mixture's
+// ratio at ~1% for moderate dissipation) and theta_i at 3% as in case 7; at
+// beta = 0 the Maxwellian theta is 4-8% off in one species (case 7, where a
+// DSMC of the Boltzmann equation agrees with the engine), so the ratios are
+// shown, not judged. The energy lost over the window against the Maxwellian
+// rate at the measured temperatures is judged at both, 3% as in case 7.
+// Window and clock as in case 7, from the one-species relaxation rate at
+// the same (e, beta).
+
+constexpr double kRoughSize2 = 1.5, kRoughMass2 = 0.5;
+
+th::Mixture rough_binary_mixture(double n, double e) {
+  return th::binary_mixture(n, 0.5, 1.0, kRoughSize2, 1.0, kRoughMass2, e, e, e);
+}
+
+struct RoughBinaryRun {
+  std::vector<double> ratio, theta1, theta2;  // block means
+  double loss_ratio = 0, collisions_end = 0, L = 0;
+};
+
+void run_rough_binary(Context& ctx, RoughBinaryRun& r, double beta, std::size_t ip, int rep) {
+  const Params& P = ctx.p;
+  Timer timer;
+  const double n = 0.02, e = 0.9, g = th::cs_contact_value(th::packing_fraction(n, 1.0));
+  const RoughWindow w = rough_window(n, g, e, beta, P.c7_blocks, 8.0);
+  const std::vector<SpeciesSpec> species{SpeciesSpec{"A", 1.0, 1.0, 0.5}, SpeciesSpec{"B", kRoughMass2, kRoughSize2, 0.5}};
+  Spec spec = periodic_spec(P.c7_particles, n, species, e, case_seed(ctx.options.seed, 10, static_cast<int>(ip) * 100 + rep));
+  spec.system.tangential_restitution.assign(4, beta);
+  spec.run.relax_time = 10.0 / w.nu0;
+  spec.run.time = 10.0 * w.t_end;  // a bound: the clock stops the run
+  spec.run.sample_interval = spec.run.time;
+  Simulation sim(spec);
+  r.L = sim.box()[0];
+  const double c_end = w.skip + P.c7_blocks * w.block_c;
+  const std::vector<ClockSample> s = run_on_collision_clock(sim, c_end, c_end / 2000.0);
+  r.collisions_end = s.back().collisions;
+  r.ratio = clock_blocks(s, w.skip, w.block_c, P.c7_blocks, [](const ClockSample& x) { return x.T[0] / x.T[1]; });
+  r.theta1 = clock_blocks(s, w.skip, w.block_c, P.c7_blocks, [](const ClockSample& x) { return x.T_rot[0] / x.T[0]; });
+  r.theta2 = clock_blocks(s, w.skip, w.block_c, P.c7_blocks, [](const ClockSample& x) { return x.T_rot[1] / x.T[1]; });
+  const auto [first, last] = window_of(s, w.skip, w.block_c, P.c7_blocks);
+  const th::Mixture mix = rough_binary_mixture(n, e);
+  const th::Contacts c{{kSolidSphere, kSolidSphere}, {beta, beta, beta, beta}, {}};
+  const double expected = clock_integral(s, first, last, [&](const ClockSample& x) {
+    return th::energy_cooling_rate(mix, c, x.T, x.T_rot) * x.energy;
+  });
+  r.loss_ratio = (s[first].energy - s[last].energy) / expected;
+  ctx.log("case 10: rough binary beta = " + fmt("%g", beta) + " seed " + std::to_string(rep), timer.seconds());
+}
+
+std::vector<Row> rough_binary_rows(const std::vector<RoughBinaryRun>& runs, const std::vector<double>& betas, int R,
+                                   const Params& P) {
+  std::vector<Row> rows;
+  const double n = 0.02, e = 0.9;
+  for (std::size_t ip = 0; ip < betas.size(); ++ip) {
+    const double beta = betas[ip];
+    const bool judged = beta >= 0.5;
+    const th::BinaryRoughHcs h =
+        th::binary_rough_hcs(rough_binary_mixture(n, e), {{kSolidSphere, kSolidSphere}, {beta, beta, beta, beta}, {}});
+    std::vector<double> ratio, theta1, theta2, loss, colls;
+    for (int rep = 0; rep < R; ++rep) {
+      const RoughBinaryRun& r = runs[ip * static_cast<std::size_t>(R) + static_cast<std::size_t>(rep)];
+      auto mean = [](const std::vector<double>& v) {
+        double m = 0.0;
+        for (double x : v) m += x / static_cast<double>(v.size());
+        return m;
+      };
+      ratio.push_back(mean(r.ratio));
+      theta1.push_back(mean(r.theta1));
+      theta2.push_back(mean(r.theta2));
+      loss.push_back(r.loss_ratio);
+      colls.push_back(r.collisions_end);
+    }
+    const std::string name = "10 rough binary e=0.9 β=" + fmt("%g", beta);
+    auto add = [&](const std::string& q, const std::vector<double>& v, double theory, Check check) {
+      Row row = measured_row(name, q, stats::mean_and_error(v), seeds_text(v.size()));
+      row.theory = theory;
+      row.check = check;
+      rows.push_back(row);
+      return rows.size() - 1;
+    };
+    const std::size_t i0 = add("T_1/T_2 vs Santos-Kremer-Garzó (Maxwellian)", ratio, h.temperature_ratio,
+                               judged ? band(0.02) : info());
+    const RoughBinaryRun& r0 = runs[ip * static_cast<std::size_t>(R)];
+    rows[i0].note = "N = " + std::to_string(P.c7_particles) + ", n = 0.02, x_1 = 0.5, σ_2 = 1.5, m_2 = 0.5, κ = 0.4, L = " +
+                    fmt("%.1f", r0.L) + "; " + std::to_string(P.c7_blocks) + " blocks after the one-species skip; " +
+                    fmt("%.0f", stats::mean_and_error(colls).mean) + " collisions per particle in all" +
+                    (judged ? "" : "; not judged at β = 0: the Maxwellian θ is off by 4-8% (case 7)");
+    add("T_rot,1/T_1 vs Santos-Kremer-Garzó (Maxwellian)", theta1, h.rotation_ratio[0], judged ? band(0.03) : info());
+    add("T_rot,2/T_2 vs Santos-Kremer-Garzó (Maxwellian)", theta2, h.rotation_ratio[1], judged ? band(0.03) : info());
+    add("energy lost / ∫ζ_M(T_i,T_rot,i) E dt", loss, 1.0, band(0.03));
+  }
+  return rows;
+}
+
+Plan case10(Context& ctx) {
+  const std::vector<double> betas{0.0, 1.0};
+  const int R = ctx.p.c7_replicas;
+  auto runs = std::make_shared<std::vector<RoughBinaryRun>>(betas.size() * static_cast<std::size_t>(R));
+  Plan plan;
+  add_replica_tasks(plan, betas, R, 1.0, [&ctx, runs](std::size_t slot, double beta, std::size_t ip, int rep) {
+    run_rough_binary(ctx, (*runs)[slot], beta, ip, rep);
+  });
+  plan.finish = [runs, betas, R, &P = ctx.p] { return rough_binary_rows(*runs, betas, R, P); };
+  return plan;
+}
+
 }  // namespace
 
 Table run_validation(const Options& options) {
@@ -1795,6 +2005,7 @@ Table run_validation(const Options& options) {
   if (wanted(7)) plans.push_back(case7(ctx));
   if (wanted(8)) plans.push_back(case8(ctx));
   if (wanted(9)) plans.push_back(case9(ctx));
+  if (wanted(10)) plans.push_back(case10(ctx));
   // all simulations of all cases in one pool, longest first
   std::vector<std::pair<double, std::function<void()>*>> order;
   for (Plan& p : plans)

@@ -27,6 +27,8 @@
 //   9  the shape of the velocity distribution (the sampler's Sonine a2 and
 //      kurtosis): the elastic gas's Maxwellian, and the HCS at e = 0.5 vs
 //      van Noije & Ernst (1998).
+//  10  a binary rough mixture's HCS, beta = 0 and 1: T_1/T_2 and T_rot,i/T_i
+//      vs the Maxwellian theory of Santos, Kremer & Garzo (2010).
 #pragma once
 
 #include <cstdint>
