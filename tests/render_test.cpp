@@ -43,6 +43,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -1340,6 +1341,45 @@ TEST(Charts, RotationAndSegregationOnlyWhenTheSamplesCarryThem) {
   charts.update(d, 400);
   EXPECT_EQ(charts.rotation(), nullptr);
   EXPECT_EQ(charts.segregation(), nullptr);
+}
+
+// The newest sample's distribution of a velocity component per species,
+// on a log axis beside the Maxwellian pi^(-1/2) exp(-c^2); its chart exists
+// once a sample carried one.
+TEST(Charts, TheVelocityDistributionAgainstTheMaxwellian) {
+  namespace vb = velocity_bins;
+  ChartSeries d;
+  d.reset({"A", "B"}, {}, 0.5);
+  Charts charts;
+  charts.update(d, 400);
+  EXPECT_EQ(charts.velocity_distribution(), nullptr);
+  std::vector<double> f(2 * vb::kComponentBins, 0.0);
+  for (std::size_t k = 10; k < 40; ++k) {
+    const double c = -vb::kComponentMax + (static_cast<double>(k) + 0.5) * vb::kWidth;
+    f[k] = std::exp(-c * c) / std::sqrt(std::numbers::pi);  // A: Maxwellian where |c| < 3
+    f[vb::kComponentBins + k] = 2.0 * f[k];
+  }
+  d.set_velocity_distribution(12.5, f, {0.0, 0.042});
+  const Panel p = velocity_distribution_panel(d);
+  EXPECT_TRUE(p.log_y);
+  EXPECT_NE(p.title.find("12.5"), std::string::npos) << p.title;
+  ASSERT_EQ(p.curves.size(), 3u);
+  ASSERT_EQ(p.curves[0].x.size(), vb::kComponentBins);
+  EXPECT_NEAR(p.curves[0].x[25], 0.1, 1e-12) << "bin centres";
+  EXPECT_TRUE(std::isnan(p.curves[0].y[5])) << "an empty bin has no place on the log axis";
+  EXPECT_EQ(p.curves[1].y[25], 2.0 * f[25]);
+  EXPECT_NE(p.curves[1].label.find("a_{2} = 0.042"), std::string::npos) << p.curves[1].label;
+  const Curve& m = p.curves[2];
+  EXPECT_EQ(m.label, "Maxwellian");
+  EXPECT_NEAR(m.x.front(), -3.0, 1e-12) << "over the populated bins, c_x in [-3, 3]";
+  EXPECT_NEAR(m.x.back(), 3.0, 1e-12);
+  EXPECT_NEAR(m.y[50], 1.0 / std::sqrt(std::numbers::pi), 1e-12) << "at c_x = 0";
+  EXPECT_DOUBLE_EQ(m.y.back(), std::exp(-m.x.back() * m.x.back()) / std::sqrt(std::numbers::pi));
+  charts.update(d, 400);
+  EXPECT_NE(charts.velocity_distribution(), nullptr);
+  d.reset({"A", "B"}, {}, 0.5);
+  charts.update(d, 400);
+  EXPECT_EQ(charts.velocity_distribution(), nullptr) << "a new run starts without one";
 }
 
 }  // namespace

@@ -9,9 +9,9 @@
 //     species colour, saturated);
 //   * the plate is visible: rows of the scene where a long run of pixels has the
 //     plate's light neutral grey (the camera looks at the box from the front);
-//   * every plot (the energy, T_A/T_B, VACF, T(z) and segregation plots, and
-//     the PLOTs named after the files) has data drawn inside its axes: curve
-//     pixels (saturated colour, or black for the black curves) in the plot
+//   * every plot (the energy, T_A/T_B, VACF, T(z), segregation and velocity
+//     distribution plots, and the PLOTs named after the files) has data
+//     drawn inside its axes: curve pixels (saturated colour, or black for the black curves) in the plot
 //     area, well beyond what the grid and a legend would give.
 // Prints what it measured; exit status 0 when everything holds, 1 otherwise.
 #include <vtkImageData.h>
@@ -180,8 +180,8 @@ int main(int argc, char** argv) {
   }
 
   // Plots with data.
-  std::vector<std::string> wanted{"energy", "temperature_ratio", "vacf_0", "vacf_1", "temperature_profile",
-                                  "segregation"};
+  std::vector<std::string> wanted{"energy",      "temperature_ratio",    "vacf_0", "vacf_1", "temperature_profile",
+                                  "segregation", "velocity_distribution"};
   for (int k = 3; k < argc; ++k) wanted.emplace_back(argv[k]);
   for (const std::string& name : wanted) {
     const auto it = std::find_if(plots.begin(), plots.end(), [&](const auto& p) { return p.first == name; });

@@ -200,6 +200,9 @@ TEST(Worker, TheRecordOfAFinishedRunHoldsEverySampleAndTheFinalVacf) {
       ASSERT_EQ(r.temperature_ratio[k], samples[k].temperature_ratio);
     }
   }
+  EXPECT_EQ(f.distribution_tau, samples.back().tau);
+  EXPECT_EQ(f.velocity_distribution, samples.back().velocity_distribution) << "the newest sample's";
+  EXPECT_EQ(f.sonine_a2, samples.back().sonine_a2);
   const VacfResult v = alone.vacf();
   std::vector<double> replayed(v.raw.size(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t k = 0; k < f.vacf_values; ++k) {

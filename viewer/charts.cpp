@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <numbers>
 
 #include "rich_text.hpp"
 
@@ -45,6 +46,15 @@ void ChartSeries::reset(std::vector<std::string> species_names, std::vector<doub
   rotating_ = has_heights_ = false;
   rotation_.assign(names_.size(), Series{});
   height_.assign(names_.size(), Series{});
+  distribution_tau_ = 0.0;
+  distribution_.clear();
+  sonine_a2_.clear();
+}
+
+void ChartSeries::set_velocity_distribution(double tau, std::vector<double> density, std::vector<double> sonine_a2) {
+  distribution_tau_ = tau;
+  distribution_ = std::move(density);
+  sonine_a2_ = std::move(sonine_a2);
 }
 
 std::string ChartSeries::species_name(std::size_t a) const {
@@ -225,6 +235,48 @@ Panel segregation_panel(const ChartSeries& d, std::size_t columns) {
   return p;
 }
 
+// The density of a velocity component in thermal-speed units,
+// c_x = v_x / sqrt(2 T_a / m_a), per species at the newest sample, on a log
+// axis against the Maxwellian pi^(-1/2) exp(-c_x^2) (van Noije & Ernst,
+// Granular Matter 1, 57 (1998)): a gas of inelastic spheres overpopulates
+// the tails. Empty bins are left out (no place on the log axis).
+Panel velocity_distribution_panel(const ChartSeries& d) {
+  namespace vb = velocity_bins;
+  Panel p;
+  p.title = "Velocity distribution, tau = " + fmt("%.4g", d.distribution_tau());
+  p.x_label = "c_x = v_x / (2 T / m)^{1/2}";
+  p.y_label = "f(c_x)";
+  p.log_y = true;
+  const std::vector<double>& f = d.velocity_distribution();
+  const std::size_t B = vb::kComponentBins;
+  if (f.empty()) return p;
+  for (std::size_t a = 0; a < d.species() && (a + 1) * B <= f.size(); ++a) {
+    const double a2 = a < d.sonine_a2().size() ? d.sonine_a2()[a] : NAN;
+    Curve c{rich::escape(d.species_name(a)) + ", a_{2} = " + fmt("%.3f", a2), {}, {}, {}, style::species(a)};
+    for (std::size_t k = 0; k < B; ++k) {
+      c.x.push_back(-vb::kComponentMax + (static_cast<double>(k) + 0.5) * vb::kWidth);
+      c.y.push_back(f[a * B + k] > 0.0 ? f[a * B + k] : NAN);
+    }
+    p.curves.push_back(std::move(c));
+  }
+  // over the populated bins only, so that its tails do not stretch the axis
+  double lo = vb::kComponentMax, hi = -vb::kComponentMax;
+  for (const Curve& c : p.curves)
+    for (std::size_t k = 0; k < c.x.size(); ++k)
+      if (!std::isnan(c.y[k])) {
+        lo = std::min(lo, c.x[k] - 0.5 * vb::kWidth);
+        hi = std::max(hi, c.x[k] + 0.5 * vb::kWidth);
+      }
+  Curve maxwellian{"Maxwellian", {}, {}, {}, style::kBlack, LineStyle::dashed};
+  for (int k = 0; k <= 100 && hi > lo; ++k) {
+    const double c = lo + (hi - lo) * k / 100.0;
+    maxwellian.x.push_back(c);
+    maxwellian.y.push_back(std::exp(-c * c) / std::sqrt(std::numbers::pi));
+  }
+  p.curves.push_back(std::move(maxwellian));
+  return p;
+}
+
 struct Charts::Impl {
   vtkSmartPointer<PanelChart> energy = vtkSmartPointer<PanelChart>::New();
   vtkSmartPointer<PanelChart> ratio = vtkSmartPointer<PanelChart>::New();
@@ -234,10 +286,11 @@ struct Charts::Impl {
   vtkSmartPointer<PanelChart> density = vtkSmartPointer<PanelChart>::New();
   vtkSmartPointer<PanelChart> rotation = vtkSmartPointer<PanelChart>::New();
   vtkSmartPointer<PanelChart> segregation = vtkSmartPointer<PanelChart>::New();
+  vtkSmartPointer<PanelChart> distribution = vtkSmartPointer<PanelChart>::New();
   AxisScale energy_scale = AxisScale::semilog;
   double font_scale = 1.0;
   std::size_t species = 2;
-  bool rotating = false, has_heights = false;
+  bool rotating = false, has_heights = false, has_distribution = false;
 };
 
 Charts::Charts() : impl_(new Impl) {}
@@ -262,6 +315,8 @@ void Charts::update(const ChartSeries& d, std::size_t columns, const std::vector
   m.has_heights = d.has_heights();
   if (m.rotating) fill(m.rotation, [&] { return rotation_panel(d, columns); });
   if (m.has_heights) fill(m.segregation, [&] { return segregation_panel(d, columns); });
+  m.has_distribution = !d.velocity_distribution().empty();
+  if (m.has_distribution) fill(m.distribution, [&] { return velocity_distribution_panel(d); });
 }
 
 void Charts::set_energy_scale(AxisScale scale) { impl_->energy_scale = scale; }
@@ -274,5 +329,8 @@ PanelChart* Charts::profiles() const { return impl_->profiles; }
 PanelChart* Charts::density() const { return impl_->density; }
 PanelChart* Charts::rotation() const { return impl_->rotating ? impl_->rotation.Get() : nullptr; }
 PanelChart* Charts::segregation() const { return impl_->has_heights ? impl_->segregation.Get() : nullptr; }
+PanelChart* Charts::velocity_distribution() const {
+  return impl_->has_distribution ? impl_->distribution.Get() : nullptr;
+}
 
 }  // namespace granmix::viewer

@@ -2,7 +2,8 @@
 // semi-log or log-log), T_A/T_B against tau, the normalised VACF per species
 // for each waiting time, the height profiles n(z) and T(z), and, when the
 // samples carry them, T_rot/T_tr per species (rough spheres) and each
-// species' mean height against tau (segregation in a vibrated box). VTK
+// species' mean height against tau (segregation in a vibrated box), and the
+// newest sample's velocity distribution per species against the Maxwellian. VTK
 // charts (vtkChartXY) in a vtkContextScene, drawn by either render context.
 //
 // The data grow with the run: ChartSeries takes each sample and each VACF
@@ -42,6 +43,9 @@ class ChartSeries {
   void add_rotation(double tau, const std::vector<double>& rotation_ratio);
   // <z - z_b>_a of each species at a sample of a vibrated box.
   void add_heights(double tau, const std::vector<double>& mean_height);
+  // The velocity distributions of the sample at tau (Frame::velocity_distribution,
+  // [a * velocity_bins::kComponentBins + k]) and each species' Sonine a2.
+  void set_velocity_distribution(double tau, std::vector<double> density, std::vector<double> sonine_a2);
 
   const std::vector<std::string>& species_names() const { return names_; }
   std::size_t species() const { return names_.size(); }
@@ -64,6 +68,10 @@ class ChartSeries {
   bool has_heights() const { return has_heights_; }
   const Series& rotation_ratio(std::size_t species) const { return rotation_[species]; }
   const Series& mean_height(std::size_t species) const { return height_[species]; }
+  // Empty until set_velocity_distribution().
+  const std::vector<double>& velocity_distribution() const { return distribution_; }
+  const std::vector<double>& sonine_a2() const { return sonine_a2_; }
+  double distribution_tau() const { return distribution_tau_; }
 
  private:
   std::vector<std::string> names_;
@@ -79,6 +87,8 @@ class ChartSeries {
   HeightProfiles profiles_;
   bool rotating_ = false, has_heights_ = false;
   std::vector<Series> rotation_, height_;  // [a]
+  double distribution_tau_ = 0.0;
+  std::vector<double> distribution_, sonine_a2_;
 };
 
 // One chart per quantity; each can be added to a context scene.
@@ -110,6 +120,8 @@ class Charts {
   PanelChart* rotation() const;
   // <z - z_b>_a per species: nullptr until the data has heights.
   PanelChart* segregation() const;
+  // The velocity distribution: nullptr until the data has one.
+  PanelChart* velocity_distribution() const;
 
  private:
   struct Impl;
@@ -125,5 +137,6 @@ Panel temperature_profile_panel(const ChartSeries& data);
 Panel density_profile_panel(const ChartSeries& data);
 Panel rotation_panel(const ChartSeries& data, std::size_t columns);
 Panel segregation_panel(const ChartSeries& data, std::size_t columns);
+Panel velocity_distribution_panel(const ChartSeries& data);
 
 }  // namespace granmix::viewer

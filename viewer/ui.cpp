@@ -184,7 +184,7 @@ void Ui::Impl::take_observables(const Frame& f) {
     series_record = f.record;
     series.reset(scene_info.species_names, f.record->waiting_times, f.record->sample_interval);
     series_samples = series_vacf = 0;
-    shown_profiles = 0;
+    shown_profiles = shown_distribution = 0;
     charts_dirty = true;
   }
   const RunRecord& r = *f.record;
@@ -214,6 +214,11 @@ void Ui::Impl::take_observables(const Frame& f) {
   if (f.profiles_seq != shown_profiles) {
     series.set_profiles(f.profiles);
     shown_profiles = f.profiles_seq;
+    charts_dirty = true;
+  }
+  if (f.distribution_seq != shown_distribution) {
+    series.set_velocity_distribution(f.distribution_tau, f.velocity_distribution, f.sonine_a2);
+    shown_distribution = f.distribution_seq;
     charts_dirty = true;
   }
 }
@@ -420,6 +425,7 @@ void Ui::Impl::rebuild_chart_slots() {
   want("density_profile", "n(z) profile", charts.density());
   want("rotation", "T_rot / T_tr", charts.rotation());
   want("segregation", "mean heights", charts.segregation());
+  want("velocity_distribution", "velocity distribution", charts.velocity_distribution());
   bool same = wanted.size() == slots.size();
   for (std::size_t k = 0; same && k < wanted.size(); ++k)
     same = slots[k].chart == wanted[k].chart && slots[k].label == wanted[k].label;

@@ -76,6 +76,7 @@ struct Ui::Impl {
   std::shared_ptr<const RunRecord> series_record;
   std::size_t series_samples = 0, series_vacf = 0;
   std::uint64_t shown_profiles = 0;
+  std::uint64_t shown_distribution = 0;
   bool charts_dirty = true;
   Clock::time_point last_charts_draw{};
   std::size_t chart_columns = 400;  // pixel width of one chart cell

@@ -445,6 +445,9 @@ void Worker::publish() {
     f.samples = f.vacf_values = 0;
     f.profiles = HeightProfiles{};
     f.profiles_seq = 0;
+    f.velocity_distribution.clear();
+    f.sonine_a2.clear();
+    f.distribution_seq = 0;
     f.parameter_log.clear();
   }
   frames_.publish();
@@ -501,6 +504,25 @@ void Worker::publish_run(Frame& f) {
     f.profiles = s.profiles;
     f.profiles_seq = s.profiles_seq;
   }
+  publish_distribution(f);
+}
+
+// The newest sample's velocity distributions, copied when the slot holds an
+// older one (the sample count and the run are its version).
+void Worker::publish_distribution(Frame& f) {
+  const std::vector<Sample>& all = s_->sim->samples();
+  const std::uint64_t seq = (s_->run_id << 40) | all.size();
+  if (f.distribution_seq == seq) return;
+  f.distribution_seq = seq;
+  if (all.empty()) {
+    f.velocity_distribution.clear();
+    f.sonine_a2.clear();
+    return;
+  }
+  const Sample& last = all.back();
+  f.distribution_tau = last.tau;
+  f.velocity_distribution = last.velocity_distribution;
+  f.sonine_a2 = last.sonine_a2;
 }
 
 // Appends the samples taken since the last call, and the VACF values they

@@ -181,6 +181,14 @@ struct Frame {
   // Height profiles so far (a few bins); profiles_seq changes with them.
   HeightProfiles profiles;
   std::uint64_t profiles_seq = 0;
+  // The newest sample's velocity distributions (empty before the first):
+  // its tau, the density of a component c_x = v_x / sqrt(2 T_a / m_a) per
+  // species on velocity_bins ([a * kComponentBins + k]) and each species'
+  // Sonine a2. distribution_seq changes with them.
+  double distribution_tau = 0.0;
+  std::vector<double> velocity_distribution;
+  std::vector<double> sonine_a2;
+  std::uint64_t distribution_seq = 0;
   std::vector<Simulation::ParameterChange> parameter_log;
   bool has_simulation = false;  // false while starting or after a failed start
 };
@@ -243,6 +251,7 @@ class Worker {
   void advance_once();
   void publish();
   void publish_run(Frame& f);
+  void publish_distribution(Frame& f);
   void record_new_samples();
   void say(Message::Kind kind, std::string text);
   void save(const std::filesystem::path& path);
