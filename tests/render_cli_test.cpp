@@ -930,6 +930,57 @@ TEST(FiguresCommand, ASegregationFigureForARunUnderGravityOnly) {
       << r.output;
 }
 
+// An ensemble of runs under gravity: fig7's ratio carries the replicas'
+// standard error (its table's stderr column), the heights their mean spread.
+TEST(FiguresCommand, AnEnsembleUnderGravityGetsTheSegregationWithItsStandardErrors) {
+  std::vector<fs::path> files;
+  for (int seed : {1, 2}) {
+    std::string config = tiny_config(0.9, seed);
+    config.replace(config.find("[system]\n"), 9, "[system]\ngravity = 1.0\n");
+    const fs::path toml = work() / ("gravity_s" + std::to_string(seed) + ".toml");
+    files.push_back(work() / ("gravity_s" + std::to_string(seed) + ".h5"));
+    std::ofstream(toml) << config;
+    ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + files.back().string() + "' --quiet").status, 0);
+  }
+  io::EnsembleOutput ens;
+  ens.keys = {"collisions.restitution"};
+  ens.replicas = 2;
+  ens.seeds = {1, 2};
+  io::EnsemblePoint p = campaign::aggregate_runs(files);
+  p.label = "e0.90";
+  p.value_text = {"0.9"};
+  p.values = {0.9};
+  p.replicas = 2;
+  p.seeds = {1, 2};
+  p.files = {files[0].filename().string(), files[1].filename().string()};
+  p.config_text = io::read_config_text(files[0]);
+  ens.points.push_back(std::move(p));
+  io::write_ensemble(work() / "gravity_ensemble.h5", ens);
+  const Result r = granmix("figures gravity_ensemble.h5 --out figs_gravity_ensemble --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto fig7 = read_csv(work() / "figs_gravity_ensemble" / "fig7_segregation.csv");
+  const std::size_t tau = column(fig7[0], "tau [sigma sqrt(m_A/T_0)]"), q = column(fig7[0], "h_A / h_B [1]"),
+                    qe = column(fig7[0], "h_A / h_B [1] stderr"), hs = column(fig7[0], "h [sigma] spread");
+  const io::Series r1 = io::read_series(files[0], "height_ratio"), r2 = io::read_series(files[1], "height_ratio");
+  const io::Series s1 = io::read_series(files[0], "height_spread"), s2 = io::read_series(files[1], "height_spread");
+  std::size_t checked = 0;
+  for (std::size_t k = 1; k < fig7.size(); ++k) {
+    const auto& row = fig7[k];
+    const double t = std::stod(row[tau]);
+    const std::size_t i = static_cast<std::size_t>(std::lround(t / 0.25)) + 4;  // samples from tau = -1
+    ASSERT_LT(i, r1.time.size());
+    if (row[0] == "b" && row[1] == "e = 0.90") {
+      // the mean of two and its standard error, |x1 - x2| / 2
+      EXPECT_NEAR(std::stod(row[q]), 0.5 * (r1.at(i) + r2.at(i)), 1e-8);
+      EXPECT_NEAR(std::stod(row[qe]), 0.5 * std::abs(r1.at(i) - r2.at(i)), 1e-8);
+      ++checked;
+    } else if (row[0] == "a" && row[1] == "h_A") {
+      EXPECT_NEAR(std::stod(row[hs]), 0.5 * (s1.at(i, 0) + s2.at(i, 0)), 1e-8);
+    }
+  }
+  EXPECT_EQ(checked, 33u);
+}
+
 // Rough spheres: fig8 draws T_rot/T_tr in time and its late-time mean
 // against e beside the Maxwellian HCS of Luding et al. (1998), whose closed
 // form for one species is theory::rough_hcs_rotation_ratio; smooth spheres
