@@ -16,6 +16,9 @@
 //   fig8_rotation         rough spheres: T_rot/T_tr per species against tau,
 //                         and its late-time mean against e beside the
 //                         Maxwellian HCS theory (Luding et al. 1998)
+//   fig9_velocity_distribution  each species' velocity-component density late
+//                         in the run against the Maxwellian (log scale), and
+//                         the Sonine a2 against tau with its theory value
 // A figure with no data (fig3 when every e is >= 0.875, ...) is not written.
 // With one input point the energy and profile figures also show each species.
 // Ensemble inputs get shaded bands (lines) or error bars (points) of one
@@ -42,6 +45,7 @@
 #include "offscreen_window.hpp"
 #include "plot.hpp"
 #include "render_common.hpp"
+#include "run_summary.hpp"
 #include "rich_text.hpp"
 #include "style.hpp"
 #include "viewer_io/png_file.hpp"
@@ -661,6 +665,98 @@ std::vector<Panel> rotation_panels(const std::vector<FigurePoint>& points, std::
   return {in_time, against_e};
 }
 
+// ---- fig9: the velocity distribution --------------------------------------------
+
+// The first sample of the last tenth of the inelastic phase (the last one
+// at least).
+std::size_t late_window_start(const FigurePoint& p) {
+  std::size_t k = p.time.size() - 1;
+  while (k > first_inelastic(p) && p.time[k - 1] >= 0.9 * p.time.back()) --k;
+  return k;
+}
+
+// (a) Each species' density of a velocity component c_x = v_x / sqrt(2 T_a /
+// m_a) (the three pooled), averaged over the samples of the last tenth of the
+// run, on a log scale against the Maxwellian exp(-c_x^2) / sqrt(pi): a
+// cooling granular gas's overpopulated tails lie above it. Empty bins are
+// left out (log scale). (b) The Sonine a2 in time, with kinetic theory's value
+// where it applies (theory_sonine_a2: the elastic gas's 0, the one-species
+// cooling state's van Noije & Ernst a2).
+std::vector<Panel> distribution_panels(const std::vector<FigurePoint>& points) {
+  namespace vb = velocity_bins;
+  Panel dist;
+  dist.title = "(a) velocity component, last tenth of the run";
+  dist.x_label = "c_{x}";
+  dist.y_label = "f(c_{x})";
+  dist.log_y = true;
+  dist.x_min = -vb::kComponentMax;
+  dist.x_max = vb::kComponentMax;
+  dist.legend = LegendCorner::top_right;
+  dist.note = "c_{x} = v_{x} / (2 T_{a} / m_{a})^{1/2}; dashed: the Maxwellian";
+  Panel a2;
+  a2.title = "(b) Sonine coefficient a_{2} in time";
+  a2.x_label = "tau";
+  a2.y_label = "a_{2}";
+  a2.x_min = 0.0;
+  a2.x_max = end_time(points);
+  a2.legend = LegendCorner::top_right;
+  dist.curves.push_back(Curve{"Maxwellian", {}, {}, {}, viewer::style::kBlack, LineStyle::dashed});
+  double lowest = 1.0;  // the smallest density measured: the bottom of the log scale
+  const std::size_t shown = static_cast<std::size_t>(
+      std::count_if(points.begin(), points.end(), [](const FigurePoint& p) { return p.has_distributions(); }));
+  const bool one = shown == 1;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const FigurePoint& p = points[i];
+    if (!p.has_distributions() || p.time.empty()) continue;
+    const std::size_t S = p.species_count(), n = p.time.size(), k0 = late_window_start(p);
+    for (std::size_t a = 0; a < S; ++a) {
+      const std::string name = rich::escape(p.species[a]);
+      const std::string label = one ? species_label(p, a) : p.label + ", " + name;
+      const auto color = one ? viewer::style::species(a) : viewer::style::series(i);
+      const LineStyle line = one ? LineStyle::solid : species_line(a);
+      Curve c{label, {}, {}, {}, color, line};
+      c.markers = true;
+      for (std::size_t b = 0; b < vb::kComponentBins; ++b) {
+        double sum = 0.0;
+        for (std::size_t k = k0; k < n; ++k) sum += p.velocity_distribution[(k * S + a) * vb::kComponentBins + b];
+        const double f = sum / static_cast<double>(n - k0);
+        if (!(f > 0.0)) continue;
+        c.x.push_back(-vb::kComponentMax + (static_cast<double>(b) + 0.5) * vb::kWidth);
+        c.y.push_back(f);
+        lowest = std::min(lowest, f);
+      }
+      dist.curves.push_back(std::move(c));
+      Curve t{label, {}, {}, {}, color, line};
+      for (std::size_t k = first_inelastic(p); k < n; ++k) {
+        if (!std::isfinite(p.sonine_a2[k * S + a])) continue;
+        t.x.push_back(p.time[k]);
+        t.y.push_back(p.sonine_a2[k * S + a]);
+      }
+      a2.curves.push_back(std::move(t));
+    }
+    const double theory = theory_sonine_a2(p.spec);
+    if (std::isfinite(theory) && p.time.back() > 0.0) {
+      Curve th{(theory == 0.0 ? "Maxwellian: a_{2} = 0" : "van Noije-Ernst HCS: a_{2} = " + num(theory, "%.4f")) +
+                   (one ? "" : ", " + p.label),
+               {0.0, p.time.back()}, {theory, theory}, {}, viewer::style::kBlack, LineStyle::dashed};
+      th.data_name = "theory of " + p.label;
+      a2.curves.push_back(std::move(th));
+    }
+  }
+  // The Maxwellian down to a third of the smallest density measured, which
+  // sets the scale (its own tails would take the panel far below the data).
+  dist.y_min = lowest / 3.0;
+  Curve& maxwellian = dist.curves.front();
+  for (int k = 0; k <= 200; ++k) {
+    const double c = -vb::kComponentMax + 2.0 * vb::kComponentMax * k / 200.0;
+    const double f = std::exp(-c * c) / std::sqrt(std::acos(-1.0));
+    if (f < dist.y_min) continue;
+    maxwellian.x.push_back(c);
+    maxwellian.y.push_back(f);
+  }
+  return {dist, a2};
+}
+
 // ---- Assembly ------------------------------------------------------------------
 
 struct Built {
@@ -756,6 +852,12 @@ Built build_figures(const std::vector<FigurePoint>& points, bool titles) {
     if (!note.empty()) b.notes.push_back(note);
   } else {
     b.notes.push_back("fig8_rotation: no run of rough spheres; not written");
+  }
+  if (std::any_of(points.begin(), points.end(), [](const FigurePoint& p) { return p.has_distributions(); })) {
+    b.figures.push_back(Figure{"fig9_velocity_distribution", 2, distribution_panels(points)});
+  } else {
+    b.notes.push_back("fig9_velocity_distribution: no input has the velocity distributions (a file written before "
+                      "they were sampled); not written");
   }
   // Inputs of different systems: every figure says so (its labels name each
   // curve's system).
@@ -896,9 +998,9 @@ int figures(const FiguresOptions& o) {
 void add_figures_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<FiguresOptions>();
   auto* cmd = app.add_subcommand(
-      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles) and, under gravity or "
-                 "with rough spheres, the segregation and the rotation from run files or an ensemble, "
-                 "as PNG, PDF and SVG");
+      "figures", "The paper's figures (energy decay, VACF, T_A/T_B, height profiles), the velocity "
+                 "distribution and, under gravity or with rough spheres, the segregation and the rotation from run "
+                 "files or an ensemble, as PNG, PDF and SVG");
   cmd->add_option("inputs", o->inputs, "RUN.h5 files and/or a campaign's ensemble.h5")->required();
   cmd->add_option("-o,--out", o->out_dir, "Output directory")->required();
   cmd->add_option("--format", o->formats, "Comma-separated png, pdf, svg, eps (default png,pdf,svg)");

@@ -56,6 +56,8 @@ FigurePoint load_run(const fs::path& file) {
   optional("height_spread", p.height_spread);
   optional("height_ratio", p.height_ratio);
   optional("rotational_temperature_ratio", p.rotation_ratio);
+  optional("sonine_a2", p.sonine_a2);
+  optional("velocity_distribution", p.velocity_distribution);
   return p;
 }
 
@@ -97,6 +99,8 @@ std::vector<FigurePoint> load_ensemble(const fs::path& file) {
     optional("height_spread", p.height_spread, nullptr);  // the replicas' mean spread
     optional("height_ratio", p.height_ratio, &p.height_ratio_err);
     optional("rotational_temperature_ratio", p.rotation_ratio, &p.rotation_ratio_err);
+    optional("sonine_a2", p.sonine_a2, nullptr);  // the replicas' means
+    optional("velocity_distribution", p.velocity_distribution, nullptr);
     // An ensemble sweeping something other than e: label by its point.
     if (index.keys.size() != 1 || index.keys[0] != "collisions.restitution") p.label = viewer::rich::escape(ep.label);
     out.push_back(std::move(p));
@@ -189,6 +193,8 @@ void check_shapes(const FigurePoint& p) {
   optional(p.height_ratio_err, 1, "height_ratio stderr");
   optional(p.rotation_ratio, S, "rotational_temperature_ratio");
   optional(p.rotation_ratio_err, S, "rotational_temperature_ratio stderr");
+  optional(p.sonine_a2, S, "sonine_a2");
+  optional(p.velocity_distribution, S * velocity_bins::kComponentBins, "velocity_distribution");
 }
 
 }  // namespace

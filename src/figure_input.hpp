@@ -46,6 +46,11 @@ struct FigurePoint {
   // Rough spheres: T_rot,a / T_a per species [n][S] (empty for smooth spheres).
   std::vector<double> rotation_ratio, rotation_ratio_err;
   bool has_heights() const { return !mean_height.empty(); }
+  // The velocity distributions' shape (empty when the file lacks them,
+  // written before they were sampled): per species [n][S] the Sonine a2 and
+  // [n][S][bins] the density of a component c_d (granmix::velocity_bins).
+  std::vector<double> sonine_a2, velocity_distribution;
+  bool has_distributions() const { return !sonine_a2.empty() && !velocity_distribution.empty(); }
   bool rotating() const { return !rotation_ratio.empty(); }
   std::size_t species_count() const { return species.size(); }
 };

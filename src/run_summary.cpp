@@ -103,24 +103,6 @@ void print_rotation(const Spec& spec, const std::vector<Sample>& samples) {
   std::printf("\n");
 }
 
-// The Sonine a2 that kinetic theory gives for this run's velocity
-// distributions, NaN where none applies: 0 for an elastic gas in a periodic
-// box (equilibrium: a Maxwellian), and for one species of smooth spheres
-// with a constant restitution e < 1 in a periodic box the homogeneous cooling
-// state's a2(e) of van Noije & Ernst (1998), theory::sonine_a2. A mixture's
-// inelastic a2 (Garzo & Dufty 1999) is not computed here; a vibrated box is
-// driven, not cooling.
-double theory_sonine_a2(const Spec& spec) {
-  const SystemSpec& sys = spec.system;
-  if (sys.boundary != Boundary::periodic || is_rough(sys) || sys.restitution.empty()) return NAN;
-  const double e = sys.restitution.front();
-  for (double x : sys.restitution)
-    if (x != e) return NAN;
-  if (e == 1.0) return 0.0;
-  if (sys.species.size() != 1 || sys.restitution_model != RestitutionModel::constant) return NAN;
-  return theory::sonine_a2(e);
-}
-
 // Each species' Sonine a2 and component kurtosis at the end and averaged over
 // the second half, with kinetic theory's values where they apply
 // (theory_sonine_a2; the kurtosis of an isotropic distribution is 3 (1 + a2)).
@@ -241,6 +223,17 @@ void print_vacf(const VacfResult& v, double sample_interval) {
 }
 
 }  // namespace
+
+double theory_sonine_a2(const Spec& spec) {
+  const SystemSpec& sys = spec.system;
+  if (sys.boundary != Boundary::periodic || is_rough(sys) || sys.restitution.empty()) return NAN;
+  const double e = sys.restitution.front();
+  for (double x : sys.restitution)
+    if (x != e) return NAN;
+  if (e == 1.0) return 0.0;
+  if (sys.species.size() != 1 || sys.restitution_model != RestitutionModel::constant) return NAN;
+  return theory::sonine_a2(e);
+}
 
 void print_run_summary(const io::RunOutput& out, const std::string& path) {
   const Spec& spec = out.spec;

@@ -1055,6 +1055,77 @@ waiting_times = []
   EXPECT_NE(r.output.find("fig8_rotation: no run of rough spheres; not written"), std::string::npos) << r.output;
 }
 
+// fig9 draws each species' velocity-component density over the last tenth of
+// the run (from the run's velocity_distribution) against the Maxwellian on a
+// log scale, and a2(tau) from sonine_a2; the theory line only where kinetic
+// theory gives one (an elastic periodic gas: 0), not for a vibrated box.
+TEST(FiguresCommand, AVelocityDistributionFigureAgainstTheMaxwellian) {
+  namespace vb = velocity_bins;
+  const fs::path run = tiny_run(0.9);
+  Result r = granmix("figures '" + run.string() + "' --out figs_distribution --dpi 100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path d = work() / "figs_distribution";
+  const std::string stem = "fig9_velocity_distribution";
+  for (const char* ext : {".png", ".pdf", ".svg", ".csv"}) ASSERT_TRUE(fs::exists(d / (stem + ext))) << ext;
+  expect_vector_files(d, stem);
+  expect_curve(d / (stem + ".png"), viewer::style::species(0), 0.001);
+  expect_curve(d / (stem + ".png"), viewer::style::species(1), 0.001);
+  expect_curve(d / (stem + ".png"), viewer::style::kBlack, 0.0005);  // the Maxwellian, dashed
+  const io::Series f = io::read_series(run, "velocity_distribution"), a2 = io::read_series(run, "sonine_a2");
+  const auto table = read_csv(d / (stem + ".csv"));
+  const std::size_t cx = column(table[0], "c_x [1]"), fx = column(table[0], "f(c_x) [1]"),
+                    tau = column(table[0], "tau [sigma sqrt(m_A/T_0)]"), sa2 = column(table[0], "a_2 [1]");
+  // the last tenth of tau in [0, 8]: the samples at 7.25, 7.5, 7.75 and 8
+  const std::size_t n = f.time.size(), k0 = n - 4;
+  ASSERT_NEAR(f.time[k0], 7.25, 1e-12);
+  std::map<std::string, std::size_t> rows;
+  for (std::size_t k = 1; k < table.size(); ++k) {
+    const auto& row = table[k];
+    ++rows[row[0] + " " + row[1]];
+    const std::size_t a = row[1].starts_with("species A") ? 0 : 1;
+    if (row[0] == "a" && row[1] == "Maxwellian") {
+      const double c = std::stod(row[cx]);
+      EXPECT_NEAR(std::stod(row[fx]), std::exp(-c * c) / std::sqrt(M_PI), 1e-9);
+    } else if (row[0] == "a") {
+      const double c = std::stod(row[cx]);
+      const auto b = static_cast<std::size_t>(std::lround((c + vb::kComponentMax) / vb::kWidth - 0.5));
+      double mean = 0;
+      for (std::size_t j = k0; j < n; ++j) mean += f.at(j, a * vb::kComponentBins + b) / 4.0;
+      EXPECT_GT(mean, 0.0);  // empty bins are left out of a log scale
+      EXPECT_NEAR(std::stod(row[fx]), mean, 1e-8 * mean) << row[1] << " c = " << c;
+    } else {
+      const double t = std::stod(row[tau]);
+      const std::size_t i = static_cast<std::size_t>(
+          std::find_if(a2.time.begin(), a2.time.end(), [&](double x) { return std::abs(x - t) < 1e-9; }) -
+          a2.time.begin());
+      ASSERT_LT(i, a2.time.size()) << t;
+      EXPECT_NEAR(std::stod(row[sa2]), a2.at(i, a), 1e-9) << row[1];
+    }
+  }
+  EXPECT_GT(rows["a Maxwellian"], 50u);  // down to a third of the smallest density measured
+  EXPECT_LT(rows["a Maxwellian"], 201u);
+  EXPECT_GT(rows["a species A (m = 1)"], 20u);  // the bins the last tenth reached
+  EXPECT_EQ(rows["b species A (m = 1)"], 33u);  // tau = 0, 0.25, ..., 8
+  EXPECT_EQ(rows["b species B (m = 0.1)"], 33u);
+  EXPECT_EQ(rows.size(), 5u) << "no theory line for a vibrated box";
+  // An elastic periodic gas: the Maxwellian's a2 = 0 as the theory line.
+  const fs::path elastic = work() / "elastic_periodic.h5";
+  ASSERT_EQ(granmix("run '" + tiny_run(0.9).replace_extension(".toml").string() + "' -o '" + elastic.string() +
+                    "' --quiet --set 'system.boundary=\"periodic\"' --set collisions.restitution=1.0")
+                .status,
+            0);
+  r = granmix("figures '" + elastic.string() + "' --out figs_distribution_elastic --format png -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto elastic_table = read_csv(work() / "figs_distribution_elastic" / (stem + ".csv"));
+  std::size_t theory_rows = 0;
+  for (const auto& row : elastic_table)
+    if (row[0] == "b" && row[1].starts_with("theory of ")) {
+      ++theory_rows;
+      EXPECT_EQ(std::stod(row[column(elastic_table[0], "a_2 [1]")]), 0.0);
+    }
+  EXPECT_EQ(theory_rows, 2u);
+}
+
 // A campaign's directory given instead of its ensemble.h5: the message says
 // it is a directory and names the file (not "no such file").
 TEST(FiguresCommand, ACampaignDirectoryIsNamedAsOneWithItsEnsembleFile) {
@@ -1292,6 +1363,9 @@ TEST(OlderLayout, RenderExportAndFiguresReadItsFiles) {
   r = granmix("figures '" + run.string() + "' --out layout1_figs --format png --dpi 60");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(work() / "layout1_figs" / "fig1_energy_semilog.png"));
+  EXPECT_FALSE(fs::exists(work() / "layout1_figs" / "fig9_velocity_distribution.png"));  // no distributions then
+  EXPECT_NE(r.output.find("fig9_velocity_distribution: no input has the velocity distributions"), std::string::npos)
+      << r.output;
   r = granmix("figures '" + (data / "campaign" / "ensemble.h5").string() + "' --out layout1_ensemble --format png --dpi 60");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(work() / "layout1_ensemble" / "fig5_temperature_ratio.png"));
