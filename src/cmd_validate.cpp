@@ -88,7 +88,7 @@ void add_validate_command(CLI::App& app, int& exit_status) {
       ->check(unsigned_64());
   cmd->add_option("-j,--jobs", options->jobs, "Simulations run in parallel (default: cores, at most 2)")
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--case", options->cases, "Run only these cases (1-10; repeatable)")->check(CLI::Range(1, 10));
+  cmd->add_option("--case", options->cases, "Run only these cases (1-11; repeatable)")->check(CLI::Range(1, 11));
   cmd->add_flag("-q,--quiet", options->quiet, "No progress lines on stderr");
   cmd->callback([options, cmd, &exit_status] {
     std::ostringstream line;

@@ -4,6 +4,7 @@
 // cooling, the height profile and the VACF at a few lags.
 #include "run_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -124,6 +125,37 @@ void print_distributions(const Spec& spec, const std::vector<Sample>& samples) {
   std::printf("              theory: a2 = %.4f, kurtosis = 3 (1 + a2) = %.4f (%s)\n", theory, 3.0 * (1.0 + theory),
               elastic ? "an elastic gas: the Maxwellian"
                       : "the homogeneous cooling state, van Noije & Ernst, Granular Matter 1, 57 (1998)");
+}
+
+// The self-diffusion coefficient of each species from the slope of its
+// mean-square displacement over the second half of the run, MSD = 2 d D tau
+// (d = 3 axes in a periodic box, the 2 horizontal ones in a vibrated box;
+// docs/model.md), with Chapman-Enskog's value where it applies: one species
+// of elastic smooth spheres in a periodic box, [D]_1 = 3/(8 n sigma^2 g)
+// sqrt(T/(pi m)) (Chapman & Cowling 1970, Carnahan-Starling g) times the
+// higher-Sonine factor 1.019. In a cooling gas D falls with T: the slope is
+// the second half's mean.
+void print_diffusion(const Spec& spec, const std::vector<Sample>& samples) {
+  const std::size_t S = spec.system.species.size();
+  if (samples.back().mean_square_displacement.size() != S) return;  // a file from before the MSD
+  const int axes = spec.system.boundary == Boundary::periodic ? 3 : 2;
+  std::string line;
+  for (std::size_t a = 0; a < S; ++a) {
+    const double D = msd_diffusion(samples, a, 0.5 * spec.run.time, axes);
+    if (std::isnan(D)) return;
+    line += " " + spec.system.species[a].name + " " + num(D, "%.4g") + (a + 1 < S ? "," : "");
+  }
+  std::printf("  diffusion   D = slope of the MSD / %d over the second half (%s):%s\n", 2 * axes,
+              axes == 3 ? "x, y, z" : "x, y: the vibrated box's horizontal axes", line.c_str());
+  const SystemSpec& sys = spec.system;
+  const bool elastic = std::all_of(sys.restitution.begin(), sys.restitution.end(), [](double e) { return e == 1.0; });
+  if (S != 1 || sys.boundary != Boundary::periodic || !elastic || is_rough(sys)) return;
+  const double n = sys.number_density, sigma = sys.species[0].diameter, m = sys.species[0].mass;
+  const double g = theory::cs_contact_value(theory::packing_fraction(n, sigma));
+  const double T = samples.back().temperature[0];
+  if (!(T > 0.0)) return;
+  std::printf("              Chapman-Enskog: D = %.4g (1.019 [D]_1, elastic hard spheres at the final T)\n",
+              theory::kSelfDiffusionSonineCorrection * theory::enskog_self_diffusion(n, sigma, g, T, m));
 }
 
 // A vibrated box: each species' mean height above the plate and its spread
@@ -263,6 +295,7 @@ void print_run_summary(const io::RunOutput& out, const std::string& path) {
   print_species(spec, samples);
   print_rotation(spec, samples);
   print_distributions(spec, samples);
+  print_diffusion(spec, samples);
   print_cooling(out, last);
   print_heights(spec, samples);
   print_profile(out.profiles, spec.run.profile_bins);

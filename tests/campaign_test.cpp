@@ -1251,19 +1251,24 @@ TEST(RunCommand, UnderGravityTheSummarySaysTheEnskogRateDoesNotApply) {
 
 // The summary gives each species' Sonine a2 and kurtosis, and kinetic
 // theory's values only where they apply: an elastic periodic gas (the
-// Maxwellian), not a vibrated box.
+// Maxwellian), not a vibrated box; and each species' D from its MSD, over
+// the horizontal axes in a vibrated box.
 TEST(RunCommand, TheSummaryGivesTheVelocityDistributionsShapeAndTheTheoryWhereItApplies) {
   const fs::path d = work_dir("run_distribution_summary");
   std::string log;
   ASSERT_EQ(run_tiny(d, {"--quiet"}, log), 0) << log;
   EXPECT_THAT(log, HasSubstr("  velocities  Sonine a2 and kurtosis <v_x^4>/<v_x^2>^2 at the end (second-half mean): A a2 = "));
   EXPECT_THAT(log, Not(HasSubstr("theory: a2")));
+  EXPECT_THAT(log, HasSubstr("  diffusion   D = slope of the MSD / 4 over the second half (x, y: the vibrated box's "
+                             "horizontal axes): A "));
   ASSERT_EQ(run_tiny(d, {"--quiet", "--set", "system.boundary=\"periodic\"", "--set", "collisions.restitution=1.0",
                          "--set", "vacf.waiting_times=[2]"},
                      log),
             0)
       << log;
   EXPECT_THAT(log, HasSubstr("theory: a2 = 0.0000, kurtosis = 3 (1 + a2) = 3.0000 (an elastic gas: the Maxwellian)"));
+  EXPECT_THAT(log, HasSubstr("  diffusion   D = slope of the MSD / 6 over the second half (x, y, z): A "));
+  EXPECT_THAT(log, Not(HasSubstr("Chapman-Enskog")));  // two species: no one-species value
 }
 
 // ---- granmix info ----------------------------------------------------------------

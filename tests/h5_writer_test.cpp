@@ -88,6 +88,7 @@ RunOutput synthetic_run() {
     s.height_ratio = s.mean_height[0] / s.mean_height[1];
     s.sonine_a2 = {0.01 * i, -0.02 * i};
     s.velocity_kurtosis = {3.0 + 0.03 * i, 3.0 - 0.06 * i};
+    s.mean_square_displacement = {i < 2 ? std::nan("") : 1.5 * i, i < 2 ? std::nan("") : 2.5 * i};
     for (std::size_t k = 0; k < S * velocity_bins::kComponentBins; ++k) s.velocity_distribution.push_back(0.001 * k + i);
     for (std::size_t k = 0; k < S * velocity_bins::kSpeedBins; ++k) s.speed_distribution.push_back(0.002 * k + i);
     r.samples.push_back(s);
@@ -337,6 +338,9 @@ TEST_F(H5WriterTest, RoundTrip) {
     EXPECT_EQ(y.height_ratio, x.height_ratio);
     EXPECT_EQ(y.sonine_a2, x.sonine_a2);
     EXPECT_EQ(y.velocity_kurtosis, x.velocity_kurtosis);
+    for (std::size_t j = 0; j < 2; ++j)
+      EXPECT_TRUE(y.mean_square_displacement[j] == x.mean_square_displacement[j] ||
+                  (std::isnan(y.mean_square_displacement[j]) && std::isnan(x.mean_square_displacement[j])));
     EXPECT_EQ(y.velocity_distribution, x.velocity_distribution);
     EXPECT_EQ(y.speed_distribution, x.speed_distribution);
   }
@@ -435,6 +439,7 @@ TEST_F(H5WriterTest, AFileOfTheOlderLayoutReadsBack) {
   // written before the velocity distributions: none are made up
   EXPECT_TRUE(r.samples.back().sonine_a2.empty());
   EXPECT_TRUE(r.samples.back().velocity_distribution.empty());
+  EXPECT_TRUE(r.samples.back().mean_square_displacement.empty());
 }
 
 // The velocity distributions per species, [n][S][bins], with their units,

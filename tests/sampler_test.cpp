@@ -419,5 +419,61 @@ TEST(VelocityDistribution, TheHomogeneousCoolingStateHasTheSonineA2OfVanNoijeAnd
   EXPECT_LT(std::abs(kurtosis.mean - 3.0 * (1.0 + theory_a2)), 0.03 + 3.0 * kurtosis.error);
 }
 
+// ---- mean-square displacement -----------------------------------------------------
+
+// Before the first collisions the motion is ballistic, MSD = <v^2> tau^2, and a
+// particle crossing the periodic boundary does not jump: at tau = 0.05 mean
+// free times (no collision yet for 95 %) the MSD is ballistic, and at 2 mean
+// free times (each particle has covered about half the box side, many across
+// its edge) it lies between half and all of the ballistic value, where a
+// missed crossing would add a box side squared.
+TEST(Displacement, BallisticAtFirstAndUnwrappedAcrossThePeriodicBoundary) {
+  Spec spec = periodic_gas(2000, 0.02, 1.0, 51);
+  const double g = theory::cs_contact_value(theory::packing_fraction(0.02, 1.0));
+  const double nu = theory::enskog_collision_frequency(0.02, 1.0, g, 1.0, 1.0);
+  spec.run.relax_time = 10.0 / nu;
+  spec.run.sample_interval = 0.05 / nu;
+  spec.run.time = 40 * spec.run.sample_interval;
+  Simulation sim(spec);
+  sim.advance_to(spec.run.time);
+  const std::vector<Sample>& samples = sim.samples();
+  std::size_t zero = 0;
+  while (samples[zero].tau < -1e-9) ++zero;
+  EXPECT_TRUE(std::isnan(samples[zero - 1].mean_square_displacement[0]));  // before tau = 0
+  EXPECT_EQ(samples[zero].mean_square_displacement[0], 0.0);
+  const Sample& early = samples[zero + 1];
+  const double v2 = 3.0 * samples[zero].mean_square_velocity[0];
+  EXPECT_NEAR(early.mean_square_displacement[0] / (v2 * early.tau * early.tau), 1.0, 0.05);
+  // after two mean free times the MSD has grown less than ballistically, never by a box side
+  const Sample& late = samples.back();
+  EXPECT_LT(late.mean_square_displacement[0], v2 * late.tau * late.tau);
+  EXPECT_GT(late.mean_square_displacement[0], 0.5 * v2 * late.tau * late.tau);
+}
+
+// An elastic dilute gas (phi = 0.01) diffuses with Chapman-Enskog's D: the
+// slope of the MSD over 10-40 velocity relaxation times tau_v = m D / T,
+// MSD = 6 D (tau - tau_v (1 - exp(-tau/tau_v))), against 1.019 [D]_1
+// (Chapman & Cowling 1970: the first Sonine approximation is 1.9 % low for
+// rigid spheres; theory::kSelfDiffusionSonineCorrection), within 1 % (what
+// the theory leaves out at phi = 0.01: ring collisions, the periodic box's
+// -0.2 %; see granmix validate case 3) plus 3 standard errors of one run
+// of 4000 particles, sqrt(2 / (3 N)) of the MSD, about 1.3 %.
+TEST(Displacement, AnElasticGasDiffusesWithChapmanEnskogsD) {
+  const double n = 6.0 * 0.01 / M_PI;
+  const double g = theory::cs_contact_value(0.01);
+  const double D1 = theory::enskog_self_diffusion(n, 1.0, g, 1.0, 1.0), tau_v = D1;
+  Spec spec = periodic_gas(4000, n, 1.0, 61);
+  spec.run.relax_time = 20.0 / theory::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  spec.run.sample_interval = tau_v / 5.0;
+  spec.run.time = 40.0 * tau_v;
+  Simulation sim(spec);
+  sim.advance_to(spec.run.time);
+  const double D = msd_diffusion(sim.samples(), 0, 10.0 * tau_v - 1e-9, 3);
+  const double T = sim.samples().back().temperature[0];
+  const double expected = theory::kSelfDiffusionSonineCorrection * theory::enskog_self_diffusion(n, 1.0, g, T, 1.0);
+  std::printf("D from the MSD = %.4f, Chapman-Enskog 1.019 [D]_1 = %.4f (ratio %.4f)\n", D, expected, D / expected);
+  EXPECT_NEAR(D / expected, 1.0, 0.01 + 3.0 * std::sqrt(2.0 / (3.0 * 4000.0)));
+}
+
 }  // namespace
 }  // namespace granmix

@@ -215,10 +215,10 @@ TEST(Checkpoint, OlderFormatIsRefusedNamingItsVersion) {
   Spec spec = test::vibrated_binary(500, 0.9, 34);
   Simulation sim(spec);
   std::vector<std::uint8_t> bytes = sim.checkpoint();
-  const std::string current = "granmix-checkpoint-v10";
+  const std::string current = "granmix-checkpoint-v11";
   auto at = std::search(bytes.begin(), bytes.end(), current.begin(), current.end());
   ASSERT_NE(at, bytes.end());
-  // the same length as the current name (the archive stores its length): v01 ... v09
+  // the same length as the current name (the archive stores its length): v01 ... v09, v10
   for (char older : {'1', '2', '3', '4', '5', '6', '7', '8', '9'}) {
     at[current.size() - 2] = '0';
     at[current.size() - 1] = older;

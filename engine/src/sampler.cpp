@@ -50,6 +50,7 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
 
 void Sampler::sample(const Engine& engine, double tau) {
   read_state(engine);
+  update_displacements(tau);
   Sample sample = measure(engine, tau);
   if (!samples_.empty()) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
@@ -96,11 +97,54 @@ void Sampler::read_state(const Engine& engine) {
   velocity_.resize(3 * n);
   height_.resize(n);
   const double t = engine.now();
+  position_.resize(3 * n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    double r[3];
+    double* r = &position_[3 * static_cast<std::size_t>(i)];
     engine.state_at(i, t, r, &velocity_[3 * static_cast<std::size_t>(i)]);
     height_[i] = r[2];
   }
+}
+
+// The displacements since tau = 0, unwrapped: along a periodic axis the step
+// since the previous sample is taken as the nearest image, dx - L round(dx / L),
+// which is the true step while no particle moves half a box side between two
+// samples (|v| sample_interval < L / 2; docs/model.md). The origin is the first
+// sample at tau >= 0.
+void Sampler::update_displacements(double tau) {
+  if (tau < -sampling_grid::kTolerance * run_.sample_interval) return;
+  if (!displacing_) {
+    displacement_.assign(position_.size(), 0.0);
+    previous_position_ = position_;
+    displacing_ = true;
+    return;
+  }
+  const std::size_t n = position_.size() / 3;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = 0; d < 3; ++d) {
+      double step = position_[3 * i + d] - previous_position_[3 * i + d];
+      if (model_.periodic[d]) step -= model_.box[d] * std::round(step / model_.box[d]);
+      displacement_[3 * i + d] += step;
+    }
+  previous_position_ = position_;
+}
+
+// Each species' mean-square displacement since tau = 0: over x, y, z in a
+// periodic box, over x and y in a vibrated one (z is bounded by the plate and
+// the lid: no diffusion to measure there).
+void Sampler::measure_displacements(const Engine& engine, Sample& out) const {
+  const std::size_t s = model_.species;
+  out.mean_square_displacement.assign(s, kNaN);
+  if (!displacing_) return;
+  const std::size_t axes = model_.periodic[2] ? 3 : 2;
+  std::vector<double> sum(s, 0.0);
+  for (std::uint32_t i = 0; i < engine.size(); ++i) {
+    const double* r = &displacement_[3 * static_cast<std::size_t>(i)];
+    double r2 = 0.0;
+    for (std::size_t d = 0; d < axes; ++d) r2 += r[d] * r[d];
+    sum[engine.species(i)] += r2;
+  }
+  for (std::size_t a = 0; a < s; ++a)
+    if (species_count_[a] > 0) out.mean_square_displacement[a] = sum[a] / static_cast<double>(species_count_[a]);
 }
 
 // Each species' Sonine a2, component kurtosis and velocity distributions
@@ -187,6 +231,7 @@ Sample Sampler::measure(const Engine& engine, double tau) const {
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
   measure_distributions(engine, moments, out);
+  measure_displacements(engine, out);
   if (engine.rotating()) measure_rotation(engine, out);
   if (model_.vibrated) measure_heights(engine, out);
   out.counters = engine.counters();
@@ -460,6 +505,7 @@ void transfer(Archive& a, Sample& s) {
   a.field(s.velocity_kurtosis);
   a.field(s.velocity_distribution);
   a.field(s.speed_distribution);
+  a.field(s.mean_square_displacement);
   transfer(a, s.counters);
   a.field(s.riding);
   a.field(s.plate_height);
@@ -482,6 +528,9 @@ void Sampler::transfer_state(Archive& a) {
   a.field(profile_samples_);
   a.field(block_count_);
   a.field(block_mv2_);
+  a.field(previous_position_);
+  a.field(displacement_);
+  a.field(displacing_);
 }
 
 void Sampler::save(ArchiveWriter& out) const { const_cast<Sampler*>(this)->transfer_state(out); }
@@ -493,7 +542,9 @@ std::size_t Sampler::memory_bytes() const {
   for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
   for (const Sample& x : samples_)
     bytes += (x.velocity_distribution.capacity() + x.speed_distribution.capacity()) * sizeof(double);
-  bytes += (velocity_.capacity() + height_.capacity()) * sizeof(double);
+  bytes += (velocity_.capacity() + height_.capacity() + position_.capacity() + previous_position_.capacity() +
+            displacement_.capacity()) *
+           sizeof(double);
   return bytes;
 }
 

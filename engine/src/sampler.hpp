@@ -38,6 +38,8 @@ class Sampler {
   Sample measure(const Engine& engine, double tau) const;
   void measure_rotation(const Engine& engine, Sample& out) const;
   void read_state(const Engine& engine);
+  void update_displacements(double tau);
+  void measure_displacements(const Engine& engine, Sample& out) const;
   void measure_heights(const Engine& engine, Sample& out) const;
   void measure_distributions(const Engine& engine, const std::vector<double>& moments, Sample& out) const;
   void update_vacf(const Engine& engine, double tau);
@@ -62,6 +64,11 @@ class Sampler {
   // every measurement of a sample reads them, not the engine.
   std::vector<double> velocity_;
   std::vector<double> height_;
+  // The mean-square displacement: each particle's wrapped position at the
+  // previous sample and its displacement since tau = 0 [3 i + d], summed
+  // sample to sample (update_displacements); saved with the checkpoint.
+  std::vector<double> position_, previous_position_, displacement_;
+  bool displacing_ = false;
   std::vector<Sample> samples_;
   std::vector<Origin> origins_;
   std::size_t lags_ = 0;  // lags k dt, k = 0 ... lags_ - 1, the longest one the run reaches

@@ -86,7 +86,7 @@ const Spec& checked(const Spec& spec) {
 
 // The version names the state layout: bump it whenever the archived fields
 // change. A checkpoint of another version is refused by name.
-constexpr char kCheckpointMagic[] = "granmix-checkpoint-v10";
+constexpr char kCheckpointMagic[] = "granmix-checkpoint-v11";
 
 class Driver {
  public:

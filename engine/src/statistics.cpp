@@ -1,5 +1,7 @@
 #include "granmix/statistics.hpp"
 
+#include "granmix/observables.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -80,6 +82,17 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
     f.chi2 += w[i] * r * r;
   }
   return f;
+}
+
+double msd_diffusion(const std::vector<Sample>& samples, std::size_t a, double from, int axes) {
+  std::vector<double> x, y;
+  for (const Sample& s : samples)
+    if (s.tau >= from && a < s.mean_square_displacement.size() && std::isfinite(s.mean_square_displacement[a])) {
+      x.push_back(s.tau);
+      y.push_back(s.mean_square_displacement[a]);
+    }
+  if (x.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  return fit_line(x, y, std::vector<double>(x.size(), 1.0)).slope / (2.0 * axes);
 }
 
 }  // namespace granmix

@@ -79,6 +79,14 @@ constexpr SpeciesSeries kDistributionSeries[] = {
      velocity_bins::kSpeedBins},
 };
 
+// Each species' mean-square displacement since tau = 0 (docs/model.md),
+// read back where present.
+constexpr SpeciesSeries kDisplacementSeries[] = {
+    {"mean_square_displacement", &Sample::mean_square_displacement,
+     {u::kArea, "per species: <|r_i(tau) - r_i(0)|^2>_a of the unwrapped positions since tau = 0, over x, y, z in a "
+                "periodic box and over x, y in a vibrated one; NaN before tau = 0 and for a species without particles"}},
+};
+
 // Rough spheres' series that read_run reads back (the writer also writes
 // rotational_energy_total and rotational_temperature_ratio, derived from these).
 constexpr SpeciesSeries kRotationSeries[] = {
@@ -333,6 +341,8 @@ class RunWriter {
       scalar(x.name, x.what, [&](const Sample& s) { return s.counters.*x.member; });
     if (has_distributions())
       for (const SpeciesSeries& x : kDistributionSeries) per_species(x);
+    if (has_displacements())
+      for (const SpeciesSeries& x : kDisplacementSeries) per_species(x);
     if (rotating()) write_rotation(obs, clock);
     if (has_heights()) {
       for (const SpeciesSeries& x : kHeightSeries) per_species(x);
@@ -345,6 +355,13 @@ class RunWriter {
   bool has_distributions() const {
     return !r_.samples.empty() && std::all_of(r_.samples.begin(), r_.samples.end(),
                                               [&](const Sample& s) { return s.sonine_a2.size() == S_; });
+  }
+
+  // Samples measured by this build carry the mean-square displacements.
+  bool has_displacements() const {
+    return !r_.samples.empty() && std::all_of(r_.samples.begin(), r_.samples.end(), [&](const Sample& s) {
+      return s.mean_square_displacement.size() == S_;
+    });
   }
 
   // A vibrated box's samples carry the species' heights.
@@ -662,6 +679,8 @@ SeriesQuantity observable_quantity(std::string_view name) {
     if (name == x.name) return found(x.what, true);
   for (const SpeciesSeries& x : kDistributionSeries)
     if (name == x.name) return found(x.what, true);
+  for (const SpeciesSeries& x : kDisplacementSeries)
+    if (name == x.name) return found(x.what, true);
   if (name == "height_ratio") return found(kHeightRatio);
   if (name == "rotational_energy_total") return found(kRotationalEnergyTotal);
   if (name == "rotational_temperature_ratio") return found(kRotationalTemperatureRatio, true);
@@ -802,6 +821,12 @@ std::vector<Sample> read_samples(hid_t f, std::size_t S) {
     for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
   }
   for (const SpeciesSeries& x : kRotationSeries) {  // rough spheres only
+    if (!exists(f, std::string("/observables/") + x.name)) continue;
+    const Series s = series(x.name);
+    check_rows(x.name, s.time.size(), s.width(), S);
+    for (std::size_t i = 0; i < n; ++i) samples[i].*x.member = rows_of(s.value, i, S);
+  }
+  for (const SpeciesSeries& x : kDisplacementSeries) {  // files written before them have none
     if (!exists(f, std::string("/observables/") + x.name)) continue;
     const Series s = series(x.name);
     check_rows(x.name, s.time.size(), s.width(), S);

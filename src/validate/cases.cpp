@@ -1973,6 +1973,63 @@ Plan case10(Context& ctx) {
   return plan;
 }
 
+// ===========================================================================
+// Case 11: self-diffusion from the mean-square displacement (phi = 0.01)
+// ===========================================================================
+//
+// The sampler's /observables/mean_square_displacement of an elastic one-
+// species gas at phi = 0.01 against Chapman-Enskog: case 3's theory and
+// allowance (1.019 [D]_1, 1%: ring collisions O(phi), the periodic box's
+// -0.2%), measured the other way, by Einstein's relation instead of
+// Green-Kubo. The MSD tends to 6 D (tau - tau_v (1 - exp(-tau/tau_v))),
+// tau_v = m D / T: the slope of a straight line fitted over 10-40 tau_v
+// (after 20 collisions per particle of relaxation) is 6 D to e^-10. One D per
+// seed; the error over the seeds. The unwrapping (each step since the
+// previous sample as the nearest periodic image) holds while no particle
+// crosses half the box between samples: tau_v / 5 apart, under 1 % of the
+// side at the thermal speed.
+
+void run_msd(Context& ctx, double& D, double& ratio, std::size_t N, int k) {
+  Timer timer;
+  const double phi = 0.01, n = density_of(phi), g = th::cs_contact_value(phi);
+  const double D1 = th::enskog_self_diffusion(n, 1.0, g, 1.0, 1.0), tau_v = th::velocity_relaxation_time(D1, 1.0, 1.0);
+  Spec spec = periodic_spec(N, n, one_species(), 1.0, case_seed(ctx.options.seed, 11, k));
+  spec.run.relax_time = 20.0 / th::enskog_collision_frequency(n, 1.0, g, 1.0, 1.0);
+  spec.run.sample_interval = tau_v / 5.0;
+  spec.run.time = 40.0 * tau_v;
+  Simulation sim(spec);
+  sim.advance_to(spec.run.time);
+  D = msd_diffusion(sim.samples(), 0, 10.0 * tau_v - 1e-9, 3);
+  const double T = sim.samples().back().temperature[0];  // elastic: the relaxed T, conserved
+  ratio = D / th::enskog_self_diffusion(n, 1.0, g, T, 1.0);
+  ctx.log("case 11: MSD seed " + std::to_string(k), timer.seconds());
+}
+
+Plan case11(Context& ctx) {
+  const bool quick = ctx.options.quick;
+  const std::size_t N = quick ? 2000 : 8000;
+  const int R = quick ? 4 : 6;
+  auto D = std::make_shared<std::vector<double>>(static_cast<std::size_t>(R));
+  auto ratio = std::make_shared<std::vector<double>>(static_cast<std::size_t>(R));
+  Plan plan;
+  add_replica_tasks(plan, {1.0}, R, 0.2, [&ctx, D, ratio, N](std::size_t slot, double, std::size_t, int rep) {
+    run_msd(ctx, (*D)[slot], (*ratio)[slot], N, rep);
+  });
+  plan.finish = [D, ratio, N] {
+    const double n = density_of(0.01), D1 = th::enskog_self_diffusion(n, 1.0, th::cs_contact_value(0.01), 1.0, 1.0);
+    const stats::Estimate r = stats::mean_and_error(*ratio);
+    Row a = measured_row("11 MSD diffusion φ=0.01", "D/[D]_1, MSD slope over 10-40 τ_v, vs 1.019", r,
+                         seeds_text(ratio->size()));
+    a.theory = th::kSelfDiffusionSonineCorrection;
+    a.check = band(0.01);
+    a.precision = 4;
+    a.note = "N = " + std::to_string(N) + "; [D]_1 (first Sonine, T = 1) = " + fmt("%.4g", D1) + ", measured D = " +
+             fmt("%.4g", stats::mean_and_error(*D).mean) + " (each seed's D over its own [D]_1 at its relaxed T)";
+    return std::vector<Row>{a};
+  };
+  return plan;
+}
+
 }  // namespace
 
 Table run_validation(const Options& options) {
@@ -2006,6 +2063,7 @@ Table run_validation(const Options& options) {
   if (wanted(8)) plans.push_back(case8(ctx));
   if (wanted(9)) plans.push_back(case9(ctx));
   if (wanted(10)) plans.push_back(case10(ctx));
+  if (wanted(11)) plans.push_back(case11(ctx));
   // all simulations of all cases in one pool, longest first
   std::vector<std::pair<double, std::function<void()>*>> order;
   for (Plan& p : plans)

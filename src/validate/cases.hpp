@@ -29,6 +29,8 @@
 //      van Noije & Ernst (1998).
 //  10  a binary rough mixture's HCS, beta = 0 and 1: T_1/T_2 and T_rot,i/T_i
 //      vs the Maxwellian theory of Santos, Kremer & Garzo (2010).
+//  11  self-diffusion from the mean-square displacement (Einstein) in the
+//      dilute elastic gas, against case 3's Chapman-Enskog value.
 #pragma once
 
 #include <cstdint>

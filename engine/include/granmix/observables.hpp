@@ -93,6 +93,11 @@ struct Sample {
   // a velocity beyond the last bin is counted in none (0 for an empty species).
   std::vector<double> velocity_distribution;
   std::vector<double> speed_distribution;
+  // Per species, the mean-square displacement since tau = 0 of the
+  // unwrapped positions, <|r_i(tau) - r_i(0)|^2>_a (docs/model.md): over the
+  // three axes in a periodic box, over x and y (the periodic, horizontal
+  // axes) in a vibrated box; NaN before tau = 0 and for an empty species.
+  std::vector<double> mean_square_displacement;
   Counters counters;
   std::uint64_t riding = 0;             // grains riding the plate
   double plate_height = 0.0;
@@ -119,6 +124,13 @@ struct Sample {
     return rotational_temperature[a] / temperature[a];
   }
 };
+
+// The self-diffusion coefficient of species a from the samples' mean-square
+// displacement: the slope of a straight line fitted to MSD_a(tau) over the
+// samples at tau >= from, over 2 * axes (MSD = 2 d D tau at long times;
+// axes = 3 in a periodic box, 2 in a vibrated one). NaN with fewer than two
+// such samples.
+double msd_diffusion(const std::vector<Sample>& samples, std::size_t a, double from, int axes);
 
 // Height profiles over the inelastic phase (vibrated box), averaged over the
 // samples in the second half of the run (the steady part), plus the last
