@@ -523,6 +523,34 @@ void expect_vector_files(const fs::path& dir, const std::string& stem) {
   EXPECT_STREQ(parser->GetRootElement()->GetName(), "svg");
 }
 
+// A grid point of e = `e` over replica files of seeds 1, 2, ..., aggregated
+// as a campaign does.
+io::EnsemblePoint ensemble_point(const std::vector<fs::path>& files, double e) {
+  io::EnsemblePoint p = campaign::aggregate_runs(files);
+  char label[32];
+  std::snprintf(label, sizeof label, "e%.2f", e);
+  p.label = label;
+  p.value_text = {std::to_string(e)};
+  p.values = {e};
+  p.replicas = files.size();
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    p.seeds.push_back(k + 1);
+    p.files.push_back(files[k].filename().string());
+  }
+  p.config_text = io::read_config_text(files[0]);
+  return p;
+}
+
+// An ensemble of `points` sweeping e, replicas of seeds 1, 2, ...
+io::EnsembleOutput ensemble_of(std::vector<io::EnsemblePoint> points) {
+  io::EnsembleOutput ens;
+  ens.keys = {"collisions.restitution"};
+  ens.replicas = points.front().replicas;
+  ens.seeds = points.front().seeds;
+  ens.points = std::move(points);
+  return ens;
+}
+
 TEST(FiguresCommand, FromOneRun) {
   const fs::path run = tiny_run(0.9);
   const Result r = granmix("figures '" + run.string() + "' --out figs1 --dpi 100");
@@ -615,24 +643,9 @@ TEST(FiguresCommand, FromSeveralRunsOneCurvePerRestitution) {
 
 TEST(FiguresCommand, FromAnEnsembleWithErrorBands) {
   // Two points (e = 0.8, 0.9) of two replicas each, aggregated as a campaign does.
-  io::EnsembleOutput ens;
-  ens.keys = {"collisions.restitution"};
-  ens.replicas = 2;
-  ens.seeds = {1, 2};
-  for (double e : {0.8, 0.9}) {
-    const std::vector<fs::path> files = {tiny_run(e, 1), tiny_run(e, 2)};
-    io::EnsemblePoint p = campaign::aggregate_runs(files);
-    char label[32];
-    std::snprintf(label, sizeof label, "e%.2f", e);
-    p.label = label;
-    p.value_text = {std::to_string(e)};
-    p.values = {e};
-    p.replicas = 2;
-    p.seeds = {1, 2};
-    p.files = {files[0].filename().string(), files[1].filename().string()};
-    p.config_text = io::read_config_text(files[0]);
-    ens.points.push_back(std::move(p));
-  }
+  std::vector<io::EnsemblePoint> points;
+  for (double e : {0.8, 0.9}) points.push_back(ensemble_point({tiny_run(e, 1), tiny_run(e, 2)}, e));
+  const io::EnsembleOutput ens = ensemble_of(std::move(points));
   io::write_ensemble(work() / "ensemble.h5", ens);
   const Result r = granmix("figures ensemble.h5 --out figs3 --dpi 100 --format png,pdf");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -942,20 +955,7 @@ TEST(FiguresCommand, AnEnsembleUnderGravityGetsTheSegregationWithItsStandardErro
     std::ofstream(toml) << config;
     ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + files.back().string() + "' --quiet").status, 0);
   }
-  io::EnsembleOutput ens;
-  ens.keys = {"collisions.restitution"};
-  ens.replicas = 2;
-  ens.seeds = {1, 2};
-  io::EnsemblePoint p = campaign::aggregate_runs(files);
-  p.label = "e0.90";
-  p.value_text = {"0.9"};
-  p.values = {0.9};
-  p.replicas = 2;
-  p.seeds = {1, 2};
-  p.files = {files[0].filename().string(), files[1].filename().string()};
-  p.config_text = io::read_config_text(files[0]);
-  ens.points.push_back(std::move(p));
-  io::write_ensemble(work() / "gravity_ensemble.h5", ens);
+  io::write_ensemble(work() / "gravity_ensemble.h5", ensemble_of({ensemble_point(files, 0.9)}));
   const Result r = granmix("figures gravity_ensemble.h5 --out figs_gravity_ensemble --format png");
   ASSERT_EQ(r.status, 0) << r.output;
   const auto fig7 = read_csv(work() / "figs_gravity_ensemble" / "fig7_segregation.csv");
