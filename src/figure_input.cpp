@@ -128,7 +128,7 @@ std::vector<std::pair<std::string, std::string>> system_fields(const Spec& spec)
   } else {
     f.emplace_back("box", "periodic");
   }
-  if (is_rough(s)) {  // beta of every pair, or the matrix
+  {  // beta of every pair (-1 for smooth spheres), or the matrix
     const std::vector<double> beta = tangential_matrix(s);
     const bool alike = std::all_of(beta.begin(), beta.end(), [&](double b) { return b == beta.front(); });
     std::string value = alike ? num(beta.front()) : "[";

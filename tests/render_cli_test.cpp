@@ -1048,6 +1048,15 @@ waiting_times = []
   EXPECT_EQ(in_time, 81u);  // tau = 0, 0.5, ..., 40
   EXPECT_EQ(theory, 81u);
   EXPECT_EQ(simulated, 1u);
+  // Beside the same gas of smooth spheres, the labels name each one's beta.
+  const fs::path smooth = work() / "smooth.h5";
+  ASSERT_EQ(granmix("run '" + toml.string() + "' -o '" + smooth.string() +
+                    "' --quiet --set collisions.tangential_restitution=-1")
+                .status,
+            0);
+  r = granmix("figures '" + h5.string() + "' '" + smooth.string() + "' --out figs_rough_smooth --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("the inputs simulate different systems (beta = -1, 1)"), std::string::npos) << r.output;
   // A smooth run: no fig8, and a note.
   r = granmix("figures '" + tiny_run(0.9).string() + "' --out figs_smooth --format png");
   ASSERT_EQ(r.status, 0) << r.output;
