@@ -965,6 +965,27 @@ TEST(Plot, VectorFilesParse) {
   EXPECT_THROW(window.write_vector(dir / "f.jpg"), std::runtime_error);
 }
 
+// Text holding XML's markup characters (a label "<z - z_b>", "a & b") is
+// escaped in the SVG, which stays well-formed and shows the text as written.
+TEST(Plot, SvgTextWithMarkupCharactersIsEscaped) {
+  const fs::path dir = work_dir("vector_markup");
+  OffscreenWindow window(400, 300);
+  FigureView view;
+  Figure f = two_curve_figure(false);
+  f.panels[0].y_label = "<z - z_b> & more";
+  f.panels[0].curves[0].label = "a < b";
+  view.show(window.window(), f, figure_scale(1.0));
+  window.render();
+  window.write_vector(dir / "f.svg");
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName((dir / "f.svg").c_str());
+  ASSERT_EQ(parser->Parse(), 1);
+  const std::string svg = test::read_text(dir / "f.svg");
+  EXPECT_NE(svg.find(">a &lt; b<"), std::string::npos);
+  EXPECT_NE(svg.find("&lt;z"), std::string::npos);
+  EXPECT_NE(svg.find("&amp; more"), std::string::npos);
+}
+
 // Vector files on a transparent page (no raster under the charts), each
 // panel's text in its own panel (GL2PS takes text in window coordinates,
 // the charts' painter gives them in the viewport's), Greek kept: as text in

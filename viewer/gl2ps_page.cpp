@@ -70,4 +70,26 @@ bool write_gl2ps_page(vtkRenderWindow* window, const std::filesystem::path& file
   return status == GL2PS_SUCCESS && closed;
 }
 
+std::string escape_gl2ps_svg_text(const std::string& svg) {
+  std::string out;
+  out.reserve(svg.size());
+  std::size_t at = 0;
+  for (std::size_t open = svg.find("<text", at); open != std::string::npos; open = svg.find("<text", at)) {
+    const std::size_t content = svg.find('>', open);
+    const std::size_t close = content == std::string::npos ? content : svg.find("</text>", content);
+    if (close == std::string::npos) break;
+    out.append(svg, at, content + 1 - at);
+    for (std::size_t k = content + 1; k < close; ++k) {
+      const char c = svg[k];
+      if (c == '&') out += "&amp;";
+      else if (c == '<') out += "&lt;";
+      else if (c == '>') out += "&gt;";
+      else out += c;
+    }
+    at = close;
+  }
+  out.append(svg, at, std::string::npos);
+  return out;
+}
+
 }  // namespace granmix::viewer

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 class vtkRenderWindow;
 
@@ -20,5 +21,11 @@ enum class VectorFormat { pdf, svg, eps, ps };
 // Returns false when GL2PS fails or the file cannot be written.
 bool write_gl2ps_page(vtkRenderWindow* window, const std::filesystem::path& file, VectorFormat format,
                       const char* title);
+
+// GL2PS writes each text of an SVG as <text ...>TEXT</text> with TEXT as
+// given, so a label holding '<' or '&' made the file malformed XML. Returns
+// `svg` with '&', '<' and '>' in every text element's content written as
+// entities.
+std::string escape_gl2ps_svg_text(const std::string& svg);
 
 }  // namespace granmix::viewer

@@ -143,15 +143,16 @@ void OffscreenWindow::write_vector(const fs::path& file) {
   }
   if (!looks_complete(ext, text))
     throw std::runtime_error("cannot write '" + file.string() + "' (GL2PS export failed or the disk is full)");
-  if (ext == ".pdf") {
-    // Debian's GL2PS writes raw streams; deflate them (about ten times smaller).
-    const std::string packed = finish_gl2ps_pdf(text);
-    if (packed.size() < text.size()) {
-      std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-      out.write(packed.data(), static_cast<std::streamsize>(packed.size()));
-      out.close();
-      if (!out) throw std::runtime_error("cannot write '" + file.string() + "' (the disk may be full)");
-    }
+  // Debian's GL2PS writes raw PDF streams (deflated here, about ten times
+  // smaller) and SVG text unescaped.
+  const std::string finished = ext == ".pdf"   ? finish_gl2ps_pdf(text)
+                               : ext == ".svg" ? escape_gl2ps_svg_text(text)
+                                               : text;
+  if (finished != text) {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out.write(finished.data(), static_cast<std::streamsize>(finished.size()));
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + file.string() + "' (the disk may be full)");
   }
   fs::rename(temp, file);
   cleanup.path.clear();
