@@ -74,6 +74,17 @@ double end_time(const std::vector<FigurePoint>& points) {
   return t;
 }
 
+// A panel of a quantity against tau, over the runs' whole inelastic phase.
+Panel time_panel(std::string title, std::string y_label, const std::vector<FigurePoint>& points) {
+  Panel panel;
+  panel.title = std::move(title);
+  panel.x_label = "tau";
+  panel.y_label = std::move(y_label);
+  panel.x_min = 0.0;
+  panel.x_max = end_time(points);
+  return panel;
+}
+
 std::string species_label(const FigurePoint& p, std::size_t a) {
   std::string s = "species " + rich::escape(a < p.species.size() ? p.species[a] : std::to_string(a));
   if (a < p.masses.size()) s += " (m = " + num(p.masses[a]) + ")";
@@ -258,12 +269,7 @@ std::vector<Panel> temperature_ratio_panels(const std::vector<FigurePoint>& poin
                                             const std::vector<LatePoint>& late, std::string* note) {
   const FigurePoint& p0 = *std::find_if(points.begin(), points.end(), is_mixture);
   const std::string ylab = "T_{" + rich::escape(p0.species[0]) + "} / T_{" + rich::escape(p0.species[1]) + "}";
-  Panel in_time;
-  in_time.title = "(a) in time";
-  in_time.x_label = "tau";
-  in_time.y_label = ylab;
-  in_time.x_min = 0.0;
-  in_time.x_max = end_time(points);
+  Panel in_time = time_panel("(a) in time", ylab, points);
   in_time.legend = std::count_if(points.begin(), points.end(), is_mixture) > 1 ? LegendCorner::bottom_right
                                                                               : LegendCorner::none;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -447,13 +453,8 @@ LineStyle species_line(std::size_t a) {
 // replicas' standard error for an ensemble. One point: a colour per
 // species; several: a colour per point and a line style per species.
 std::vector<Panel> segregation_panels(const std::vector<FigurePoint>& points) {
-  Panel heights;
-  heights.title = "(a) mean height h above the plate";
-  heights.x_label = "tau";
-  heights.y_label = "h / sigma";
+  Panel heights = time_panel("(a) mean height h above the plate", "h / sigma", points);
   heights.error_name = "spread";
-  heights.x_min = 0.0;
-  heights.x_max = end_time(points);
   heights.y_min = 0.0;
   heights.note = "shaded: one spread (standard deviation) of the heights";
   Panel ratio;
@@ -578,12 +579,7 @@ std::string tangential_label(const Spec& spec) {
 // Maxwellian HCS theory with e_ij = e. One point: a colour per species;
 // several: a colour per point and a line style per species in (a).
 std::vector<Panel> rotation_panels(const std::vector<FigurePoint>& points, std::string* note) {
-  Panel in_time;
-  in_time.title = "(a) in time";
-  in_time.x_label = "tau";
-  in_time.y_label = "T_{rot} / T_{tr}";
-  in_time.x_min = 0.0;
-  in_time.x_max = end_time(points);
+  Panel in_time = time_panel("(a) in time", "T_{rot} / T_{tr}", points);
   Panel against_e;
   against_e.title = "(b) late-time mean against e";
   against_e.x_label = "coefficient of restitution e";
@@ -693,12 +689,7 @@ std::vector<Panel> distribution_panels(const std::vector<FigurePoint>& points) {
   dist.x_max = vb::kComponentMax;
   dist.legend = LegendCorner::top_right;
   dist.note = "c_{x} = v_{x} / (2 T_{a} / m_{a})^{1/2}; dashed: the Maxwellian";
-  Panel a2;
-  a2.title = "(b) Sonine coefficient a_{2} in time";
-  a2.x_label = "tau";
-  a2.y_label = "a_{2}";
-  a2.x_min = 0.0;
-  a2.x_max = end_time(points);
+  Panel a2 = time_panel("(b) Sonine coefficient a_{2} in time", "a_{2}", points);
   a2.legend = LegendCorner::top_right;
   dist.curves.push_back(Curve{"Maxwellian", {}, {}, {}, viewer::style::kBlack, LineStyle::dashed});
   double lowest = 1.0;  // the smallest density measured: the bottom of the log scale
