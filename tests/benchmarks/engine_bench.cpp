@@ -7,6 +7,10 @@
 #include <limits>
 
 #include "event_queue.hpp"
+#include "initial_state.hpp"
+#include "model.hpp"
+#include "sampler.hpp"
+#include "granmix/parameters.hpp"
 #include "granmix/simulation.hpp"
 #include "motion.hpp"
 #include "random.hpp"
@@ -65,6 +69,30 @@ void BM_EngineEvents(benchmark::State& state) {
       static_cast<double>(sim.counters().pair_collisions - before), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EngineEvents)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// One sample of every observable (Sampler::sample) of the paper's vibrated
+// binary mixture, in the second half of the run (the height profiles on)
+// with one live VACF origin: what a run pays per sample, per particle.
+void BM_SamplerSample(benchmark::State& state) {
+  Spec spec = default_binary_spec();
+  spec.system.particles = static_cast<std::size_t>(state.range(0));
+  spec.run.relax_time = 0.5;
+  spec.run.time = 1e6;
+  spec.run.sample_interval = 0.5;
+  spec.run.vacf_waiting_times = {0.5 * spec.run.time};
+  const Model model = Model::from_spec(spec);
+  Engine engine(model, initial_parameters(spec.system), make_initial_state(model, spec.run));
+  engine.run_until(1.0);
+  Sampler sampler(model, spec.run);
+  double tau = spec.run.vacf_waiting_times[0];
+  sampler.sample(engine, tau);  // the VACF's origin
+  for (auto _ : state) {
+    tau += spec.run.sample_interval;
+    sampler.sample(engine, tau);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(spec.system.particles));
+}
+BENCHMARK(BM_SamplerSample)->Arg(20000)->Arg(500000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace granmix
