@@ -48,10 +48,39 @@ Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(r
   }
 }
 
+// Per-species sums over the particles of one sample (sum_particles), each
+// accumulated over i = 0, 1, ... N - 1 in order: the order, and so every bit of
+// the result, is that of one loop per quantity.
+struct Sampler::ParticleSums {
+  explicit ParticleSums(std::size_t s)
+      : kinetic(s, 0.0), moments(3 * s, 0.0), height(s, 0.0), height2(s, 0.0), displacement2(s, 0.0),
+        rotational(s, 0.0) {}
+  std::vector<double> kinetic;        // sum m v^2 / 2
+  std::vector<double> moments;        // [a * 3 + 0, 1, 2]: sum v^2, sum v^4, sum_d v_d^4
+  std::vector<double> height;         // sum h and sum h^2, h the height above the plate
+  std::vector<double> height2;
+  std::vector<double> displacement2;  // sum |dr|^2 since tau = 0
+  std::vector<double> rotational;     // sum I w^2 / 2
+  double momentum[3] = {0.0, 0.0, 0.0};
+  double potential = 0.0;
+};
+
+// A VACF origin that a sample correlates with: its lag index k and the
+// per-species sums of v(tau_origin) . v(tau) (histogram_and_correlate).
+struct Sampler::LiveOrigin {
+  const Origin* origin = nullptr;
+  std::size_t lag = 0;
+  std::vector<double> dot;
+};
+
 void Sampler::sample(const Engine& engine, double tau) {
-  read_state(engine);
-  update_displacements(tau);
-  Sample sample = measure(engine, tau);
+  ParticleSums sums(model_.species);
+  sum_particles(engine, tau, sums);
+  Sample sample = summarize(engine, tau, sums);
+  add_origins(tau);
+  std::vector<LiveOrigin> live = live_origins(tau);
+  histogram_and_correlate(engine, sums, live, sample);
+  add_correlations(live);
   if (!samples_.empty()) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
     const Sample& prev = samples_.back();
@@ -61,118 +90,253 @@ void Sampler::sample(const Engine& engine, double tau) {
     sample.cooling_rate = (dt > 0.0 && energy > 0.0) ? lost / dt / energy : 0.0;
   }
   samples_.push_back(std::move(sample));
-  update_vacf(engine, tau);
-  if (model_.vibrated && tau >= 0.5 * run_.time) accumulate_profiles(engine, tau);
+}
+
+// The first pass: every particle's state at the engine's current time, read
+// once, and every sum that needs only that particle, each summed over
+// i = 0, 1, ... N - 1 in order (so to the last bit what one loop per
+// quantity would give).
+void Sampler::sum_particles(const Engine& engine, double tau, ParticleSums& sums) {
+  const std::size_t n = engine.size();
+  const double t = engine.now();
+  velocity_.resize(3 * n);
+  const bool starting = !displacing_ && tau >= -sampling_grid::kTolerance * run_.sample_interval;
+  if (starting) {
+    displacement_.assign(3 * n, 0.0);
+    previous_position_.resize(3 * n);
+  }
+  const bool tracking = displacing_ || starting;
+  const double surface = engine.plate().surface(t);
+  const bool rotating = engine.rotating();
+  const bool profiling = this->profiling(tau);
+  ProfileSample profile;
+  if (profiling) profile = start_profile_sample(tau);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double r[3];
+    double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+    engine.state_at(i, t, r, v);
+    const std::uint8_t a = engine.species(i);
+    const double m = model_.mass[a];
+    // energies, momentum and the moments of the velocity distribution
+    const double x2 = v[0] * v[0], y2 = v[1] * v[1], z2 = v[2] * v[2];
+    const double v2 = x2 + y2 + z2;
+    sums.kinetic[a] += 0.5 * m * v2;
+    for (int d = 0; d < 3; ++d) sums.momentum[d] += m * v[d];
+    sums.potential += m * model_.gravity * r[2];
+    sums.moments[3 * a] += v2;
+    sums.moments[3 * a + 1] += v2 * v2;
+    sums.moments[3 * a + 2] += x2 * x2 + y2 * y2 + z2 * z2;
+    if (model_.vibrated) {
+      const double h = r[2] - surface;
+      sums.height[a] += h;
+      sums.height2[a] += h * h;
+    }
+    if (tracking) sums.displacement2[a] += step_displacement(i, r, starting);
+    if (rotating) {
+      const double* w = engine.angular_velocity(i);
+      sums.rotational[a] += 0.5 * model_.moment_of_inertia(a) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    }
+    if (profiling) add_to_profile(profile, a, r[2], m * v2);
+  }
+  displacing_ = tracking;
+  if (profiling) finish_profile_sample(profile);
+}
+
+// Particle i's displacement since tau = 0, moved on to its position r now,
+// and its square (over the axes of the mean-square displacement).
+//
+// Displacements are unwrapped: along a periodic axis the step since the
+// previous sample is taken as the nearest image, dx - L round(dx / L), which
+// is the true step while no particle moves half a box side between two
+// samples (|v| sample_interval < L / 2; docs/model.md). The origin is the
+// first sample at tau >= 0 (`starting`). round(dx / L) is 0 whenever
+// |dx| < L / 2 (then the rounded quotient is below 1/2 too), so the division
+// is skipped there, bit for bit the same.
+inline double Sampler::step_displacement(std::uint32_t i, const double* r, bool starting) {
+  double* previous = &previous_position_[3 * static_cast<std::size_t>(i)];
+  double* moved = &displacement_[3 * static_cast<std::size_t>(i)];
+  for (std::size_t d = 0; d < 3 && !starting; ++d) {
+    double step = r[d] - previous[d];
+    const double edge = model_.box[d];
+    if (model_.periodic[d] && std::fabs(step) >= 0.5 * edge) step -= edge * std::round(step / edge);
+    moved[d] += step;
+  }
+  for (std::size_t d = 0; d < 3; ++d) previous[d] = r[d];
+  const std::size_t axes = model_.periodic[2] ? 3 : 2;
+  double moved2 = 0.0;
+  for (std::size_t d = 0; d < axes; ++d) moved2 += moved[d] * moved[d];
+  return moved2;
+}
+
+// The height profiles of the second half: one sample's particle counts per
+// [bin][a] are counted whole and added at the end (exact: whole numbers);
+// the sums of m v^2 go straight into the run's and the time block's tables.
+Sampler::ProfileSample Sampler::start_profile_sample(double tau) {
+  const std::size_t s = model_.species;
+  const double half = 0.5 * run_.time;
+  const auto block = static_cast<std::size_t>(
+      std::clamp(std::floor((tau - half) / half * static_cast<double>(kProfileBlocks)), 0.0, kProfileBlocks - 1.0));
+  ProfileSample p;
+  p.hits.assign(bins_ * s, 0);
+  p.block_count = &block_count_[block * bins_ * s];
+  p.block_mv2 = &block_mv2_[block * bins_ * s];
+  return p;
+}
+
+inline void Sampler::add_to_profile(ProfileSample& p, std::uint8_t a, double z, double mv2) {
+  // truncation is floor here: a height below 0 goes to bin 0 either way
+  const long bin = std::clamp(static_cast<long>(z / bin_width_), 0L, static_cast<long>(bins_) - 1);
+  const std::size_t k = static_cast<std::size_t>(bin) * model_.species + a;
+  ++p.hits[k];
+  profile_mv2_[k] += mv2;
+  p.block_mv2[k] += mv2;
+}
+
+void Sampler::finish_profile_sample(const ProfileSample& p) {
+  for (std::size_t k = 0; k < p.hits.size(); ++k) {
+    profile_count_[k] += p.hits[k];
+    p.block_count[k] += p.hits[k];
+  }
+  ++profile_samples_;
+}
+
+// The sample's observables from the first pass's sums (the velocity
+// histograms are the second pass's).
+Sample Sampler::summarize(const Engine& engine, double tau, const ParticleSums& sums) const {
+  const std::size_t s = model_.species;
+  Sample out;
+  out.tau = tau;
+  out.kinetic_energy = sums.kinetic;
+  out.temperature.assign(s, 0.0);
+  out.mean_square_velocity.assign(s, 0.0);
+  for (int d = 0; d < 3; ++d) out.momentum[d] = sums.momentum[d];
+  out.potential_energy = sums.potential;
+  out.sonine_a2.assign(s, kNaN);
+  out.velocity_kurtosis.assign(s, kNaN);
+  out.mean_square_displacement.assign(s, kNaN);
+  for (std::size_t a = 0; a < s; ++a) {
+    const double count = static_cast<double>(species_count_[a]);
+    if (count == 0) continue;
+    out.temperature[a] = 2.0 * out.kinetic_energy[a] / (3.0 * count);
+    out.mean_square_velocity[a] = sums.moments[3 * a] / (3.0 * count);
+    // Sonine a2 and component kurtosis (docs/model.md) from sum v^2, v^4, v_d^4
+    const double v2 = sums.moments[3 * a], v4 = sums.moments[3 * a + 1], component4 = sums.moments[3 * a + 2];
+    if (v2 > 0.0) {
+      out.sonine_a2[a] = 0.6 * count * v4 / (v2 * v2) - 1.0;
+      out.velocity_kurtosis[a] = 3.0 * count * component4 / (v2 * v2);
+    }
+    if (displacing_) out.mean_square_displacement[a] = sums.displacement2[a] / count;
+  }
+  // T_A/T_B is undefined (NaN, not a made-up 1) with one species, when either
+  // species is empty, or when the second is at rest
+  const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
+  out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
+  if (engine.rotating()) {
+    out.rotational_energy = sums.rotational;
+    out.rotational_temperature.assign(s, 0.0);
+    for (std::size_t a = 0; a < s; ++a) {
+      const double count = static_cast<double>(species_count_[a]);
+      if (count > 0) out.rotational_temperature[a] = 2.0 * out.rotational_energy[a] / (3.0 * count);
+    }
+  }
+  if (model_.vibrated) summarize_heights(sums, out);
+  const double t = engine.now();
+  out.counters = engine.counters();
+  out.counters.energy_injected += engine.unbooked_ride_work();
+  out.riding = engine.riders();
+  out.plate_height = engine.plate().surface(t);
+  out.plate_velocity = engine.plate().velocity(t);
+  // relaxation is elastic: no cooling
+  const std::vector<double> elastic(model_.species * model_.species, 1.0);
+  if (engine.rotating() || model_.viscoelastic) {
+    const bool inelastic = tau >= 0.0;
+    out.enskog_cooling_rate = enskog_cooling_rate(
+        model_, species_count_, out, inelastic ? engine.parameters().restitution : elastic,
+        inelastic && engine.rotating() ? engine.parameters().tangential_restitution : std::vector<double>{},
+        inelastic && model_.viscoelastic);
+  } else {
+    out.enskog_cooling_rate = enskog_cooling_rate(model_, species_count_, out.temperature,
+                                                  tau < 0.0 ? elastic : engine.parameters().restitution);
+  }
+  return out;
 }
 
 // Each species' mean height above the plate's surface and its spread, and
 // the ratio of the first two species' mean heights.
-void Sampler::measure_heights(const Engine& engine, Sample& out) const {
+void Sampler::summarize_heights(const ParticleSums& sums, Sample& out) const {
   const std::size_t s = model_.species;
-  const double surface = engine.plate().surface(engine.now());
-  std::vector<double> sum(s, 0.0), sum2(s, 0.0);
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const std::uint8_t a = engine.species(i);
-    const double h = height_[i] - surface;
-    sum[a] += h;
-    sum2[a] += h * h;
-  }
   out.mean_height.assign(s, kNaN);
   out.height_spread.assign(s, kNaN);
   for (std::size_t a = 0; a < s; ++a) {
     const double count = static_cast<double>(species_count_[a]);
     if (count == 0) continue;
-    const double mean = sum[a] / count;
+    const double mean = sums.height[a] / count;
     out.mean_height[a] = mean;
-    out.height_spread[a] = std::sqrt(std::max(0.0, sum2[a] / count - mean * mean));
+    out.height_spread[a] = std::sqrt(std::max(0.0, sums.height2[a] / count - mean * mean));
   }
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.mean_height[1] > 0.0;
   out.height_ratio = defined ? out.mean_height[0] / out.mean_height[1] : kNaN;
 }
 
-// The positions' heights and the velocities of every particle at the
-// engine's current time, read once a sample for every measurement.
-void Sampler::read_state(const Engine& engine) {
-  const std::size_t n = engine.size();
-  velocity_.resize(3 * n);
-  height_.resize(n);
-  const double t = engine.now();
-  position_.resize(3 * n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    double* r = &position_[3 * static_cast<std::size_t>(i)];
-    engine.state_at(i, t, r, &velocity_[3 * static_cast<std::size_t>(i)]);
-    height_[i] = r[2];
-  }
-}
-
-// The displacements since tau = 0, unwrapped: along a periodic axis the step
-// since the previous sample is taken as the nearest image, dx - L round(dx / L),
-// which is the true step while no particle moves half a box side between two
-// samples (|v| sample_interval < L / 2; docs/model.md). The origin is the first
-// sample at tau >= 0.
-void Sampler::update_displacements(double tau) {
-  if (tau < -sampling_grid::kTolerance * run_.sample_interval) return;
-  if (!displacing_) {
-    displacement_.assign(position_.size(), 0.0);
-    previous_position_ = position_;
-    displacing_ = true;
-    return;
-  }
-  const std::size_t n = position_.size() / 3;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t d = 0; d < 3; ++d) {
-      double step = position_[3 * i + d] - previous_position_[3 * i + d];
-      if (model_.periodic[d]) step -= model_.box[d] * std::round(step / model_.box[d]);
-      displacement_[3 * i + d] += step;
+// The VACF's new origins at tau_w + o * spacing: the velocities of now.
+void Sampler::add_origins(double tau) {
+  for (std::size_t w = 0; w < run_.vacf_waiting_times.size(); ++w) {
+    for (int o = 0; o < run_.vacf_origins; ++o) {
+      const double origin = run_.vacf_waiting_times[w] + o * run_.vacf_origin_spacing;
+      if (!sampling_grid::same_time(origin, tau, run_.sample_interval)) continue;
+      Origin org;
+      org.waiting_time = w;
+      org.tau = tau;
+      org.velocity.resize(velocity_.size());
+      for (std::size_t k = 0; k < velocity_.size(); ++k) org.velocity[k] = static_cast<float>(velocity_[k]);
+      origins_.push_back(std::move(org));
+      ++origins_used_[w];
     }
-  previous_position_ = position_;
-}
-
-// Each species' mean-square displacement since tau = 0: over x, y, z in a
-// periodic box, over x and y in a vibrated one (z is bounded by the plate and
-// the lid: no diffusion to measure there).
-void Sampler::measure_displacements(const Engine& engine, Sample& out) const {
-  const std::size_t s = model_.species;
-  out.mean_square_displacement.assign(s, kNaN);
-  if (!displacing_) return;
-  const std::size_t axes = model_.periodic[2] ? 3 : 2;
-  std::vector<double> sum(s, 0.0);
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const double* r = &displacement_[3 * static_cast<std::size_t>(i)];
-    double r2 = 0.0;
-    for (std::size_t d = 0; d < axes; ++d) r2 += r[d] * r[d];
-    sum[engine.species(i)] += r2;
   }
-  for (std::size_t a = 0; a < s; ++a)
-    if (species_count_[a] > 0) out.mean_square_displacement[a] = sum[a] / static_cast<double>(species_count_[a]);
 }
 
-// Each species' Sonine a2, component kurtosis and velocity distributions
-// (docs/model.md) from the sums over its particles of v^2, v^4 and
-// sum_d v_d^4 (`moments`, [a * 3 + 0, 1, 2], summed by measure) and, for the
-// histograms in the species' thermal-speed units, one pass over velocity_.
-void Sampler::measure_distributions(const Engine& engine, const std::vector<double>& moments, Sample& out) const {
+// The origins whose lag to tau is one the run keeps, with room for their sums.
+std::vector<Sampler::LiveOrigin> Sampler::live_origins(double tau) {
+  std::vector<LiveOrigin> live;
+  const std::size_t s = model_.species;
+  for (const Origin& org : origins_) {
+    const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
+    if (k < 0 || static_cast<std::size_t>(k) >= lags_) continue;
+    live.push_back({&org, static_cast<std::size_t>(k), std::vector<double>(s, 0.0)});
+    const std::size_t reached = (static_cast<std::size_t>(k) + 1) * run_.vacf_waiting_times.size() * s;
+    if (vacf_sum_.size() < reached) {
+      vacf_sum_.resize(reached, 0.0);
+      vacf_count_.resize(reached, 0);
+    }
+  }
+  return live;
+}
+
+// The second pass: each species' velocity histograms in its thermal-speed
+// units (which need the temperatures of the first pass), and v(origin) . v(now)
+// summed per species for every live VACF origin.
+void Sampler::histogram_and_correlate(const Engine& engine, const ParticleSums& sums, std::vector<LiveOrigin>& live,
+                                      Sample& out) const {
   namespace vb = velocity_bins;
   const std::size_t s = model_.species;
-  out.sonine_a2.assign(s, kNaN);
-  out.velocity_kurtosis.assign(s, kNaN);
   // c / bin width per unit velocity: 1 / (sqrt(2 T_a / m_a) w) = sqrt(3 N_a / (2 sum v^2)) / w
   std::vector<double> scale(s, 0.0);
   for (std::size_t a = 0; a < s; ++a) {
     const double count = static_cast<double>(species_count_[a]);
-    const double v2 = moments[3 * a], v4 = moments[3 * a + 1], component4 = moments[3 * a + 2];
-    if (count == 0 || !(v2 > 0.0)) continue;
-    out.sonine_a2[a] = 0.6 * count * v4 / (v2 * v2) - 1.0;
-    out.velocity_kurtosis[a] = 3.0 * count * component4 / (v2 * v2);
-    scale[a] = std::sqrt(1.5 * count / v2) / vb::kWidth;
+    const double v2 = sums.moments[3 * a];
+    if (count > 0 && v2 > 0.0) scale[a] = std::sqrt(1.5 * count / v2) / vb::kWidth;
   }
   // counts: bin k of c_d holds (c_d + kComponentMax) / w in [k, k + 1)
   constexpr double offset = vb::kComponentMax / vb::kWidth;
   std::vector<std::uint32_t> components(s * vb::kComponentBins, 0), speeds(s * vb::kSpeedBins, 0);
   for (std::uint32_t i = 0; i < engine.size(); ++i) {
     const std::uint8_t a = engine.species(i);
-    if (scale[a] == 0.0) continue;
     const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+    for (LiveOrigin& o : live) {
+      const float* v0 = &o.origin->velocity[3 * static_cast<std::size_t>(i)];
+      o.dot[a] += v0[0] * v[0] + v0[1] * v[1] + v0[2] * v[2];
+    }
+    if (scale[a] == 0.0) continue;
     double speed2 = 0.0;  // (|c| / w)^2
     for (int d = 0; d < 3; ++d) {
       const double x = v[d] * scale[a];
@@ -197,119 +361,15 @@ void Sampler::measure_distributions(const Engine& engine, const std::vector<doub
   }
 }
 
-Sample Sampler::measure(const Engine& engine, double tau) const {
-  const std::size_t s = model_.species;
-  Sample out;
-  out.tau = tau;
-  out.kinetic_energy.assign(s, 0.0);
-  out.temperature.assign(s, 0.0);
-  out.mean_square_velocity.assign(s, 0.0);
-  const double t = engine.now();
-  std::vector<double> moments(3 * s, 0.0);  // per species: sum v^2, sum v^4, sum_d v_d^4
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
-    const std::uint8_t a = engine.species(i);
-    const double m = model_.mass[a];
-    const double x2 = v[0] * v[0], y2 = v[1] * v[1], z2 = v[2] * v[2];
-    const double v2 = x2 + y2 + z2;
-    out.kinetic_energy[a] += 0.5 * m * v2;
-    out.mean_square_velocity[a] += v2;
-    for (int d = 0; d < 3; ++d) out.momentum[d] += m * v[d];
-    out.potential_energy += m * model_.gravity * height_[i];
-    moments[3 * a] += v2;
-    moments[3 * a + 1] += v2 * v2;
-    moments[3 * a + 2] += x2 * x2 + y2 * y2 + z2 * z2;
-  }
-  for (std::size_t a = 0; a < s; ++a) {
-    const double count = static_cast<double>(species_count_[a]);
-    if (count == 0) continue;
-    out.temperature[a] = 2.0 * out.kinetic_energy[a] / (3.0 * count);
-    out.mean_square_velocity[a] /= 3.0 * count;
-  }
-  // T_A/T_B is undefined (NaN, not a made-up 1) with one species, when either
-  // species is empty, or when the second is at rest
-  const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
-  out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
-  measure_distributions(engine, moments, out);
-  measure_displacements(engine, out);
-  if (engine.rotating()) measure_rotation(engine, out);
-  if (model_.vibrated) measure_heights(engine, out);
-  out.counters = engine.counters();
-  out.counters.energy_injected += engine.unbooked_ride_work();
-  out.riding = engine.riders();
-  out.plate_height = engine.plate().surface(t);
-  out.plate_velocity = engine.plate().velocity(t);
-  // relaxation is elastic: no cooling
-  const std::vector<double> elastic(model_.species * model_.species, 1.0);
-  if (engine.rotating() || model_.viscoelastic) {
-    const bool inelastic = tau >= 0.0;
-    out.enskog_cooling_rate = enskog_cooling_rate(
-        model_, species_count_, out, inelastic ? engine.parameters().restitution : elastic,
-        inelastic && engine.rotating() ? engine.parameters().tangential_restitution : std::vector<double>{},
-        inelastic && model_.viscoelastic);
-  } else {
-    out.enskog_cooling_rate = enskog_cooling_rate(model_, species_count_, out.temperature,
-                                                  tau < 0.0 ? elastic : engine.parameters().restitution);
-  }
-  return out;
-}
-
-void Sampler::measure_rotation(const Engine& engine, Sample& out) const {
-  const std::size_t s = model_.species;
-  out.rotational_energy.assign(s, 0.0);
-  out.rotational_temperature.assign(s, 0.0);
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const double* w = engine.angular_velocity(i);
-    const std::uint8_t a = engine.species(i);
-    out.rotational_energy[a] += 0.5 * model_.moment_of_inertia(a) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-  }
-  for (std::size_t a = 0; a < s; ++a) {
-    const double count = static_cast<double>(species_count_[a]);
-    if (count > 0) out.rotational_temperature[a] = 2.0 * out.rotational_energy[a] / (3.0 * count);
-  }
-}
-
-void Sampler::update_vacf(const Engine& engine, double tau) {
-  const std::size_t s = model_.species;
-  const std::size_t n = engine.size();
-  // new origins at tau_w + o * spacing
-  for (std::size_t w = 0; w < run_.vacf_waiting_times.size(); ++w) {
-    for (int o = 0; o < run_.vacf_origins; ++o) {
-      const double origin = run_.vacf_waiting_times[w] + o * run_.vacf_origin_spacing;
-      if (!sampling_grid::same_time(origin, tau, run_.sample_interval)) continue;
-      Origin org;
-      org.waiting_time = w;
-      org.tau = tau;
-      org.velocity.resize(3 * n);
-      for (std::size_t k = 0; k < 3 * n; ++k) org.velocity[k] = static_cast<float>(velocity_[k]);
-      origins_.push_back(std::move(org));
-      ++origins_used_[w];
-    }
-  }
-  if (origins_.empty()) return;
-  // correlate every live origin with now
-  const std::vector<double>& velocity = velocity_;
-  std::vector<double> dot(s);
-  for (const Origin& org : origins_) {
-    const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
-    if (k < 0 || static_cast<std::size_t>(k) >= lags_) continue;
-    std::fill(dot.begin(), dot.end(), 0.0);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const float* v0 = &org.velocity[3 * i];
-      dot[engine.species(i)] += v0[0] * velocity[3 * i] + v0[1] * velocity[3 * i + 1] + v0[2] * velocity[3 * i + 2];
-    }
-    const std::size_t reached = (static_cast<std::size_t>(k) + 1) * run_.vacf_waiting_times.size() * s;
-    if (vacf_sum_.size() < reached) {
-      vacf_sum_.resize(reached, 0.0);
-      vacf_count_.resize(reached, 0);
-    }
-    for (std::size_t a = 0; a < s; ++a) {
+// The live origins' sums into the VACF's [k][w][a] table.
+void Sampler::add_correlations(const std::vector<LiveOrigin>& live) {
+  for (const LiveOrigin& o : live)
+    for (std::size_t a = 0; a < model_.species; ++a) {
       if (species_count_[a] == 0) continue;
-      const std::size_t slot = vacf_slot(org.waiting_time, static_cast<std::size_t>(k), a);
-      vacf_sum_[slot] += dot[a] / static_cast<double>(species_count_[a]);
+      const std::size_t slot = vacf_slot(o.origin->waiting_time, o.lag, a);
+      vacf_sum_[slot] += o.dot[a] / static_cast<double>(species_count_[a]);
       ++vacf_count_[slot];
     }
-  }
 }
 
 VacfResult Sampler::vacf() const {
@@ -396,26 +456,6 @@ std::vector<VacfPoint> Sampler::vacf_changes(std::size_t first_sample) const {
     }
   }
   return out;
-}
-
-void Sampler::accumulate_profiles(const Engine& engine, double tau) {
-  const std::size_t s = model_.species;
-  const double half = 0.5 * run_.time;
-  const auto block = static_cast<std::size_t>(std::clamp(
-      std::floor((tau - half) / half * static_cast<double>(kProfileBlocks)), 0.0, kProfileBlocks - 1.0));
-  double* block_count = &block_count_[block * bins_ * s];
-  double* block_mv2 = &block_mv2_[block * bins_ * s];
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
-    const long bin = std::clamp(static_cast<long>(std::floor(height_[i] / bin_width_)), 0L, static_cast<long>(bins_) - 1);
-    const std::uint8_t a = engine.species(i);
-    const double mv2 = model_.mass[a] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    profile_count_[bin * s + a] += 1.0;
-    profile_mv2_[bin * s + a] += mv2;
-    block_count[bin * s + a] += 1.0;
-    block_mv2[bin * s + a] += mv2;
-  }
-  ++profile_samples_;
 }
 
 namespace {
@@ -542,9 +582,7 @@ std::size_t Sampler::memory_bytes() const {
   for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
   for (const Sample& x : samples_)
     bytes += (x.velocity_distribution.capacity() + x.speed_distribution.capacity()) * sizeof(double);
-  bytes += (velocity_.capacity() + height_.capacity() + position_.capacity() + previous_position_.capacity() +
-            displacement_.capacity()) *
-           sizeof(double);
+  bytes += (velocity_.capacity() + previous_position_.capacity() + displacement_.capacity()) * sizeof(double);
   return bytes;
 }
 

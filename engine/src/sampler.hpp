@@ -35,15 +35,32 @@ class Sampler {
  private:
   template <class Archive>
   void transfer_state(Archive& a);
-  Sample measure(const Engine& engine, double tau) const;
-  void measure_rotation(const Engine& engine, Sample& out) const;
-  void read_state(const Engine& engine);
-  void update_displacements(double tau);
-  void measure_displacements(const Engine& engine, Sample& out) const;
-  void measure_heights(const Engine& engine, Sample& out) const;
-  void measure_distributions(const Engine& engine, const std::vector<double>& moments, Sample& out) const;
-  void update_vacf(const Engine& engine, double tau);
-  void accumulate_profiles(const Engine& engine, double tau);
+  struct ParticleSums;
+  struct LiveOrigin;
+  // A sample is two passes over the particles: the first reads each one's
+  // state once and sums everything that needs no other particle (energies,
+  // moments, heights, displacements, spins, profiles); the second needs the
+  // species' temperatures from the first (the histograms' units) and
+  // correlates the velocities with the VACF's live origins.
+  void sum_particles(const Engine& engine, double tau, ParticleSums& sums);
+  double step_displacement(std::uint32_t i, const double* r, bool starting);
+  // One sample's contribution to the height profiles (sum_particles).
+  struct ProfileSample {
+    std::vector<std::uint32_t> hits;  // particles per [bin][a]
+    double* block_count = nullptr;    // the sample's time block in block_count_ and block_mv2_
+    double* block_mv2 = nullptr;
+  };
+  ProfileSample start_profile_sample(double tau);
+  void add_to_profile(ProfileSample& p, std::uint8_t a, double z, double mv2);
+  void finish_profile_sample(const ProfileSample& p);
+  Sample summarize(const Engine& engine, double tau, const ParticleSums& sums) const;
+  void add_origins(double tau);
+  std::vector<LiveOrigin> live_origins(double tau);
+  void summarize_heights(const ParticleSums& sums, Sample& out) const;
+  void histogram_and_correlate(const Engine& engine, const ParticleSums& sums, std::vector<LiveOrigin>& live,
+                               Sample& out) const;
+  void add_correlations(const std::vector<LiveOrigin>& live);
+  bool profiling(double tau) const { return model_.vibrated && tau >= 0.5 * run_.time; }
 
   // One time origin of the VACF: velocities at tau_origin, kept as float
   // (12 bytes a particle; the correlation is an average over many particles).
@@ -60,14 +77,13 @@ class Sampler {
 
   const Model& model_;
   RunSpec run_;
-  // The current sample's velocities [3 i + d] and heights z_i (read_state):
-  // every measurement of a sample reads them, not the engine.
+  // The current sample's velocities [3 i + d] (sum_particles): the second
+  // pass and the VACF's new origins read them, not the engine.
   std::vector<double> velocity_;
-  std::vector<double> height_;
   // The mean-square displacement: each particle's wrapped position at the
   // previous sample and its displacement since tau = 0 [3 i + d], summed
-  // sample to sample (update_displacements); saved with the checkpoint.
-  std::vector<double> position_, previous_position_, displacement_;
+  // sample to sample (sum_particles); saved with the checkpoint.
+  std::vector<double> previous_position_, displacement_;
   bool displacing_ = false;
   std::vector<Sample> samples_;
   std::vector<Origin> origins_;
