@@ -15,4 +15,4 @@ add_library(granmix_engine
 target_include_directories(granmix_engine
   PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(granmix_engine PUBLIC Eigen3::Eigen PRIVATE granmix_warnings)
+target_link_libraries(granmix_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE granmix_warnings)

@@ -9,7 +9,13 @@
 #include <limits>
 #include <vector>
 
+#include "engine.hpp"
+#include "granmix/parameters.hpp"
 #include "granmix/simulation.hpp"
+#include "initial_state.hpp"
+#include "model.hpp"
+#include "sampler.hpp"
+#include "serialize.hpp"
 #include "granmix/statistics.hpp"
 #include "granmix/theory.hpp"
 #include "test_support.hpp"
@@ -473,6 +479,38 @@ TEST(Displacement, AnElasticGasDiffusesWithChapmanEnskogsD) {
   const double expected = theory::kSelfDiffusionSonineCorrection * theory::enskog_self_diffusion(n, 1.0, g, T, 1.0);
   std::printf("D from the MSD = %.4f, Chapman-Enskog 1.019 [D]_1 = %.4f (ratio %.4f)\n", D, expected, D / expected);
   EXPECT_NEAR(D / expected, 1.0, 0.01 + 3.0 * std::sqrt(2.0 / (3.0 * 4000.0)));
+}
+
+// A sample measured on the sampler's own thread while the engine runs on is
+// the one measured in place, to the last bit: every sample, the VACF and
+// the profiles (the whole saved state compared byte for byte) of rough
+// spheres in the vibrated box, before tau = 0 and through the VACF's origins.
+TEST(Sampler, MeasuringInTheBackgroundGivesTheSameStateBitForBit) {
+  Spec spec = test::vibrated_binary(600, 0.9, 21);
+  spec.system.tangential_restitution = restitution_from_like({0.4, 0.4});
+  spec.run.relax_time = 2.0;
+  spec.run.time = 20.0;
+  spec.run.sample_interval = 0.5;
+  spec.run.vacf_waiting_times = {2.0, 5.0};
+  spec.run.vacf_origins = 3;
+  const Model model = Model::from_spec(spec);
+  Engine engine(model, initial_parameters(spec.system), make_initial_state(model, spec.run));
+  Sampler in_place(model, spec.run), background(model, spec.run);
+  in_place.set_background(false);
+  background.set_background(true);
+  const double t_relax = spec.run.relax_time;
+  for (int k = -4; k <= 40; ++k) {
+    const double tau = 0.5 * k;
+    engine.run_until(t_relax + tau);
+    background.sample(engine, tau);
+    in_place.sample(engine, tau);
+  }
+  ArchiveWriter a, b;
+  in_place.save(a);
+  background.save(b);
+  ASSERT_GT(in_place.samples().size(), 40u);
+  EXPECT_GT(in_place.samples().back().rotational_energy.at(0), 0.0);
+  EXPECT_TRUE(a.bytes() == b.bytes());
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
+#include "background_job.hpp"
 #include "granmix/statistics.hpp"
 #include "granmix/rough_theory.hpp"
 #include "granmix/theory.hpp"
@@ -28,6 +30,7 @@ double integrated_cooling(const Sample& a, const Sample& b) {
 }  // namespace
 
 Sampler::Sampler(const Model& model, const RunSpec& run) : model_(model), run_(run) {
+  set_background(std::thread::hardware_concurrency() > 1);
   const std::size_t s = model.species;
   species_count_ = species_counts(model.particles, model.fraction);
   // lags 0, dt, 2 dt, ... up to the longest reachable one
@@ -73,13 +76,60 @@ struct Sampler::LiveOrigin {
   std::vector<double> dot;
 };
 
+Sampler::~Sampler() = default;
+
 void Sampler::sample(const Engine& engine, double tau) {
+  wait();  // the previous sample is measured: its buffers are free
+  capture(engine, tau);
+  if (job_) job_->start([this] { measure(); });
+  else measure();
+}
+
+void Sampler::wait() const {
+  if (job_) job_->wait();
+}
+
+void Sampler::set_background(bool on) {
+  wait();
+  if (on && !job_) job_ = std::make_unique<BackgroundJob>();
+  if (!on) job_.reset();
+}
+
+// What the measurement reads of the engine, copied at the sample's time: each
+// particle's position and velocity (state_at), spins, and the run's counters.
+void Sampler::capture(const Engine& engine, double tau) {
+  const std::size_t n = engine.size();
+  const double t = engine.now();
+  position_.resize(3 * n);
+  velocity_.resize(3 * n);
+  for (std::uint32_t i = 0; i < n; ++i)
+    engine.state_at(i, t, &position_[3 * static_cast<std::size_t>(i)], &velocity_[3 * static_cast<std::size_t>(i)]);
+  if (species_.size() != n) {
+    species_.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) species_[i] = engine.species(i);
+  }
+  Capture& c = capture_;
+  c.tau = tau;
+  c.rotating = engine.rotating();
+  if (c.rotating && n > 0) spin_.assign(engine.angular_velocity(0), engine.angular_velocity(0) + 3 * n);
+  c.counters = engine.counters();
+  c.counters.energy_injected += engine.unbooked_ride_work();
+  c.riding = engine.riders();
+  c.plate_height = engine.plate().surface(t);
+  c.plate_velocity = engine.plate().velocity(t);
+  c.restitution = engine.parameters().restitution;
+  c.tangential_restitution = engine.parameters().tangential_restitution;
+}
+
+// The sample from the captured state, in two passes.
+void Sampler::measure() {
+  const double tau = capture_.tau;
   ParticleSums sums(model_.species);
-  sum_particles(engine, tau, sums);
-  Sample sample = summarize(engine, tau, sums);
+  sum_particles(tau, sums);
+  Sample sample = summarize(sums);
   add_origins(tau);
   std::vector<LiveOrigin> live = live_origins(tau);
-  histogram_and_correlate(engine, sums, live, sample);
+  histogram_and_correlate(sums, live, sample);
   add_correlations(live);
   if (!samples_.empty()) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
@@ -92,30 +142,26 @@ void Sampler::sample(const Engine& engine, double tau) {
   samples_.push_back(std::move(sample));
 }
 
-// The first pass: every particle's state at the engine's current time, read
-// once, and every sum that needs only that particle, each summed over
+// The first pass: every sum that needs only one particle, each summed over
 // i = 0, 1, ... N - 1 in order (so to the last bit what one loop per
 // quantity would give).
-void Sampler::sum_particles(const Engine& engine, double tau, ParticleSums& sums) {
-  const std::size_t n = engine.size();
-  const double t = engine.now();
-  velocity_.resize(3 * n);
+void Sampler::sum_particles(double tau, ParticleSums& sums) {
+  const std::size_t n = species_.size();
   const bool starting = !displacing_ && tau >= -sampling_grid::kTolerance * run_.sample_interval;
   if (starting) {
     displacement_.assign(3 * n, 0.0);
     previous_position_.resize(3 * n);
   }
   const bool tracking = displacing_ || starting;
-  const double surface = engine.plate().surface(t);
-  const bool rotating = engine.rotating();
+  const double surface = capture_.plate_height;
+  const bool rotating = capture_.rotating;
   const bool profiling = this->profiling(tau);
   ProfileSample profile;
   if (profiling) profile = start_profile_sample(tau);
   for (std::uint32_t i = 0; i < n; ++i) {
-    double r[3];
-    double* v = &velocity_[3 * static_cast<std::size_t>(i)];
-    engine.state_at(i, t, r, v);
-    const std::uint8_t a = engine.species(i);
+    const double* r = &position_[3 * static_cast<std::size_t>(i)];
+    const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+    const std::uint8_t a = species_[i];
     const double m = model_.mass[a];
     // energies, momentum and the moments of the velocity distribution
     const double x2 = v[0] * v[0], y2 = v[1] * v[1], z2 = v[2] * v[2];
@@ -133,7 +179,7 @@ void Sampler::sum_particles(const Engine& engine, double tau, ParticleSums& sums
     }
     if (tracking) sums.displacement2[a] += step_displacement(i, r, starting);
     if (rotating) {
-      const double* w = engine.angular_velocity(i);
+      const double* w = &spin_[3 * static_cast<std::size_t>(i)];
       sums.rotational[a] += 0.5 * model_.moment_of_inertia(a) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     }
     if (profiling) add_to_profile(profile, a, r[2], m * v2);
@@ -202,8 +248,10 @@ void Sampler::finish_profile_sample(const ProfileSample& p) {
 
 // The sample's observables from the first pass's sums (the velocity
 // histograms are the second pass's).
-Sample Sampler::summarize(const Engine& engine, double tau, const ParticleSums& sums) const {
+Sample Sampler::summarize(const ParticleSums& sums) const {
   const std::size_t s = model_.species;
+  const Capture& c = capture_;
+  const double tau = c.tau;
   Sample out;
   out.tau = tau;
   out.kinetic_energy = sums.kinetic;
@@ -231,7 +279,7 @@ Sample Sampler::summarize(const Engine& engine, double tau, const ParticleSums& 
   // species is empty, or when the second is at rest
   const bool defined = s >= 2 && species_count_[0] > 0 && species_count_[1] > 0 && out.temperature[1] > 0.0;
   out.temperature_ratio = defined ? out.temperature[0] / out.temperature[1] : kNaN;
-  if (engine.rotating()) {
+  if (c.rotating) {
     out.rotational_energy = sums.rotational;
     out.rotational_temperature.assign(s, 0.0);
     for (std::size_t a = 0; a < s; ++a) {
@@ -240,23 +288,20 @@ Sample Sampler::summarize(const Engine& engine, double tau, const ParticleSums& 
     }
   }
   if (model_.vibrated) summarize_heights(sums, out);
-  const double t = engine.now();
-  out.counters = engine.counters();
-  out.counters.energy_injected += engine.unbooked_ride_work();
-  out.riding = engine.riders();
-  out.plate_height = engine.plate().surface(t);
-  out.plate_velocity = engine.plate().velocity(t);
+  out.counters = c.counters;
+  out.riding = c.riding;
+  out.plate_height = c.plate_height;
+  out.plate_velocity = c.plate_velocity;
   // relaxation is elastic: no cooling
   const std::vector<double> elastic(model_.species * model_.species, 1.0);
-  if (engine.rotating() || model_.viscoelastic) {
+  if (c.rotating || model_.viscoelastic) {
     const bool inelastic = tau >= 0.0;
     out.enskog_cooling_rate = enskog_cooling_rate(
-        model_, species_count_, out, inelastic ? engine.parameters().restitution : elastic,
-        inelastic && engine.rotating() ? engine.parameters().tangential_restitution : std::vector<double>{},
-        inelastic && model_.viscoelastic);
+        model_, species_count_, out, inelastic ? c.restitution : elastic,
+        inelastic && c.rotating ? c.tangential_restitution : std::vector<double>{}, inelastic && model_.viscoelastic);
   } else {
-    out.enskog_cooling_rate = enskog_cooling_rate(model_, species_count_, out.temperature,
-                                                  tau < 0.0 ? elastic : engine.parameters().restitution);
+    out.enskog_cooling_rate =
+        enskog_cooling_rate(model_, species_count_, out.temperature, tau < 0.0 ? elastic : c.restitution);
   }
   return out;
 }
@@ -315,8 +360,7 @@ std::vector<Sampler::LiveOrigin> Sampler::live_origins(double tau) {
 // The second pass: each species' velocity histograms in its thermal-speed
 // units (which need the temperatures of the first pass), and v(origin) . v(now)
 // summed per species for every live VACF origin.
-void Sampler::histogram_and_correlate(const Engine& engine, const ParticleSums& sums, std::vector<LiveOrigin>& live,
-                                      Sample& out) const {
+void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<LiveOrigin>& live, Sample& out) const {
   namespace vb = velocity_bins;
   const std::size_t s = model_.species;
   // c / bin width per unit velocity: 1 / (sqrt(2 T_a / m_a) w) = sqrt(3 N_a / (2 sum v^2)) / w
@@ -329,8 +373,8 @@ void Sampler::histogram_and_correlate(const Engine& engine, const ParticleSums& 
   // counts: bin k of c_d holds (c_d + kComponentMax) / w in [k, k + 1)
   constexpr double offset = vb::kComponentMax / vb::kWidth;
   std::vector<std::uint32_t> components(s * vb::kComponentBins, 0), speeds(s * vb::kSpeedBins, 0);
-  for (std::uint32_t i = 0; i < engine.size(); ++i) {
-    const std::uint8_t a = engine.species(i);
+  for (std::uint32_t i = 0; i < species_.size(); ++i) {
+    const std::uint8_t a = species_[i];
     const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
     for (LiveOrigin& o : live) {
       const float* v0 = &o.origin->velocity[3 * static_cast<std::size_t>(i)];
@@ -373,6 +417,7 @@ void Sampler::add_correlations(const std::vector<LiveOrigin>& live) {
 }
 
 VacfResult Sampler::vacf() const {
+  wait();
   const std::size_t s = model_.species;
   const std::size_t waits = run_.vacf_waiting_times.size();
   VacfResult out;
@@ -425,6 +470,7 @@ VacfResult Sampler::vacf() const {
 // runs of one waiting time's origins are merged so that each value is given
 // once.
 std::vector<VacfPoint> Sampler::vacf_changes(std::size_t first_sample) const {
+  wait();
   std::vector<VacfPoint> out;
   if (first_sample >= samples_.size() || lags_ == 0) return out;
   const std::size_t s = model_.species;
@@ -486,6 +532,7 @@ bool fit_temperature_profile(const double* count, const double* mv2, std::size_t
 }  // namespace
 
 HeightProfiles Sampler::profiles() const {
+  wait();
   const std::size_t s = model_.species;
   HeightProfiles p;
   p.samples = profile_samples_;
@@ -573,16 +620,27 @@ void Sampler::transfer_state(Archive& a) {
   a.field(displacing_);
 }
 
-void Sampler::save(ArchiveWriter& out) const { const_cast<Sampler*>(this)->transfer_state(out); }
-void Sampler::load(ArchiveReader& in) { transfer_state(in); }
+void Sampler::save(ArchiveWriter& out) const {
+  wait();
+  const_cast<Sampler*>(this)->transfer_state(out);
+}
+
+void Sampler::load(ArchiveReader& in) {
+  wait();
+  transfer_state(in);
+}
 
 std::size_t Sampler::memory_bytes() const {
+  wait();
   std::size_t bytes = (vacf_sum_.capacity() + profile_count_.capacity() + profile_mv2_.capacity()) * sizeof(double) +
                       vacf_count_.capacity() * sizeof(std::uint64_t);
   for (const Origin& o : origins_) bytes += o.velocity.capacity() * sizeof(float);
   for (const Sample& x : samples_)
     bytes += (x.velocity_distribution.capacity() + x.speed_distribution.capacity()) * sizeof(double);
-  bytes += (velocity_.capacity() + previous_position_.capacity() + displacement_.capacity()) * sizeof(double);
+  bytes += (position_.capacity() + velocity_.capacity() + spin_.capacity() + previous_position_.capacity() +
+            displacement_.capacity()) *
+               sizeof(double) +
+           species_.capacity();
   return bytes;
 }
 

@@ -3,6 +3,7 @@
 // height profiles. Reads the engine, never changes it.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "engine.hpp"
@@ -12,14 +13,25 @@
 
 namespace granmix {
 
+class BackgroundJob;
+
 class Sampler {
  public:
   Sampler(const Model& model, const RunSpec& run);
+  ~Sampler();
 
   // Measure the engine's state at its current time, tau on the run's clock.
+  // The state is copied at once; with background measuring on (the default
+  // where the machine has a second hardware thread) the sums are then made on
+  // a thread of their own while the caller runs the engine on. Every reader
+  // below waits for them, so what it sees is the same bit for bit either way.
   void sample(const Engine& engine, double tau);
+  void set_background(bool on);
 
-  const std::vector<Sample>& samples() const { return samples_; }
+  const std::vector<Sample>& samples() const {
+    wait();
+    return samples_;
+  }
   VacfResult vacf() const;
   // The VACF values changed by samples first_sample, first_sample + 1, ...
   // (Simulation::vacf_changes).
@@ -37,12 +49,24 @@ class Sampler {
   void transfer_state(Archive& a);
   struct ParticleSums;
   struct LiveOrigin;
+  // The engine at a sample's time, as the measurement reads it (capture).
+  struct Capture {
+    double tau = 0.0;
+    bool rotating = false;
+    Counters counters;  // energy_injected with the riders' unbooked work
+    std::uint64_t riding = 0;
+    double plate_height = 0.0, plate_velocity = 0.0;
+    std::vector<double> restitution, tangential_restitution;
+  };
+  void wait() const;
+  void capture(const Engine& engine, double tau);
+  void measure();
   // A sample is two passes over the particles: the first reads each one's
   // state once and sums everything that needs no other particle (energies,
   // moments, heights, displacements, spins, profiles); the second needs the
   // species' temperatures from the first (the histograms' units) and
   // correlates the velocities with the VACF's live origins.
-  void sum_particles(const Engine& engine, double tau, ParticleSums& sums);
+  void sum_particles(double tau, ParticleSums& sums);
   double step_displacement(std::uint32_t i, const double* r, bool starting);
   // One sample's contribution to the height profiles (sum_particles).
   struct ProfileSample {
@@ -53,12 +77,11 @@ class Sampler {
   ProfileSample start_profile_sample(double tau);
   void add_to_profile(ProfileSample& p, std::uint8_t a, double z, double mv2);
   void finish_profile_sample(const ProfileSample& p);
-  Sample summarize(const Engine& engine, double tau, const ParticleSums& sums) const;
+  Sample summarize(const ParticleSums& sums) const;
   void add_origins(double tau);
   std::vector<LiveOrigin> live_origins(double tau);
   void summarize_heights(const ParticleSums& sums, Sample& out) const;
-  void histogram_and_correlate(const Engine& engine, const ParticleSums& sums, std::vector<LiveOrigin>& live,
-                               Sample& out) const;
+  void histogram_and_correlate(const ParticleSums& sums, std::vector<LiveOrigin>& live, Sample& out) const;
   void add_correlations(const std::vector<LiveOrigin>& live);
   bool profiling(double tau) const { return model_.vibrated && tau >= 0.5 * run_.time; }
 
@@ -77,9 +100,11 @@ class Sampler {
 
   const Model& model_;
   RunSpec run_;
-  // The current sample's velocities [3 i + d] (sum_particles): the second
-  // pass and the VACF's new origins read them, not the engine.
-  std::vector<double> velocity_;
+  // The current sample's positions and velocities [3 i + d], spins (rough
+  // spheres) and species (capture): the measurement reads them, not the engine.
+  Capture capture_;
+  std::vector<double> position_, velocity_, spin_;
+  std::vector<std::uint8_t> species_;
   // The mean-square displacement: each particle's wrapped position at the
   // previous sample and its displacement since tau = 0 [3 i + d], summed
   // sample to sample (sum_particles); saved with the checkpoint.
@@ -106,6 +131,9 @@ class Sampler {
   static constexpr std::size_t kProfileBlocks = 10;
   std::vector<double> block_count_;    // [block][bin][a]
   std::vector<double> block_mv2_;      // [block][bin][a]
+  // The thread that measures samples in the background (null: measured in
+  // sample() itself). Last, so that it stops before the members it uses go.
+  mutable std::unique_ptr<BackgroundJob> job_;
 };
 
 // Enskog cooling rate of the mixture at per-species temperatures T_a, of the
