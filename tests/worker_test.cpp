@@ -439,6 +439,26 @@ TEST(Worker, ABadSpecFailsWithAMessageAndARestartRecovers) {
   ASSERT_TRUE(pump(w, [](const Frame& f) { return f.has_simulation && f.status.tau > 0.0; }));
 }
 
+// The start's note (here: a bed too dense for the barometric heights, placed
+// at even heights) reaches the viewer's log, as `granmix run` prints it.
+TEST(Worker, TheStartsNoteIsLogged) {
+  Spec dense = small_spec();
+  dense.system.particles = 600;
+  dense.system.gravity = 1.0;
+  dense.system.number_density = 0.3;
+  dense.system.box_aspect = {1.0, 1.0, 4.0};
+  dense.run.initial_temperature = 1.0;
+  Worker w(dense, "", "dense", flat_out(), kFiles);
+  std::vector<Message> messages;
+  ASSERT_TRUE(pump(w, [&](const Frame& f) {
+    return f.has_simulation && has_message(messages, w, "note: the barometric heights");
+  }));
+  Worker plain(small_spec(), "", "plain", flat_out(), kFiles);
+  std::vector<Message> none;
+  ASSERT_TRUE(pump(plain, [](const Frame& f) { return f.has_simulation && f.status.tau > 1.0; }));
+  EXPECT_FALSE(has_message(none, plain, "note:"));
+}
+
 TEST(Worker, SavesTheCurrentStateAndObservablesAsHdf5) {
   const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

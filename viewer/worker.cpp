@@ -164,6 +164,8 @@ void Worker::build(const Spec& spec, std::string config_text, std::string source
     publish();
     return;
   }
+  // what the start had to change (the initial state's note), as `granmix run` prints it
+  if (!s.sim->start_note().empty()) say(Message::Kind::info, "note: " + s.sim->start_note());
   s.max_amplitude = max_amplitude_for(spec);
   s.record = std::make_shared<RunRecord>(spec.system.species.size(), spec.run.vacf_waiting_times,
                                          spec.run.sample_interval);
