@@ -998,7 +998,8 @@ TEST(RunCommand, ARunCrawlingOnParticlesRestingOnThePlateSaysWhy) {
 }
 
 // The same grains on the moving plate under gravity ride it (base.rest_speed
-// derived from tc): the run ends, with no crawling note.
+// derived from tc): the run ends, with no crawling note, and its summary
+// and file count the rides.
 TEST(RunCommand, GrainsRestingOnTheMovingPlateRideItAndTheRunEnds) {
   const fs::path d = work_dir("run_riding");
   std::string log;
@@ -1008,6 +1009,11 @@ TEST(RunCommand, GrainsRestingOnTheMovingPlateRideItAndTheRunEnds) {
             0)
       << log;
   EXPECT_THAT(log, Not(HasSubstr("crawls")));
+  EXPECT_THAT(log, HasSubstr("grains came to rest on the plate and rode it"));
+  const io::RunOutput out = io::read_run(d / "out.h5");
+  EXPECT_GT(out.counters.rides, 0u);
+  EXPECT_EQ(out.samples.back().counters.rides, out.counters.rides);
+  EXPECT_LE(out.counters.takeoffs, out.counters.rides);
 }
 
 // A campaign extended with a newer build reuses the older run files, whose

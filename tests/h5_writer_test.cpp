@@ -75,6 +75,8 @@ RunOutput synthetic_run() {
     s.counters.tc_activations = static_cast<std::uint64_t>(i);
     s.counters.tc_wall_activations = static_cast<std::uint64_t>(i / 2);
     s.counters.kick_reversals = 0;
+    s.counters.rides = 4u * i;
+    s.counters.takeoffs = 2u * i;
     s.counters.stale_events = 50u * i;
     s.counters.energy_injected = 0.3 * i;
     s.counters.energy_dissipated = 0.2 * i;
@@ -209,7 +211,7 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   }
   for (const char* name :
        {"kinetic_energy_total", "temperature_ratio", "cooling_rate", "enskog_cooling_rate", "collisions",
-        "plate_contacts", "lid_contacts", "tc_activations", "tc_wall_activations", "kick_reversals", "cell_crossings", "events",
+        "plate_contacts", "lid_contacts", "tc_activations", "tc_wall_activations", "kick_reversals", "rides", "takeoffs", "cell_crossings", "events",
         "energy_injected", "energy_dissipated", "pair_energy_dissipated", "virial", "potential_energy",
         "plate_height", "plate_velocity", "height_ratio"})
     EXPECT_EQ(dims_of(f, (std::string("/observables/") + name + "/value").c_str()), (D{5})) << name;
@@ -325,6 +327,8 @@ TEST_F(H5WriterTest, RoundTrip) {
     EXPECT_EQ(y.counters.tc_activations, x.counters.tc_activations);
     EXPECT_EQ(y.counters.tc_wall_activations, x.counters.tc_wall_activations);
     EXPECT_EQ(y.counters.kick_reversals, x.counters.kick_reversals);
+    EXPECT_EQ(y.counters.rides, x.counters.rides);
+    EXPECT_EQ(y.counters.takeoffs, x.counters.takeoffs);
     EXPECT_EQ(y.counters.stale_events, x.counters.stale_events);
     EXPECT_EQ(y.counters.energy_injected, x.counters.energy_injected);
     EXPECT_EQ(y.counters.energy_dissipated, x.counters.energy_dissipated);
