@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -151,6 +152,20 @@ TEST(Steering, PlateChangeWaitsForTheNextUpwardZeroCrossing) {
   ASSERT_EQ(sim.parameter_log().size(), 1u);
   EXPECT_NEAR(sim.parameter_log()[0].tau, 6.0, 1e-9);
   EXPECT_GT(sim.min_plate_gap(), -1e-9);
+}
+
+// max_plate_amplitude is the bound set_plate enforces: the moving plate
+// takes it and refuses just above it; the kick plane has none.
+TEST(Steering, TheLargestAmplitudeIsTheOneSetPlateAccepts) {
+  Spec spec = test::vibrated_binary(1000, 0.9, 2);
+  spec.system.base.amplitude = 0.4;
+  Simulation moving(spec);
+  const double top = moving.max_plate_amplitude();
+  EXPECT_DOUBLE_EQ(top, 0.8);  // room kept below z = 0: max(2 A, 0.5)
+  EXPECT_NO_THROW(moving.set_plate(top, 1.0));
+  EXPECT_THROW(moving.set_plate(top * (1.0 + 1e-12), 1.0), std::invalid_argument);
+  spec.system.base.model = PlateModel::velocity_kick;
+  EXPECT_TRUE(std::isinf(Simulation(spec).max_plate_amplitude()));
 }
 
 TEST(Steering, VelocityKickPlateTakesAnyAmplitude) {

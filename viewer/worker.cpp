@@ -29,9 +29,13 @@ double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// The plate amplitudes the engine accepts: it keeps room below z = 0 for
-// max(2 A_0, 0.5) with the moving plate (A_0 the amplitude it was built with).
-double max_amplitude_for(const Spec& spec) { return std::max(2.0 * spec.system.base.amplitude, 0.5); }
+// The top of the amplitude slider: what the engine accepts (Simulation::
+// max_plate_amplitude); for the velocity-kick plane, which accepts any, the
+// same range as a moving plate built with this amplitude would have.
+double amplitude_slider_top(const Simulation& sim, const Spec& spec) {
+  const double accepted = sim.max_plate_amplitude();
+  return std::isfinite(accepted) ? accepted : std::max(2.0 * spec.system.base.amplitude, 0.5);
+}
 }  // namespace
 
 const char* run_state_name(RunState state) {
@@ -166,7 +170,7 @@ void Worker::build(const Spec& spec, std::string config_text, std::string source
   }
   // what the start had to change (the initial state's note), as `granmix run` prints it
   if (!s.sim->start_note().empty()) say(Message::Kind::info, "note: " + s.sim->start_note());
-  s.max_amplitude = max_amplitude_for(spec);
+  s.max_amplitude = amplitude_slider_top(*s.sim, spec);
   s.record = std::make_shared<RunRecord>(spec.system.species.size(), spec.run.vacf_waiting_times,
                                          spec.run.sample_interval);
   s.profiles = HeightProfiles{};

@@ -133,7 +133,7 @@ struct WorkerStatus {
   // The plate and restitution in force (after pending changes are applied).
   double plate_amplitude = 0.0;
   double plate_frequency = 0.0;
-  double max_plate_amplitude = 0.0;  // the engine accepts amplitudes up to this
+  double max_plate_amplitude = 0.0;  // the amplitude slider's top (what the engine accepts, if finite)
   std::vector<double> restitution;   // S x S
   std::vector<double> tangential_restitution;  // S x S, beta (-1: smooth)
   bool rotating = false;             // the particles carry angular velocities

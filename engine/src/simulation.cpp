@@ -426,6 +426,7 @@ double Simulation::rotational_energy() const {
 bool Simulation::rotating() const { return driver_->engine().rotating(); }
 std::size_t Simulation::riding() const { return driver_->engine().riders(); }
 const std::string& Simulation::start_note() const { return driver_->start_note(); }
+double Simulation::max_plate_amplitude() const { return driver_->engine().model().max_amplitude; }
 double Simulation::min_gap() const { return driver_->engine().min_gap(); }
 double Simulation::min_plate_gap() const { return driver_->engine().min_plate_gap(); }
 std::size_t Simulation::memory_bytes() const { return driver_->memory_bytes(); }

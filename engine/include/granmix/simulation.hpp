@@ -97,6 +97,9 @@ class Simulation {
   // [-1, 1]). Smooth spheres made rough this way start without spin.
   void set_tangential_restitution(const std::vector<double>& matrix);
   void set_plate(double amplitude, double frequency);
+  // The largest amplitude set_plate accepts: the room kept below z = 0 for a
+  // moving plate; infinite for the velocity-kick plane, which never moves.
+  double max_plate_amplitude() const;
   struct ParameterChange {
     double tau;
     std::string what;
