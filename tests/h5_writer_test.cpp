@@ -16,6 +16,7 @@
 #include <string>
 
 #include "io/atomic_file.hpp"
+#include "io/h5_support.hpp"
 #include "io/config.hpp"
 
 namespace granmix::io {
@@ -271,6 +272,18 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
 
 // A file that cannot be read says why: empty, an HDF5 file cut short (with
 // HDF5's own account), or not HDF5 at all.
+// A failed system call is quoted by what failed and why (a full disk), not
+// by HDF5's whole record of the call; other messages are kept as they are.
+TEST(H5Errors, ASystemCallsFailureIsCutToWhatAndWhy) {
+  const std::string write_failed =
+      "file write failed: time = Tue Dec 22 14:32:55 2026\n, filename = 'out.h5.partial-755', file descriptor = 3, "
+      "errno = 28, error message = 'No space left on device', buf = 0x5646ab95d930, total write size = 3056";
+  EXPECT_EQ(io::h5::condensed(write_failed), "file write failed: No space left on device");
+  EXPECT_EQ(io::h5::condensed("object 'value' doesn't exist"), "object 'value' doesn't exist");
+  EXPECT_EQ(io::h5::condensed("truncated file: eof = 96, sblock->base_addr = 0, stored_eof = 2048"),
+            "truncated file: eof = 96, sblock->base_addr = 0, stored_eof = 2048");
+}
+
 TEST_F(H5WriterTest, AnUnreadableFileIsNamedEmptyTruncatedOrNotHdf5) {
   const fs::path whole = dir_ / "whole.h5";
   write_run(whole, synthetic_run());

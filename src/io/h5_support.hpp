@@ -31,17 +31,31 @@ namespace granmix::io::h5 {
 // onto an error stack; we turn that into an OutputError with the innermost
 // description, and keep HDF5 from printing the stack itself.
 
+// The first entry a walk visits: walked upward, the innermost one, where
+// the cause is named (a full disk: "... errno = 28, error message = 'No
+// space left on device'"), not the API's "unable to flush ...".
 inline herr_t innermost(unsigned n, const H5E_error2_t* e, void* out) {
   if (n == 0 && e && e->desc) *static_cast<std::string*>(out) = e->desc;
   return 0;
 }
 
+// A system call's failure as HDF5 reports it ("file write failed: time = ...,
+// errno = 28, error message = 'No space left on device', buf = ...") cut to
+// its what and why ("file write failed: No space left on device").
+inline std::string condensed(const std::string& desc) {
+  const std::string key = "error message = '";
+  const std::size_t at = desc.find(key), colon = desc.find(':');
+  if (at == std::string::npos || colon == std::string::npos || colon > at) return desc;
+  const std::size_t from = at + key.size(), to = desc.find('\'', from);
+  return desc.substr(0, colon) + ": " + desc.substr(from, to == std::string::npos ? std::string::npos : to - from);
+}
+
 // Innermost message of the error stack, which is cleared.
 inline std::string h5_error_text() {
   std::string s;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost, &s);
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &s);
   H5Eclear2(H5E_DEFAULT);
-  return s;
+  return condensed(s);
 }
 
 // Silences HDF5's automatic error printing for its lifetime.
