@@ -58,7 +58,8 @@
 //   /tmp/interleave ab N K EVENTS_PER_PARTICLE WINDOWS [--morton] [--resort E]
 //                      the drivers taking turns on the same K replicas in one
 //                      process (CPU ns per event, and the ratio to plain)
-//   /tmp/interleave bench N K DRIVER EVENTS_PER_PARTICLE [--morton] [--resort E] [--seed S]
+//   /tmp/interleave bench N K DRIVER EVENTS_PER_PARTICLE [--morton] [--resort E] [--seed S] [--windows W]
+//                      (--windows: the events in W equal parts, each one's CPU ns per event)
 //   /tmp/interleave mlp MB [--huge]       ns per load with K dependent chains in flight
 //   /tmp/interleave prefetch MB WORK      does a prefetch one step ahead hide a miss
 // Diagnostics at compile time: -DNO_PREFETCH (no software prefetch at all),
@@ -1716,7 +1717,7 @@ int ab(std::size_t n, int k, double events_per_particle, int windows, bool morto
 }
 
 int bench(std::size_t n, int k, const std::string& driver, double events_per_particle, bool morton,
-          double resort_per_particle, std::uint64_t first_seed) {
+          double resort_per_particle, std::uint64_t first_seed, int windows) {
   const auto events = static_cast<std::uint64_t>(events_per_particle * static_cast<double>(n));
   std::uint64_t collisions = 0, total = 0;
   std::uint64_t combined = 0;
@@ -1757,9 +1758,34 @@ int bench(std::size_t n, int k, const std::string& driver, double events_per_par
 #endif
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = cpu_seconds();
-    if (!timed_window(driver, lanes, events)) {
-      std::fprintf(stderr, "unknown driver '%s' (plain, pipeline, coroutine, group, engine)\n", driver.c_str());
-      return 2;
+    // The events in `windows` equal parts, each timed: how the rate drifts
+    // over the run (as the initial order decays, or the re-sorts keep it).
+    const std::uint64_t per_window = events / static_cast<std::uint64_t>(windows);
+    for (int w = 0; w < windows; ++w) {
+      std::uint64_t events_before = 0, collisions_before = 0;
+      for (const Replica* r : lanes) {
+        events_before += r->counters().events;
+        collisions_before += r->counters().pair_collisions;
+      }
+      const double window_start = cpu_seconds();
+      if (!timed_window(driver, lanes, w + 1 < windows ? per_window : events - per_window * (windows - 1))) {
+        std::fprintf(stderr, "unknown driver '%s' (plain, pipeline, coroutine, group, engine)\n", driver.c_str());
+        return 2;
+      }
+      const double window_cpu = cpu_seconds() - window_start;
+      std::uint64_t window_events = 0, window_collisions = 0;
+      for (const Replica* r : lanes) {
+        window_events += r->counters().events;
+        window_collisions += r->counters().pair_collisions;
+      }
+      window_events -= events_before;
+      window_collisions -= collisions_before;
+      if (windows > 1) {
+        std::printf("WINDOW %d of %d: events/particle %.3g-%.3g ns/event %.1f collisions/s %.4g\n", w + 1, windows,
+                    static_cast<double>(w * per_window) / n, static_cast<double>(w * per_window + window_events) / n,
+                    1e9 * window_cpu / static_cast<double>(window_events), window_collisions / window_cpu);
+        std::fflush(stdout);
+      }
     }
     cpu = cpu_seconds() - cpu_start;
     seconds = seconds_since(start);
@@ -1821,23 +1847,26 @@ int main(int argc, char** argv) {
     bool morton = false;
     double resort = 0.0;
     std::uint64_t seed = 1;
+    int windows = 1;
     for (int a = 6; a < argc; ++a) {
       const std::string arg = argv[a];
       if (arg == "--morton") morton = true;
       else if (arg == "--resort" && a + 1 < argc) resort = std::stod(argv[++a]);
       else if (arg == "--seed" && a + 1 < argc) seed = std::stoull(argv[++a]);
+      else if (arg == "--windows" && a + 1 < argc) windows = std::max(1, std::stoi(argv[++a]));
       else {
         std::fprintf(stderr, "unknown option '%s'\n", arg.c_str());
         return 2;
       }
     }
-    return bench(std::stoul(argv[2]), std::stoi(argv[3]), argv[4], std::stod(argv[5]), morton, resort, seed);
+    return bench(std::stoul(argv[2]), std::stoi(argv[3]), argv[4], std::stod(argv[5]), morton, resort, seed,
+                 windows);
   }
   std::fprintf(stderr,
                "usage: %s check N EVENTS_PER_PARTICLE [K]\n"
                "       %s ab N K EVENTS_PER_PARTICLE_PER_WINDOW WINDOWS [--morton] [--resort E]\n"
                "       %s bench N K plain|pipeline|coroutine|group|engine EVENTS_PER_PARTICLE [--morton] [--resort E] "
-               "[--seed S]\n",
+               "[--seed S] [--windows W]\n",
                argv[0], argv[0], argv[0]);
   return 2;
 }
