@@ -2,6 +2,9 @@
 // there while the event loop goes on (Sampler).
 #pragma once
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -13,7 +16,20 @@ namespace granmix {
 
 class BackgroundJob {
  public:
-  BackgroundJob() : thread_([this] { serve(); }) {}
+  // The thread takes no asynchronous signals (they stay with the threads
+  // the program made: its stop handlers' rule).
+  BackgroundJob() {
+    sigset_t all, before;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &before);
+    try {
+      thread_ = std::thread([this] { serve(); });
+    } catch (...) {
+      pthread_sigmask(SIG_SETMASK, &before, nullptr);
+      throw;
+    }
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
+  }
   BackgroundJob(const BackgroundJob&) = delete;
   BackgroundJob& operator=(const BackgroundJob&) = delete;
   // Finishes the job under way, then stops the thread.
@@ -37,7 +53,8 @@ class BackgroundJob {
     wake_.notify_one();
   }
 
-  // Blocks until no job is under way; rethrows what the last one threw.
+  // Blocks until no job is under way; rethrows the first error a job threw
+  // since the last wait.
   void wait() {
     std::unique_lock lock(mutex_);
     idle_.wait(lock, [this] { return !job_; });
@@ -59,7 +76,7 @@ class BackgroundJob {
       }
       lock.lock();
       job_ = nullptr;
-      error_ = error;
+      if (!error_) error_ = error;
       idle_.notify_all();
     }
   }

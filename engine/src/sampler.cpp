@@ -104,10 +104,8 @@ void Sampler::capture(const Engine& engine, double tau) {
   velocity_.resize(3 * n);
   for (std::uint32_t i = 0; i < n; ++i)
     engine.state_at(i, t, &position_[3 * static_cast<std::size_t>(i)], &velocity_[3 * static_cast<std::size_t>(i)]);
-  if (species_.size() != n) {
-    species_.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) species_[i] = engine.species(i);
-  }
+  species_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) species_[i] = engine.species(i);
   Capture& c = capture_;
   c.tau = tau;
   c.rotating = engine.rotating();
@@ -373,13 +371,10 @@ void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<Live
   // counts: bin k of c_d holds (c_d + kComponentMax) / w in [k, k + 1)
   constexpr double offset = vb::kComponentMax / vb::kWidth;
   std::vector<std::uint32_t> components(s * vb::kComponentBins, 0), speeds(s * vb::kSpeedBins, 0);
-  for (std::uint32_t i = 0; i < species_.size(); ++i) {
+  const std::size_t n = species_.size();
+  for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint8_t a = species_[i];
     const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
-    for (LiveOrigin& o : live) {
-      const float* v0 = &o.origin->velocity[3 * static_cast<std::size_t>(i)];
-      o.dot[a] += v0[0] * v[0] + v0[1] * v[1] + v0[2] * v[2];
-    }
     if (scale[a] == 0.0) continue;
     double speed2 = 0.0;  // (|c| / w)^2
     for (int d = 0; d < 3; ++d) {
@@ -392,6 +387,14 @@ void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<Live
     const double bin = std::sqrt(speed2);
     if (bin < static_cast<double>(vb::kSpeedBins)) ++speeds[a * vb::kSpeedBins + static_cast<std::size_t>(bin)];
   }
+  // each live origin in turn, streaming its velocities once (a run may keep
+  // tens of origins live)
+  for (LiveOrigin& o : live)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const float* v0 = &o.origin->velocity[3 * static_cast<std::size_t>(i)];
+      const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+      o.dot[species_[i]] += v0[0] * v[0] + v0[1] * v[1] + v0[2] * v[2];
+    }
   // counts to probability densities: the components' over 3 N_a values, the speeds' over N_a
   out.velocity_distribution.assign(s * vb::kComponentBins, 0.0);
   out.speed_distribution.assign(s * vb::kSpeedBins, 0.0);

@@ -111,6 +111,9 @@ class Simulation {
   // particles often allocates nothing after the first).
   void snapshot(Snapshot& out) const;
   const Counters& counters() const;
+  // The samples so far (the one under way on the sampler's thread waited
+  // for). The reference holds until the run advances: the next sample
+  // appends to the vector on that thread, so read it again after advancing.
   const std::vector<Sample>& samples() const;
   const std::vector<Snapshot>& stored_snapshots() const;
   HeightProfiles height_profiles() const;
