@@ -283,8 +283,8 @@ void print_run_summary(const io::RunOutput& out, const std::string& path) {
   std::printf("  TC model    %llu collisions made elastic, %llu of them at the walls (tc = %g)\n",
               (unsigned long long)c.tc_activations, (unsigned long long)c.tc_wall_activations, spec.system.tc);
   if (c.rides > 0)
-    std::printf("  riding      %llu grains came to rest on the plate and rode it, %llu of the rides ended in a "
-                "takeoff\n",
+    std::printf("  riding      %llu rides on the plate (a grain that came to rest on it; one grain may ride "
+                "many times), %llu ended in a takeoff\n",
                 (unsigned long long)c.rides, (unsigned long long)c.takeoffs);
   if (samples.empty()) return;
   // run.time need not be a multiple of sample_interval: then the last sample,

@@ -1009,7 +1009,7 @@ TEST(RunCommand, GrainsRestingOnTheMovingPlateRideItAndTheRunEnds) {
             0)
       << log;
   EXPECT_THAT(log, Not(HasSubstr("crawls")));
-  EXPECT_THAT(log, HasSubstr("grains came to rest on the plate and rode it"));
+  EXPECT_THAT(log, HasSubstr("rides on the plate (a grain that came to rest on it"));
   const io::RunOutput out = io::read_run(d / "out.h5");
   EXPECT_GT(out.counters.rides, 0u);
   EXPECT_EQ(out.samples.back().counters.rides, out.counters.rides);

@@ -270,8 +270,6 @@ TEST_F(H5WriterTest, WritesTheH5mdLayout) {
   H5Fclose(f);
 }
 
-// A file that cannot be read says why: empty, an HDF5 file cut short (with
-// HDF5's own account), or not HDF5 at all.
 // A failed system call is quoted by what failed and why (a full disk), not
 // by HDF5's whole record of the call; other messages are kept as they are.
 TEST(H5Errors, ASystemCallsFailureIsCutToWhatAndWhy) {
@@ -284,6 +282,8 @@ TEST(H5Errors, ASystemCallsFailureIsCutToWhatAndWhy) {
             "truncated file: eof = 96, sblock->base_addr = 0, stored_eof = 2048");
 }
 
+// A file that cannot be read says why: empty, an HDF5 file cut short (with
+// HDF5's own account), or not HDF5 at all.
 TEST_F(H5WriterTest, AnUnreadableFileIsNamedEmptyTruncatedOrNotHdf5) {
   const fs::path whole = dir_ / "whole.h5";
   write_run(whole, synthetic_run());

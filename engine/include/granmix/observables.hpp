@@ -36,7 +36,7 @@ struct Counters {
   std::uint64_t tc_activations = 0;       // collisions made elastic by the TC model
   std::uint64_t tc_wall_activations = 0;  // the part of them at the plate and the lid
   std::uint64_t kick_reversals = 0;       // velocity-kick contacts that would point into the plate
-  std::uint64_t rides = 0;                // grains that came to rest on the plate and rode it
+  std::uint64_t rides = 0;                // rides on the plate: a grain that came to rest on it (one may ride often)
   std::uint64_t takeoffs = 0;             // rides ended by the plate pulling away faster than gravity
   std::uint64_t stale_events = 0;         // invalidated events discarded
   double energy_injected = 0.0;  // work done by the plate (impulse . v_b, and carrying riding grains)
