@@ -78,5 +78,41 @@ TEST(Determinism, ACoolingPeriodicMixtureOfTwoSizesIsPinned) {
                 {192893, 38194, 0x5b95cf5282d6b15eULL});
 }
 
+// The observables of a run, hashed the same way: every sample's per-species
+// series and scalars, the VACF and the height profiles. A change to the
+// sampler that is meant to keep every number (another summation order, a
+// thread) keeps this hash.
+std::uint64_t observables_hash(const Simulation& sim) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto add = [&h](const std::vector<double>& v) { h = fnv1a(h, v.data(), v.size() * sizeof(double)); };
+  for (const Sample& s : sim.samples()) {
+    for (const std::vector<double>* v :
+         {&s.kinetic_energy, &s.temperature, &s.mean_square_velocity, &s.mean_height, &s.height_spread, &s.sonine_a2,
+          &s.velocity_kurtosis, &s.velocity_distribution, &s.speed_distribution, &s.mean_square_displacement})
+      add(*v);
+    add({s.tau, s.momentum[0], s.momentum[1], s.momentum[2], s.potential_energy, s.temperature_ratio, s.cooling_rate,
+         s.enskog_cooling_rate, s.height_ratio});
+  }
+  const VacfResult vacf = sim.vacf();
+  add(vacf.raw);
+  add(vacf.paper_form);
+  const HeightProfiles p = sim.height_profiles();
+  add(p.density);
+  add(p.temperature);
+  add({p.fit_lambda, p.fit_lambda_stderr});
+  return h;
+}
+
+TEST(Determinism, TheObservablesOfAVibratedRunAreAlsoPinned) {
+  Simulation sim(io::load_config(std::string(GRANMIX_ASSETS_DIR) + "/quick.toml",
+                                 {"system.particles=2000", "system.gravity=0.5", "run.time=100",
+                                  "vacf.waiting_times=[10, 50]", "vacf.origins=3"})
+                     .spec);
+  while (!sim.finished()) sim.advance_events(1u << 22);
+  const std::uint64_t h = observables_hash(sim);
+  std::printf("pinned: observables hash 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0xe51f856da65ca330ULL) << std::hex << "got 0x" << h;
+}
+
 }  // namespace
 }  // namespace granmix
