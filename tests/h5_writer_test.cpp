@@ -282,6 +282,23 @@ TEST(H5Errors, ASystemCallsFailureIsCutToWhatAndWhy) {
             "truncated file: eof = 96, sblock->base_addr = 0, stored_eof = 2048");
 }
 
+// A real failing call is quoted by HDF5's innermost entry, the one naming
+// the cause (the missing link), not the API's "unable to open dataset".
+TEST_F(H5WriterTest, AMissingDatasetIsQuotedByHdf5sInnermostReason) {
+  const fs::path file = dir_ / "missing.h5";
+  write_run(file, synthetic_run());
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Ldelete(f, "/observables/events/value", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  try {
+    read_run(file);
+    FAIL() << "read without error";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no dataset /observables/events/value (HDF5: object 'value' doesn't exist)"));
+  }
+}
+
 // A file that cannot be read says why: empty, an HDF5 file cut short (with
 // HDF5's own account), or not HDF5 at all.
 TEST_F(H5WriterTest, AnUnreadableFileIsNamedEmptyTruncatedOrNotHdf5) {
