@@ -459,6 +459,22 @@ TEST(Worker, TheStartsNoteIsLogged) {
   EXPECT_FALSE(has_message(none, plain, "note:"));
 }
 
+// The amplitude slider's top is the engine's bound for the moving plate
+// (max(2 A, 0.5)) and the same finite range for the velocity-kick plane,
+// whose engine takes any amplitude.
+TEST(Worker, TheAmplitudeSliderEndsAtTheEnginesBoundAndIsFiniteForTheKickPlane) {
+  Spec moving = small_spec();
+  moving.system.base.amplitude = 0.4;
+  Worker w(moving, "", "moving", flat_out(), kFiles);
+  ASSERT_TRUE(pump(w, [](const Frame& f) { return f.has_simulation; }));
+  EXPECT_DOUBLE_EQ(w.frame().status.max_plate_amplitude, 0.8);
+  Spec kick = moving;
+  kick.system.base.model = PlateModel::velocity_kick;
+  Worker k(kick, "", "kick", flat_out(), kFiles);
+  ASSERT_TRUE(pump(k, [](const Frame& f) { return f.has_simulation; }));
+  EXPECT_DOUBLE_EQ(k.frame().status.max_plate_amplitude, 0.8);
+}
+
 TEST(Worker, SavesTheCurrentStateAndObservablesAsHdf5) {
   const auto dir = std::filesystem::temp_directory_path() / ("granmix_worker_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
