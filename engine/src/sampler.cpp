@@ -68,14 +68,6 @@ struct Sampler::ParticleSums {
   double potential = 0.0;
 };
 
-// A VACF origin that a sample correlates with: its lag index k and the
-// per-species sums of v(tau_origin) . v(tau) (histogram_and_correlate).
-struct Sampler::LiveOrigin {
-  const Origin* origin = nullptr;
-  std::size_t lag = 0;
-  std::vector<double> dot;
-};
-
 Sampler::~Sampler() = default;
 
 void Sampler::sample(const Engine& engine, double tau) {
@@ -125,10 +117,9 @@ void Sampler::measure() {
   ParticleSums sums(model_.species);
   sum_particles(tau, sums);
   Sample sample = summarize(sums);
+  histogram(sums, sample);
   add_origins(tau);
-  std::vector<LiveOrigin> live = live_origins(tau);
-  histogram_and_correlate(sums, live, sample);
-  add_correlations(live);
+  correlate(tau);
   if (!samples_.empty()) {
     // collisional cooling rate over the last interval: (dE_diss/dt) / E
     const Sample& prev = samples_.back();
@@ -338,27 +329,9 @@ void Sampler::add_origins(double tau) {
   }
 }
 
-// The origins whose lag to tau is one the run keeps, with room for their sums.
-std::vector<Sampler::LiveOrigin> Sampler::live_origins(double tau) {
-  std::vector<LiveOrigin> live;
-  const std::size_t s = model_.species;
-  for (const Origin& org : origins_) {
-    const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
-    if (k < 0 || static_cast<std::size_t>(k) >= lags_) continue;
-    live.push_back({&org, static_cast<std::size_t>(k), std::vector<double>(s, 0.0)});
-    const std::size_t reached = (static_cast<std::size_t>(k) + 1) * run_.vacf_waiting_times.size() * s;
-    if (vacf_sum_.size() < reached) {
-      vacf_sum_.resize(reached, 0.0);
-      vacf_count_.resize(reached, 0);
-    }
-  }
-  return live;
-}
-
 // The second pass: each species' velocity histograms in its thermal-speed
-// units (which need the temperatures of the first pass), and v(origin) . v(now)
-// summed per species for every live VACF origin.
-void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<LiveOrigin>& live, Sample& out) const {
+// units (which need the temperatures of the first pass).
+void Sampler::histogram(const ParticleSums& sums, Sample& out) const {
   namespace vb = velocity_bins;
   const std::size_t s = model_.species;
   // c / bin width per unit velocity: 1 / (sqrt(2 T_a / m_a) w) = sqrt(3 N_a / (2 sum v^2)) / w
@@ -387,14 +360,6 @@ void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<Live
     const double bin = std::sqrt(speed2);
     if (bin < static_cast<double>(vb::kSpeedBins)) ++speeds[a * vb::kSpeedBins + static_cast<std::size_t>(bin)];
   }
-  // each live origin in turn, streaming its velocities once (a run may keep
-  // tens of origins live)
-  for (LiveOrigin& o : live)
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const float* v0 = &o.origin->velocity[3 * static_cast<std::size_t>(i)];
-      const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
-      o.dot[species_[i]] += v0[0] * v[0] + v0[1] * v[1] + v0[2] * v[2];
-    }
   // counts to probability densities: the components' over 3 N_a values, the speeds' over N_a
   out.velocity_distribution.assign(s * vb::kComponentBins, 0.0);
   out.speed_distribution.assign(s * vb::kSpeedBins, 0.0);
@@ -408,15 +373,34 @@ void Sampler::histogram_and_correlate(const ParticleSums& sums, std::vector<Live
   }
 }
 
-// The live origins' sums into the VACF's [k][w][a] table.
-void Sampler::add_correlations(const std::vector<LiveOrigin>& live) {
-  for (const LiveOrigin& o : live)
-    for (std::size_t a = 0; a < model_.species; ++a) {
+// Every live VACF origin against now: the per-species mean of
+// v(tau_origin) . v(tau) into the [k][w][a] table, one origin at a time (a run
+// may keep tens of origins live; each is streamed once).
+void Sampler::correlate(double tau) {
+  const std::size_t s = model_.species;
+  const std::size_t n = species_.size();
+  std::vector<double> dot(s);
+  for (const Origin& org : origins_) {
+    const long k = sampling_grid::index(tau - org.tau, run_.sample_interval);
+    if (k < 0 || static_cast<std::size_t>(k) >= lags_) continue;
+    std::fill(dot.begin(), dot.end(), 0.0);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const float* v0 = &org.velocity[3 * static_cast<std::size_t>(i)];
+      const double* v = &velocity_[3 * static_cast<std::size_t>(i)];
+      dot[species_[i]] += v0[0] * v[0] + v0[1] * v[1] + v0[2] * v[2];
+    }
+    const std::size_t reached = (static_cast<std::size_t>(k) + 1) * run_.vacf_waiting_times.size() * s;
+    if (vacf_sum_.size() < reached) {
+      vacf_sum_.resize(reached, 0.0);
+      vacf_count_.resize(reached, 0);
+    }
+    for (std::size_t a = 0; a < s; ++a) {
       if (species_count_[a] == 0) continue;
-      const std::size_t slot = vacf_slot(o.origin->waiting_time, o.lag, a);
-      vacf_sum_[slot] += o.dot[a] / static_cast<double>(species_count_[a]);
+      const std::size_t slot = vacf_slot(org.waiting_time, static_cast<std::size_t>(k), a);
+      vacf_sum_[slot] += dot[a] / static_cast<double>(species_count_[a]);
       ++vacf_count_[slot];
     }
+  }
 }
 
 VacfResult Sampler::vacf() const {

@@ -48,7 +48,6 @@ class Sampler {
   template <class Archive>
   void transfer_state(Archive& a);
   struct ParticleSums;
-  struct LiveOrigin;
   // The engine at a sample's time, as the measurement reads it (capture).
   struct Capture {
     double tau = 0.0;
@@ -61,11 +60,11 @@ class Sampler {
   void wait() const;
   void capture(const Engine& engine, double tau);
   void measure();
-  // A sample is two passes over the particles: the first reads each one's
-  // state once and sums everything that needs no other particle (energies,
-  // moments, heights, displacements, spins, profiles); the second needs the
-  // species' temperatures from the first (the histograms' units) and
-  // correlates the velocities with the VACF's live origins.
+  // A sample is measured from its copy (capture): the first pass sums
+  // everything that needs no other particle (energies, moments, heights,
+  // displacements, spins, profiles); the histograms need the species'
+  // temperatures from it (their units); then each live VACF origin is
+  // correlated with now, one at a time.
   void sum_particles(double tau, ParticleSums& sums);
   double step_displacement(std::uint32_t i, const double* r, bool starting);
   // One sample's contribution to the height profiles (sum_particles).
@@ -79,10 +78,9 @@ class Sampler {
   void finish_profile_sample(const ProfileSample& p);
   Sample summarize(const ParticleSums& sums) const;
   void add_origins(double tau);
-  std::vector<LiveOrigin> live_origins(double tau);
   void summarize_heights(const ParticleSums& sums, Sample& out) const;
-  void histogram_and_correlate(const ParticleSums& sums, std::vector<LiveOrigin>& live, Sample& out) const;
-  void add_correlations(const std::vector<LiveOrigin>& live);
+  void histogram(const ParticleSums& sums, Sample& out) const;
+  void correlate(double tau);
   bool profiling(double tau) const { return model_.vibrated && tau >= 0.5 * run_.time; }
 
   // One time origin of the VACF: velocities at tau_origin, kept as float
